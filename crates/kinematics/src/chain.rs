@@ -1,0 +1,406 @@
+//! The serial [`Chain`]: plain data, and forward kinematics and Jacobians as pure functions of it.
+
+use crate::dh::{rot_x, rot_z, trans};
+use crate::{
+    DhConvention, DhTable, Error, Joint, JointKind, JointLimits, Matrix3, Matrix6xX, Pose, Result,
+    Rotation3, Translation3, UnitQuaternion, Vector3,
+};
+use serde::{Deserialize, Serialize};
+
+/// Largest number of joints a chain may have (keeps the hot paths free of heap allocation).
+pub const MAX_DOF: usize = 32;
+
+/// A serial kinematic chain: base transform, joints, flange and tool.
+///
+/// The end pose for joint values `q` is
+/// `base · Π_i (origin_i · motion_i(q_i + offset_i)) · flange · tool`,
+/// expressed in the world frame (for a station: the patient frame, SPEC §1).
+///
+/// A `Chain` is plain data with no interior mutability: share it across threads
+/// by reference, clone it to change it. All kinematics are pure functions of
+/// `(&Chain, q)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Chain {
+    name: String,
+    joints: Vec<Joint>,
+    flange: Pose,
+    base: Pose,
+    tool: Pose,
+    dh: Option<DhTable>,
+}
+
+impl Chain {
+    /// Builds a chain from joints already in folded form.
+    ///
+    /// # Arguments
+    /// * `joints` — base to tip; each origin relative to the previous joint's moving frame.
+    /// * `flange` — fixed transform after the last joint.
+    ///
+    /// # Returns
+    /// An error when there are no joints, more than [`MAX_DOF`], or a non-finite transform.
+    pub fn from_joints(name: impl Into<String>, joints: Vec<Joint>, flange: Pose) -> Result<Self> {
+        let name = name.into();
+        if joints.is_empty() {
+            return Err(Error::InvalidChain(format!("{name}: no movable joint")));
+        }
+        if joints.len() > MAX_DOF {
+            return Err(Error::InvalidChain(format!(
+                "{name}: {} joints, at most {MAX_DOF} supported",
+                joints.len()
+            )));
+        }
+        for j in &joints {
+            if !pose_is_finite(&j.origin)
+                || !j.offset.is_finite()
+                || !j.axis.iter().all(|v| v.is_finite())
+            {
+                return Err(Error::InvalidChain(format!(
+                    "{name}: joint '{}' has a non-finite origin, axis or offset",
+                    j.name
+                )));
+            }
+        }
+        if !pose_is_finite(&flange) {
+            return Err(Error::InvalidChain(format!(
+                "{name}: non-finite flange transform"
+            )));
+        }
+        Ok(Self {
+            name,
+            joints,
+            flange,
+            base: Pose::identity(),
+            tool: Pose::identity(),
+            dh: None,
+        })
+    }
+
+    /// Builds a chain from a DH table (standard or modified convention, see [`crate::dh`]).
+    ///
+    /// Joints are named `q1 … qn`, unlimited; set names and limits with
+    /// [`Chain::set_joint_name`] and [`Chain::set_limits`]. The table is kept, so that
+    /// closed-form solvers can recognise the structure ([`Chain::dh`]).
+    pub fn from_dh(name: impl Into<String>, table: DhTable) -> Result<Self> {
+        let mut joints = Vec::with_capacity(table.rows.len());
+        // `carry` is the fixed part of the previous row that comes after its motion.
+        let mut carry = Pose::identity();
+        for (i, row) in table.rows.iter().enumerate() {
+            let (origin, offset, post) = match (table.convention, row.kind) {
+                (DhConvention::Standard, JointKind::Revolute) => (
+                    carry,
+                    row.offset,
+                    trans(0.0, 0.0, row.d) * trans(row.a, 0.0, 0.0) * rot_x(row.alpha),
+                ),
+                (DhConvention::Standard, JointKind::Prismatic) => (
+                    carry * rot_z(row.theta) * trans(0.0, 0.0, row.d),
+                    row.offset,
+                    trans(row.a, 0.0, 0.0) * rot_x(row.alpha),
+                ),
+                (DhConvention::Modified, JointKind::Revolute) => (
+                    carry * rot_x(row.alpha) * trans(row.a, 0.0, 0.0),
+                    row.offset,
+                    trans(0.0, 0.0, row.d),
+                ),
+                (DhConvention::Modified, JointKind::Prismatic) => (
+                    carry
+                        * rot_x(row.alpha)
+                        * trans(row.a, 0.0, 0.0)
+                        * rot_z(row.theta)
+                        * trans(0.0, 0.0, row.d),
+                    row.offset,
+                    Pose::identity(),
+                ),
+            };
+            joints.push(Joint {
+                name: format!("q{}", i + 1),
+                kind: row.kind,
+                origin,
+                axis: Vector3::z_axis(),
+                offset,
+                limits: None,
+                max_effort: None,
+            });
+            carry = post;
+        }
+        let mut chain = Self::from_joints(name, joints, carry * table.flange)?;
+        chain.dh = Some(table);
+        Ok(chain)
+    }
+
+    /// The chain's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Number of joints (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints, base to tip.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The DH table the chain was built from, if it was built from one.
+    pub fn dh(&self) -> Option<&DhTable> {
+        self.dh.as_ref()
+    }
+
+    /// Pose of the chain's base in the world frame.
+    pub fn base(&self) -> &Pose {
+        &self.base
+    }
+
+    /// Fixed transform after the last joint (flange), before the tool.
+    pub fn flange(&self) -> &Pose {
+        &self.flange
+    }
+
+    /// Tool transform, relative to the flange.
+    pub fn tool(&self) -> &Pose {
+        &self.tool
+    }
+
+    /// Sets the base pose.
+    pub fn set_base(&mut self, base: Pose) {
+        self.base = base;
+    }
+
+    /// Sets the tool transform.
+    pub fn set_tool(&mut self, tool: Pose) {
+        self.tool = tool;
+    }
+
+    /// The chain with another base pose.
+    pub fn with_base(mut self, base: Pose) -> Self {
+        self.base = base;
+        self
+    }
+
+    /// The chain with another tool transform.
+    pub fn with_tool(mut self, tool: Pose) -> Self {
+        self.tool = tool;
+        self
+    }
+
+    /// Renames the chain.
+    pub fn set_name(&mut self, name: impl Into<String>) {
+        self.name = name.into();
+    }
+
+    /// Renames joint `index`. Does nothing for an index out of range.
+    pub fn set_joint_name(&mut self, index: usize, name: impl Into<String>) {
+        if let Some(j) = self.joints.get_mut(index) {
+            j.name = name.into();
+        }
+    }
+
+    /// Sets the limits of joint `index`. Does nothing for an index out of range.
+    pub fn set_limits(&mut self, index: usize, limits: Option<JointLimits>) {
+        if let Some(j) = self.joints.get_mut(index) {
+            j.limits = limits;
+        }
+    }
+
+    /// Sets the effort (torque or force) limit of joint `index`. Does nothing for an index out of range.
+    pub fn set_max_effort(&mut self, index: usize, effort: Option<f64>) {
+        if let Some(j) = self.joints.get_mut(index) {
+            j.max_effort = effort;
+        }
+    }
+
+    /// Checks that `q` has one value per joint and that every value is finite.
+    pub fn check_q(&self, q: &[f64]) -> Result<()> {
+        if q.len() != self.joints.len() {
+            return Err(Error::JointCount {
+                expected: self.joints.len(),
+                got: q.len(),
+            });
+        }
+        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+            return Err(Error::InvalidValue {
+                field: format!("joint {} ({})", i + 1, self.joints[i].name),
+                reason: "not a finite number".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether every joint value lies within its limits (with tolerance `tol`).
+    pub fn within_limits(&self, q: &[f64], tol: f64) -> bool {
+        q.len() == self.joints.len()
+            && self
+                .joints
+                .iter()
+                .zip(q)
+                .all(|(j, &v)| j.within_limits(v, tol))
+    }
+
+    /// Clamps every joint value into its limits, in place.
+    pub fn clamp_to_limits(&self, q: &mut [f64]) {
+        for (j, v) in self.joints.iter().zip(q.iter_mut()) {
+            if let Some(l) = j.limits {
+                *v = l.clamp(*v);
+            }
+        }
+    }
+
+    /// Forward kinematics: the pose of the tool frame in the world frame.
+    ///
+    /// # Behavior
+    /// `base · Π_i (origin_i · motion_i(q_i)) · flange · tool` (the toolbox's `fkine`).
+    ///
+    /// # Returns
+    /// [`Error::JointCount`] when `q.len() != dof()`.
+    ///
+    /// # Performance
+    /// No allocation; one `sin_cos` and two pose products per joint.
+    pub fn fk(&self, q: &[f64]) -> Result<Pose> {
+        if q.len() != self.joints.len() {
+            return Err(Error::JointCount {
+                expected: self.joints.len(),
+                got: q.len(),
+            });
+        }
+        let mut t = self.base;
+        for (j, &v) in self.joints.iter().zip(q) {
+            t = t * j.origin * j.motion(v);
+        }
+        Ok(t * self.flange * self.tool)
+    }
+
+    /// Every frame along the chain, for drawing and collision checks.
+    ///
+    /// # Returns
+    /// `dof() + 2` poses in the world frame: index 0 the base, index `i` (1 ≤ i ≤ n) the
+    /// moving frame of joint `i` (its origin lies on joint `i`'s axis; for a standard-DH
+    /// chain it is DH frame `i − 1` turned by θ_i), index `n + 1` the tool frame (equal to
+    /// [`Chain::fk`]). Segments between consecutive origins are the links to draw.
+    pub fn link_frames(&self, q: &[f64]) -> Result<Vec<Pose>> {
+        self.check_len(q)?;
+        let mut frames = Vec::with_capacity(self.joints.len() + 2);
+        let mut t = self.base;
+        frames.push(t);
+        for (j, &v) in self.joints.iter().zip(q) {
+            t = t * j.origin * j.motion(v);
+            frames.push(t);
+        }
+        frames.push(t * self.flange * self.tool);
+        Ok(frames)
+    }
+
+    /// World-frame geometric Jacobian (the toolbox's `jacob0`), allocating the result.
+    ///
+    /// See [`Chain::jacobian_into`].
+    pub fn jacobian(&self, q: &[f64]) -> Result<Matrix6xX> {
+        let mut j = Matrix6xX::zeros(self.joints.len());
+        self.jacobian_into(q, &mut j)?;
+        Ok(j)
+    }
+
+    /// World-frame geometric Jacobian written into `out`, which must be 6 × dof.
+    ///
+    /// # Behavior
+    /// Column `i` is `[z_i × (p_e − p_i); z_i]` for a revolute joint and `[z_i; 0]` for a
+    /// prismatic one, where `z_i` is joint `i`'s axis and `p_i` its origin in the world frame
+    /// and `p_e` the tool-frame origin. Linear rows first (SPEC §1).
+    ///
+    /// # Returns
+    /// The tool pose (the same as [`Chain::fk`]), computed in the same pass.
+    ///
+    /// # Performance
+    /// One pass over the joints, no allocation.
+    pub fn jacobian_into(&self, q: &[f64], out: &mut Matrix6xX) -> Result<Pose> {
+        self.check_len(q)?;
+        if out.ncols() != self.joints.len() {
+            return Err(Error::JointCount {
+                expected: self.joints.len(),
+                got: out.ncols(),
+            });
+        }
+        let mut t = self.base;
+        for (i, (j, &v)) in self.joints.iter().zip(q).enumerate() {
+            t *= j.origin;
+            let z = t.rotation * j.axis.into_inner();
+            let p = t.translation.vector;
+            // Store axis (angular rows) and joint origin (linear rows); fixed up below.
+            out.fixed_view_mut::<3, 1>(0, i).copy_from(&p);
+            out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
+            t *= j.motion(v);
+        }
+        let end = t * self.flange * self.tool;
+        let pe = end.translation.vector;
+        for (i, j) in self.joints.iter().enumerate() {
+            let z = Vector3::new(out[(3, i)], out[(4, i)], out[(5, i)]);
+            match j.kind {
+                JointKind::Revolute => {
+                    let p = Vector3::new(out[(0, i)], out[(1, i)], out[(2, i)]);
+                    let lin = z.cross(&(pe - p));
+                    out.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
+                }
+                JointKind::Prismatic => {
+                    out.fixed_view_mut::<3, 1>(0, i).copy_from(&z);
+                    out.fixed_view_mut::<3, 1>(3, i).fill(0.0);
+                }
+            }
+        }
+        Ok(end)
+    }
+
+    /// The mirror image of the chain in the sagittal plane `x = 0` of its world frame.
+    ///
+    /// # Behavior
+    /// Every transform `T` becomes `S·T·S` with `S = diag(−1, 1, 1)`; revolute axes become
+    /// `−S·axis` so that the same joint values give the mirrored pose
+    /// (`fk_mirrored(q) = S·fk(q)·S`), and joint limits keep their anatomical meaning.
+    /// Used for the patient's left arm. The DH table is dropped (a mirrored chain is no
+    /// longer a right-handed DH chain).
+    pub fn mirrored(&self) -> Chain {
+        let s = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
+        let mirror = |p: &Pose| -> Pose {
+            let r = s * p.rotation.to_rotation_matrix().into_inner() * s;
+            let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+            Pose::from_parts(Translation3::from(s * p.translation.vector), rot)
+        };
+        let joints = self
+            .joints
+            .iter()
+            .map(|j| {
+                let a = s * j.axis.into_inner();
+                let axis = match j.kind {
+                    JointKind::Revolute => -a,
+                    JointKind::Prismatic => a,
+                };
+                Joint {
+                    origin: mirror(&j.origin),
+                    axis: crate::UnitVector3::new_normalize(axis),
+                    ..j.clone()
+                }
+            })
+            .collect();
+        Chain {
+            name: self.name.clone(),
+            joints,
+            flange: mirror(&self.flange),
+            base: mirror(&self.base),
+            tool: mirror(&self.tool),
+            dh: None,
+        }
+    }
+
+    fn check_len(&self, q: &[f64]) -> Result<()> {
+        if q.len() != self.joints.len() {
+            return Err(Error::JointCount {
+                expected: self.joints.len(),
+                got: q.len(),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn pose_is_finite(p: &Pose) -> bool {
+    p.translation.vector.iter().all(|v| v.is_finite())
+        && p.rotation.coords.iter().all(|v| v.is_finite())
+}

@@ -1,0 +1,21 @@
+//! Inverse kinematics.
+//!
+//! * [`solve`] — bounded numerical IK for any chain: damped least squares with an adaptive
+//!   (Levenberg–Marquardt) damping, joint limits enforced at every step.
+//! * [`ur`] — all closed-form solutions of the Universal Robots family.
+
+mod numerical;
+pub mod ur;
+
+pub use numerical::{solve, IkMode, IkOptions, IkSolution};
+
+use crate::{Pose, Vector3};
+
+/// Position error (m) and orientation error (rad) of `actual` relative to `target`.
+///
+/// The orientation error is the angle of `R_target · R_actualᵀ`.
+pub fn pose_error(target: &Pose, actual: &Pose) -> (f64, f64) {
+    let dp: Vector3 = target.translation.vector - actual.translation.vector;
+    let dr = target.rotation * actual.rotation.inverse();
+    (dp.norm(), dr.angle())
+}

@@ -1,0 +1,275 @@
+//! Bounded damped-least-squares IK.
+
+use crate::{Chain, Error, Matrix6xX, Pose, Result, Vector3};
+use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// What the numerical solver matches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IkMode {
+    /// Position and orientation.
+    #[default]
+    Pose,
+    /// Position only (orientation free).
+    Position,
+}
+
+/// Settings of [`solve`] (builder-style: start from `IkOptions::default()`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct IkOptions {
+    /// Pose or position only.
+    pub mode: IkMode,
+    /// Weight of the position error (1/m).
+    pub position_weight: f64,
+    /// Weight of the orientation error (1/rad); 0.1 m/rad means a radian counts like 10 cm.
+    pub orientation_weight: f64,
+    /// Converged when the position error is below this (m).
+    pub position_tolerance: f64,
+    /// Converged when the orientation error is below this (rad).
+    pub orientation_tolerance: f64,
+    /// Cap on iterations (each costs one FK + Jacobian and a 6 × 6 solve).
+    pub max_iterations: usize,
+    /// Smallest damping added to the normal equations (keeps steps bounded near singularities).
+    pub min_damping: f64,
+    /// Keep every iterate within the joint limits (projected steps).
+    pub respect_limits: bool,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            mode: IkMode::Pose,
+            position_weight: 1.0,
+            orientation_weight: 0.3,
+            position_tolerance: 1e-9,
+            orientation_tolerance: 1e-9,
+            max_iterations: 200,
+            min_damping: 1e-9,
+            respect_limits: true,
+        }
+    }
+}
+
+impl IkOptions {
+    /// Position-only options.
+    pub fn position_only() -> Self {
+        Self {
+            mode: IkMode::Position,
+            ..Self::default()
+        }
+    }
+
+    /// The same options with other tolerances.
+    pub fn with_tolerances(mut self, position: f64, orientation: f64) -> Self {
+        self.position_tolerance = position;
+        self.orientation_tolerance = orientation;
+        self
+    }
+
+    /// The same options with another iteration cap.
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n;
+        self
+    }
+}
+
+/// The answer of [`solve`]: always the best configuration found, converged or not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IkSolution {
+    /// Joint values (rad / m), within limits when `respect_limits` was set.
+    pub q: Vec<f64>,
+    /// Distance between the reached and the target position (m).
+    pub position_error: f64,
+    /// Angle between the reached and the target orientation (rad); 0 in position-only mode
+    /// is not implied: it is measured all the same.
+    pub orientation_error: f64,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Whether both tolerances (the position tolerance alone in position mode) were met.
+    pub converged: bool,
+}
+
+/// Bounded numerical inverse kinematics from a seed.
+///
+/// # Behavior
+/// Minimises the weighted error `e = [w_p (p* − p); w_o ω]`, `ω` the rotation vector of
+/// `R* Rᵀ` (world frame), by damped least squares
+/// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with the Levenberg–Marquardt damping of Sugihara (2011),
+/// `λ = ½ eᵀe + λ_min`: large far from the target, vanishing at it. A step that does not
+/// lower the error is retried with ten times the damping. With `respect_limits`, each step
+/// is projected onto the joint limits, and joints held at a limit by the step are frozen
+/// for a re-solve so the remaining joints keep making progress.
+///
+/// # Arguments
+/// * `target` — desired tool pose in the world frame.
+/// * `seed` — initial configuration (clamped into the limits first).
+///
+/// # Returns
+/// The best configuration reached, its residuals, iterations and whether it converged.
+/// An unreachable target is not an error: the best bounded answer comes back with
+/// `converged == false`. Errors only for a seed of the wrong length or non-finite values.
+///
+/// # Performance
+/// Allocates its work vectors once per call, nothing per iteration.
+pub fn solve(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+    options: &IkOptions,
+) -> Result<IkSolution> {
+    chain.check_q(seed)?;
+    if !target.translation.vector.iter().all(|v| v.is_finite())
+        || !target.rotation.coords.iter().all(|v| v.is_finite())
+    {
+        return Err(Error::InvalidValue {
+            field: "target".into(),
+            reason: "pose has non-finite entries".into(),
+        });
+    }
+    let n = chain.dof();
+    let mut q = DVector::from_column_slice(seed);
+    if options.respect_limits {
+        chain.clamp_to_limits(q.as_mut_slice());
+    }
+    let mut jac = Matrix6xX::zeros(n);
+    let mut jw = Matrix6xX::zeros(n);
+    let mut step = DVector::zeros(n);
+    let mut trial = q.clone();
+
+    let mut pose = chain.jacobian_into(q.as_slice(), &mut jac)?;
+    let mut err = weighted_error(target, &pose, options);
+    let mut cost = err.norm_squared();
+    let mut damping_scale = 1.0;
+    let mut iterations = 0;
+    let mut frozen = [false; crate::MAX_DOF];
+
+    while iterations < options.max_iterations {
+        if within_tolerance(target, &pose, options) {
+            break;
+        }
+        iterations += 1;
+        let lambda = damping_scale * (0.5 * cost + options.min_damping);
+        frozen[..n].fill(false);
+        let mut accepted = false;
+        // One solve, and re-solves with the joints the projection stopped frozen.
+        for _pass in 0..3 {
+            dls_step(
+                &jac,
+                &mut jw,
+                &mut step,
+                &err,
+                lambda,
+                &frozen[..n],
+                options,
+            );
+            trial.copy_from(&q);
+            trial += &step;
+            let mut newly_frozen = false;
+            if options.respect_limits {
+                for (i, joint) in chain.joints().iter().enumerate() {
+                    if let Some(l) = joint.limits {
+                        let v = trial[i];
+                        if v < l.lower || v > l.upper {
+                            trial[i] = l.clamp(v);
+                            if !frozen[i] {
+                                frozen[i] = true;
+                                newly_frozen = true;
+                            }
+                        }
+                    }
+                }
+            }
+            let trial_pose = chain.fk(trial.as_slice())?;
+            let trial_cost = weighted_error(target, &trial_pose, options).norm_squared();
+            if trial_cost < cost {
+                q.copy_from(&trial);
+                accepted = true;
+                break;
+            }
+            if !newly_frozen {
+                break;
+            }
+        }
+        if accepted {
+            pose = chain.jacobian_into(q.as_slice(), &mut jac)?;
+            err = weighted_error(target, &pose, options);
+            cost = err.norm_squared();
+            damping_scale = (damping_scale * 0.1).max(1e-3);
+        } else {
+            damping_scale *= 10.0;
+            if damping_scale > 1e12 {
+                break;
+            }
+        }
+    }
+    let (position_error, orientation_error) = super::pose_error(target, &pose);
+    Ok(IkSolution {
+        q: q.as_slice().to_vec(),
+        position_error,
+        orientation_error,
+        iterations,
+        converged: within_tolerance(target, &pose, options),
+    })
+}
+
+fn within_tolerance(target: &Pose, pose: &Pose, options: &IkOptions) -> bool {
+    let (pe, oe) = super::pose_error(target, pose);
+    pe <= options.position_tolerance
+        && (options.mode == IkMode::Position || oe <= options.orientation_tolerance)
+}
+
+fn weighted_error(target: &Pose, pose: &Pose, options: &IkOptions) -> Vector6<f64> {
+    let dp: Vector3 =
+        (target.translation.vector - pose.translation.vector) * options.position_weight;
+    let dr: Vector3 = match options.mode {
+        IkMode::Pose => {
+            (target.rotation * pose.rotation.inverse()).scaled_axis() * options.orientation_weight
+        }
+        IkMode::Position => Vector3::zeros(),
+    };
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, with the row weights applied to `J` (they are in `e` already)
+/// and the frozen joints' columns zeroed. Writes into `jw` (work matrix) and `step`.
+#[allow(clippy::too_many_arguments)]
+fn dls_step(
+    jac: &Matrix6xX,
+    jw: &mut Matrix6xX,
+    step: &mut DVector<f64>,
+    err: &Vector6<f64>,
+    lambda: f64,
+    frozen: &[bool],
+    options: &IkOptions,
+) {
+    jw.copy_from(jac);
+    for (i, f) in frozen.iter().enumerate() {
+        let mut col = jw.column_mut(i);
+        if *f {
+            col.fill(0.0);
+        } else {
+            for r in 0..3 {
+                col[r] *= options.position_weight;
+                col[r + 3] *= options.orientation_weight;
+            }
+        }
+    }
+    if options.mode == IkMode::Position {
+        let jp = jw.fixed_rows::<3>(0);
+        let m: Matrix3<f64> = jp * jp.transpose() + Matrix3::identity() * lambda;
+        let e3 = err.fixed_rows::<3>(0).into_owned();
+        let y = m
+            .cholesky()
+            .map(|c| c.solve(&e3))
+            .unwrap_or_else(Vector3::zeros);
+        step.gemv_tr(1.0, &jp, &y, 0.0);
+    } else {
+        let m: Matrix6<f64> = &*jw * jw.transpose() + Matrix6::identity() * lambda;
+        let y = m
+            .cholesky()
+            .map(|c| c.solve(err))
+            .unwrap_or_else(Vector6::zeros);
+        step.gemv_tr(1.0, &*jw, &y, 0.0);
+    }
+}

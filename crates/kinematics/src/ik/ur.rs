@@ -1,0 +1,329 @@
+//! Closed-form inverse kinematics of the Universal Robots family.
+//!
+//! # Structure recognised
+//! Six revolute joints in standard DH with `a1 = a4 = a5 = a6 = 0`, `α2 = α3 = α6 = 0` and
+//! `|α1| = |α4| = |α5| = 90°`: three parallel middle axes and a spherical-free wrist, any
+//! `d_i`, `a2`, `a3`, offsets and signs of the twists. This covers Universal Robots' published
+//! tables (CB3 and e-Series) and the thesis's `UR5_definition` (`ur5e-thesis`, with
+//! `d2`, `d3 ≠ 0`, `α5 = +90°` and offsets).
+//!
+//! # Method
+//! With `θ_i = q_i + offset_i` and `T = A1⋯A6` the pose in the base frame:
+//! 1. wrist centre `p5 = p − d6·z6`; the middle axes are parallel to `z1`, so
+//!    `s1 (p5x sinθ1 − p5y cosθ1) = D`, `D = d2 + d3 + d4`: two shoulder solutions;
+//! 2. `z6·z1 = −s4 s5 cosθ5`: two wrist solutions `±acos`;
+//! 3. `R6ᵀ z1 = s4 (sinθ5 cosθ6, −sinθ5 sinθ6, −s5 cosθ5)` gives θ6;
+//! 4. `A1⁻¹ T A6⁻¹ A5⁻¹ = A2 A3 A4` is a planar 2R problem in θ2, θ3 (two elbow
+//!    solutions), and θ4 closes the sum θ2 + θ3 + θ4;
+//!
+//! where `s_i = sign(sin α_i)`. Up to 8 solutions.
+
+use crate::{wrap_angle, Chain, DhConvention, DhRow, Error, JointKind, Pose, Result, Vector3};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Below this `|sin θ5|` the wrist is reported singular (θ4 and θ6 then act about one axis).
+pub const WRIST_SINGULAR_EPS: f64 = 1e-9;
+
+/// Which of the two shoulder solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shoulder {
+    /// Looking down the base z axis from the base axis towards the wrist centre, the shoulder
+    /// offset (`D·z1`) points to the left.
+    Left,
+    /// … to the right.
+    Right,
+}
+
+/// Which of the two elbow solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Elbow {
+    /// The elbow lies above the shoulder–wrist line (towards the base's +z).
+    Up,
+    /// The elbow lies below it.
+    Down,
+}
+
+/// Which of the two wrist solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Wrist {
+    /// `sin q5 ≥ 0`.
+    NoFlip,
+    /// `sin q5 < 0`.
+    Flip,
+}
+
+/// The branch of one closed-form solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct Branch {
+    /// Shoulder side.
+    pub shoulder: Shoulder,
+    /// Elbow up or down.
+    pub elbow: Elbow,
+    /// Wrist flipped or not.
+    pub wrist: Wrist,
+}
+
+impl fmt::Display for Branch {
+    /// `left/up/noflip` style.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = match self.shoulder {
+            Shoulder::Left => "left",
+            Shoulder::Right => "right",
+        };
+        let e = match self.elbow {
+            Elbow::Up => "up",
+            Elbow::Down => "down",
+        };
+        let w = match self.wrist {
+            Wrist::NoFlip => "noflip",
+            Wrist::Flip => "flip",
+        };
+        write!(f, "{s}/{e}/{w}")
+    }
+}
+
+/// One closed-form solution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UrSolution {
+    /// Joint values (rad), each wrapped into (−π, π].
+    pub q: [f64; 6],
+    /// Its branch.
+    pub branch: Branch,
+    /// `|sin θ5| <` [`WRIST_SINGULAR_EPS`]: θ6 was set to make `q6 = 0` and θ4 absorbs the rest.
+    pub wrist_singular: bool,
+}
+
+/// Why a target has fewer than 8 solutions (none of these is an error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Unreachable {
+    /// The wrist centre is closer to the base axis than the shoulder offset `|D|`: no θ1.
+    InsideShoulderCylinder,
+    /// The wrist orientation cannot be met (|cos θ5| > 1, numerically).
+    WristOrientation,
+    /// The forearm cannot reach the wrist for any remaining branch (|cos θ3| > 1).
+    BeyondElbowReach,
+}
+
+/// All closed-form solutions for one target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UrIkResult {
+    /// The solutions found, up to 8.
+    pub solutions: Vec<UrSolution>,
+    /// Set when no solution exists, with the reason.
+    pub unreachable: Option<Unreachable>,
+    /// The wrist centre lies on the base axis with no shoulder offset: θ1 is free
+    /// (solutions use θ1 = 0 and π).
+    pub shoulder_singular: bool,
+}
+
+/// A closed-form solver prepared for one UR-family chain.
+#[derive(Debug, Clone)]
+pub struct UrSolver {
+    rows: [DhRow; 6],
+    base_inv: Pose,
+    tip_inv: Pose,
+    s1: f64,
+    s4: f64,
+    s5: f64,
+}
+
+impl UrSolver {
+    /// Prepares the solver for `chain`, with its current base and tool.
+    ///
+    /// # Returns
+    /// [`Error::NotApplicable`] when the chain was not built from a DH table of the UR structure.
+    pub fn new(chain: &Chain) -> Result<Self> {
+        let na = |why: &str| Error::NotApplicable(format!("{}: {why}", chain.name()));
+        let dh = chain.dh().ok_or_else(|| na("not built from a DH table"))?;
+        if dh.convention != DhConvention::Standard {
+            return Err(na("needs a standard-DH table"));
+        }
+        let rows: [DhRow; 6] = dh
+            .rows
+            .as_slice()
+            .try_into()
+            .map_err(|_| na("needs exactly 6 joints"))?;
+        const TOL: f64 = 1e-9;
+        if rows.iter().any(|r| r.kind != JointKind::Revolute) {
+            return Err(na("all joints must be revolute"));
+        }
+        if [0usize, 3, 4, 5].iter().any(|&i| rows[i].a.abs() > TOL) {
+            return Err(na("a1, a4, a5 and a6 must be zero"));
+        }
+        if [1usize, 2, 5]
+            .iter()
+            .any(|&i| rows[i].alpha.sin().abs() > TOL)
+        {
+            return Err(na("α2, α3 and α6 must be 0 or 180°"));
+        }
+        if [1usize, 2, 5].iter().any(|&i| rows[i].alpha.cos() < 0.0) {
+            return Err(na("α2, α3 and α6 must be 0"));
+        }
+        if [0usize, 3, 4]
+            .iter()
+            .any(|&i| (rows[i].alpha.sin().abs() - 1.0).abs() > TOL)
+        {
+            return Err(na("α1, α4 and α5 must be ±90°"));
+        }
+        if rows[1].a.abs() < TOL || rows[2].a.abs() < TOL {
+            return Err(na("a2 and a3 must be non-zero"));
+        }
+        let sign = |a: f64| if a.sin() > 0.0 { 1.0 } else { -1.0 };
+        Ok(Self {
+            rows,
+            base_inv: chain.base().inverse(),
+            tip_inv: (dh.flange * chain.tool()).inverse(),
+            s1: sign(rows[0].alpha),
+            s4: sign(rows[3].alpha),
+            s5: sign(rows[4].alpha),
+        })
+    }
+
+    /// Every solution for a target tool pose in the world frame.
+    ///
+    /// # Performance
+    /// About thirty trigonometric calls and one allocation (the solution list).
+    pub fn solve(&self, target: &Pose) -> UrIkResult {
+        let t = self.base_inv * target * self.tip_inv;
+        let r = t.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        let p = t.translation.vector;
+        let z6 = Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
+        let [r1, r2, r3, r4, r5, r6] = &self.rows;
+        let d6 = r6.d;
+        let big_d = r2.d + r3.d + r4.d;
+        let (a2, a3) = (r2.a, r3.a);
+        let mut out = UrIkResult {
+            solutions: Vec::with_capacity(8),
+            unreachable: None,
+            shoulder_singular: false,
+        };
+
+        // 1. Shoulder.
+        let p5 = p - z6 * d6;
+        let rxy = p5.x.hypot(p5.y);
+        let psi = p5.y.atan2(p5.x);
+        let theta1s: [f64; 2] = if rxy < 1e-12 && big_d.abs() < 1e-12 {
+            out.shoulder_singular = true;
+            [0.0, std::f64::consts::PI]
+        } else {
+            let ratio = self.s1 * big_d / rxy;
+            if ratio.abs() > 1.0 + 1e-12 {
+                out.unreachable = Some(Unreachable::InsideShoulderCylinder);
+                return out;
+            }
+            let asn = ratio.clamp(-1.0, 1.0).asin();
+            [psi + asn, psi + std::f64::consts::PI - asn]
+        };
+        let mut wrist_failed = 0;
+        for theta1 in theta1s {
+            let (st1, ct1) = theta1.sin_cos();
+            let z1 = Vector3::new(self.s1 * st1, -self.s1 * ct1, 0.0);
+            let shoulder = {
+                let side = self.s1
+                    * (if big_d == 0.0 { 1.0 } else { big_d.signum() })
+                    * (theta1 - psi).cos();
+                if side >= 0.0 {
+                    Shoulder::Right
+                } else {
+                    Shoulder::Left
+                }
+            };
+            // 2. Wrist 2.
+            let c5 = -self.s4 * self.s5 * z6.dot(&z1);
+            if c5.abs() > 1.0 + 1e-12 {
+                wrist_failed += 1;
+                continue;
+            }
+            let a5 = c5.clamp(-1.0, 1.0).acos();
+            // R6ᵀ z1, the shoulder axis seen from the tool.
+            let w = r.transpose() * z1;
+            let a1 = r1.transform(DhConvention::Standard, theta1 - r1.offset);
+            let a1_inv = a1.inverse();
+            for theta5 in [a5, -a5] {
+                let s5v = theta5.sin();
+                let singular = s5v.abs() < WRIST_SINGULAR_EPS;
+                let theta6 = if singular {
+                    r6.offset
+                } else {
+                    let sg = s5v.signum();
+                    (-self.s4 * w.y * sg).atan2(self.s4 * w.x * sg)
+                };
+                let a6 = r6.transform(DhConvention::Standard, theta6 - r6.offset);
+                let a5m = r5.transform(DhConvention::Standard, theta5 - r5.offset);
+                let t14 = a1_inv * t * (a5m * a6).inverse();
+                let (px, py) = (t14.translation.x, t14.translation.y);
+                let c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
+                if c3.abs() > 1.0 + 1e-12 {
+                    continue;
+                }
+                let a3v = c3.clamp(-1.0, 1.0).acos();
+                let r14 = t14.rotation.to_rotation_matrix();
+                let theta234 = r14[(1, 0)].atan2(r14[(0, 0)]);
+                for theta3 in [a3v, -a3v] {
+                    let (s3, c3v) = theta3.sin_cos();
+                    let theta2 = py.atan2(px) - (a3 * s3).atan2(a2 + a3 * c3v);
+                    let theta4 = theta234 - theta2 - theta3;
+                    let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
+                    let mut q = [0.0; 6];
+                    for i in 0..6 {
+                        q[i] = wrap_angle(thetas[i] - self.rows[i].offset);
+                    }
+                    let elbow = elbow_label(theta2, a2, px, py, self.s1);
+                    let wrist = if q[4].sin() >= 0.0 {
+                        Wrist::NoFlip
+                    } else {
+                        Wrist::Flip
+                    };
+                    out.solutions.push(UrSolution {
+                        q,
+                        branch: Branch {
+                            shoulder,
+                            elbow,
+                            wrist,
+                        },
+                        wrist_singular: singular,
+                    });
+                    if a3v == 0.0 {
+                        break; // elbow straight: both elbow solutions coincide
+                    }
+                }
+            }
+        }
+        if out.solutions.is_empty() {
+            out.unreachable = Some(if wrist_failed == 2 {
+                Unreachable::WristOrientation
+            } else {
+                Unreachable::BeyondElbowReach
+            });
+        }
+        out
+    }
+}
+
+/// Elbow up when the elbow (origin of frame 2, `(a2 cosθ2, a2 sinθ2)` in frame 1) lies on the
+/// side of the shoulder–wrist line towards the base's +z, which in frame 1 is `s1·y1`.
+fn elbow_label(theta2: f64, a2: f64, wx: f64, wy: f64, s1: f64) -> Elbow {
+    let (ex, ey) = (a2 * theta2.cos(), a2 * theta2.sin());
+    // Normal to the shoulder–wrist line, oriented towards s1·y1.
+    let (mut nx, mut ny) = (-wy, wx);
+    if ny * s1 < 0.0 || (ny == 0.0 && nx < 0.0) {
+        nx = -nx;
+        ny = -ny;
+    }
+    if ex * nx + ey * ny >= 0.0 {
+        Elbow::Up
+    } else {
+        Elbow::Down
+    }
+}
+
+/// Convenience: all closed-form solutions of `chain` for `target`.
+pub fn solve_all(chain: &Chain, target: &Pose) -> Result<UrIkResult> {
+    Ok(UrSolver::new(chain)?.solve(target))
+}

@@ -1,0 +1,92 @@
+//! Serial kinematic chains for cobot stations and the patient's arm.
+//!
+//! * [`Chain`] — plain data: joints in folded form, base, flange and tool; built from a
+//!   [`DhTable`] (standard or modified DH, [`dh`]), from a URDF file ([`urdf`]) or from a
+//!   [preset](preset) shipped in `data/robots/`.
+//! * Forward kinematics ([`Chain::fk`], [`Chain::link_frames`]) and the world-frame geometric
+//!   Jacobian ([`Chain::jacobian`]), pure functions of `(&Chain, q)`.
+//! * Inverse kinematics: bounded damped least squares for any chain ([`ik::solve`]) and the
+//!   closed form of the Universal Robots family ([`ik::ur`]).
+//! * The patient's 7-DOF arm scaled from height ([`human::HumanArm`], thesis `upper_limb_7Dof`).
+//!
+//! Units: SI and radians throughout. The nalgebra version used in the public API is
+//! re-exported as [`nalgebra`], so dependants need not pin their own.
+//!
+//! ```
+//! use kinematics::{preset, Vector3};
+//! let ur5e = preset::load("ur5e").unwrap();
+//! let q = [0.0, -1.57, 1.57, 0.0, 1.57, 0.0];
+//! let pose = ur5e.fk(&q).unwrap();
+//! let jac = ur5e.jacobian(&q).unwrap();
+//! assert_eq!(jac.shape(), (6, 6));
+//! assert!(pose.translation.vector.norm() < 1.0);
+//! # let _ = Vector3::x();
+//! ```
+#![warn(missing_docs)]
+
+pub use nalgebra;
+
+mod chain;
+pub mod dh;
+mod error;
+pub mod human;
+pub mod ik;
+mod joint;
+pub mod preset;
+pub mod urdf;
+
+pub use chain::{Chain, MAX_DOF};
+pub use dh::{DhConvention, DhRow, DhTable};
+pub use error::{Error, Result};
+pub use joint::{Joint, JointKind, JointLimits};
+
+/// A rigid transform (rotation + translation), `f64`.
+pub type Pose = nalgebra::Isometry3<f64>;
+/// 3-vector, `f64`.
+pub type Vector3 = nalgebra::Vector3<f64>;
+/// Unit 3-vector, `f64`.
+pub type UnitVector3 = nalgebra::Unit<nalgebra::Vector3<f64>>;
+/// 3 × 3 matrix, `f64`.
+pub type Matrix3 = nalgebra::Matrix3<f64>;
+/// Rotation matrix, `f64`.
+pub type Rotation3 = nalgebra::Rotation3<f64>;
+/// Unit quaternion, `f64`.
+pub type UnitQuaternion = nalgebra::UnitQuaternion<f64>;
+/// Translation, `f64`.
+pub type Translation3 = nalgebra::Translation3<f64>;
+/// A 6 × n matrix (Jacobians: linear rows first, then angular).
+pub type Matrix6xX = nalgebra::Matrix6xX<f64>;
+
+/// Wraps an angle into `(−π, π]`.
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut w = a.rem_euclid(TAU);
+    if w > PI {
+        w -= TAU;
+    }
+    w
+}
+
+/// Builds a pose from a position and a rotation matrix given row by row.
+///
+/// The rotation is re-orthonormalised (nearest rotation) so that rounded user input is
+/// accepted; `None` when the matrix is singular or far from a rotation (‖RᵀR − I‖ > 1e-3).
+pub fn pose_from_rows(position: [f64; 3], rows: [[f64; 3]; 3]) -> Option<Pose> {
+    let m = Matrix3::from_fn(|r, c| rows[r][c]);
+    if !m.iter().all(|v| v.is_finite()) || !position.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    if (m.transpose() * m - Matrix3::identity()).norm() > 1e-3 || m.determinant() <= 0.0 {
+        return None;
+    }
+    let rot = Rotation3::from_matrix(&m);
+    Some(Pose::from_parts(
+        Translation3::new(position[0], position[1], position[2]),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    ))
+}
+
+/// Rotation `Rz(yaw)·Ry(pitch)·Rx(roll)` (URDF's fixed-axis roll-pitch-yaw).
+pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion {
+    UnitQuaternion::from_euler_angles(roll, pitch, yaw)
+}

@@ -1,0 +1,215 @@
+//! Robot presets: DH tables with limits and sources, stored as TOML in `data/robots/`
+//! and embedded in the crate so every front end works from any folder.
+//!
+//! The file format is documented in `data/robots/README.md`. A preset file is parsed
+//! with `deny_unknown_fields`: a misspelt field is an error naming the file, line and field.
+
+use crate::{
+    rotation_from_rpy, Chain, DhConvention, DhRow, DhTable, Error, JointLimits, Pose, Result,
+    Translation3,
+};
+use serde::Deserialize;
+use std::path::Path;
+
+/// The presets shipped with the crate: `(name, TOML text)`.
+pub const EMBEDDED: &[(&str, &str)] = &[
+    (
+        "ur5e-thesis",
+        include_str!("../../../data/robots/ur5e-thesis.toml"),
+    ),
+    ("ur3e", include_str!("../../../data/robots/ur3e.toml")),
+    ("ur5e", include_str!("../../../data/robots/ur5e.toml")),
+    ("ur10e", include_str!("../../../data/robots/ur10e.toml")),
+    ("ur5", include_str!("../../../data/robots/ur5.toml")),
+    ("panda", include_str!("../../../data/robots/panda.toml")),
+];
+
+/// A parsed preset: its description and the chain it defines.
+#[derive(Debug, Clone)]
+pub struct Preset {
+    /// Short name (`ur5e`, `panda`, …).
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// Where the numbers come from.
+    pub source: String,
+    /// DH convention of the table.
+    pub convention: DhConvention,
+    /// The chain, with the preset's mounting base rotation and its tool.
+    pub chain: Chain,
+}
+
+/// Names of the embedded presets, in listing order.
+pub fn names() -> Vec<&'static str> {
+    EMBEDDED.iter().map(|(n, _)| *n).collect()
+}
+
+/// Parses every embedded preset.
+pub fn all() -> Result<Vec<Preset>> {
+    EMBEDDED
+        .iter()
+        .map(|(n, t)| Preset::from_toml_str(t, n))
+        .collect()
+}
+
+/// The embedded preset called `name`.
+///
+/// # Returns
+/// [`Error::UnknownPreset`] listing the known names when there is none.
+pub fn get(name: &str) -> Result<Preset> {
+    match EMBEDDED.iter().find(|(n, _)| *n == name) {
+        Some((n, text)) => Preset::from_toml_str(text, n),
+        None => Err(Error::UnknownPreset {
+            name: name.to_string(),
+            known: names().join(", "),
+        }),
+    }
+}
+
+/// The chain of the embedded preset called `name` (shorthand for `get(name)?.chain`).
+pub fn load(name: &str) -> Result<Chain> {
+    Ok(get(name)?.chain)
+}
+
+impl Preset {
+    /// Parses a preset from TOML text; `origin` names it in error messages.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
+        let file: PresetFile = toml::from_str(text).map_err(|e| Error::Preset {
+            origin: origin.to_string(),
+            reason: crate::urdf::one_line(&e.to_string()),
+        })?;
+        file.into_preset(origin)
+    }
+
+    /// Reads a preset file from disk.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+}
+
+/// A fixed transform in a preset file: translation (m) then fixed-axis roll-pitch-yaw (degrees).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FixedTransform {
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy_deg: [f64; 3],
+}
+
+impl FixedTransform {
+    fn pose(&self) -> Pose {
+        let [r, p, y] = self.rpy_deg.map(f64::to_radians);
+        Pose::from_parts(
+            Translation3::new(self.xyz[0], self.xyz[1], self.xyz[2]),
+            rotation_from_rpy(r, p, y),
+        )
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PresetFile {
+    name: String,
+    description: String,
+    source: String,
+    convention: DhConvention,
+    #[serde(default)]
+    base: FixedTransform,
+    #[serde(default)]
+    flange: FixedTransform,
+    #[serde(default)]
+    tool: FixedTransform,
+    joint: Vec<PresetJoint>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PresetJoint {
+    name: String,
+    d: f64,
+    a: f64,
+    alpha_deg: f64,
+    #[serde(default)]
+    offset_deg: f64,
+    lower_deg: Option<f64>,
+    upper_deg: Option<f64>,
+    max_torque_nm: Option<f64>,
+}
+
+impl PresetFile {
+    fn into_preset(self, origin: &str) -> Result<Preset> {
+        let bad = |field: String, reason: &str| Error::Preset {
+            origin: origin.to_string(),
+            reason: format!("{field}: {reason}"),
+        };
+        if self.joint.is_empty() {
+            return Err(bad("joint".into(), "at least one [[joint]] is required"));
+        }
+        let mut rows = Vec::with_capacity(self.joint.len());
+        for (i, j) in self.joint.iter().enumerate() {
+            let field = |f: &str| format!("joint[{i}] ('{}').{f}", j.name);
+            for (name, v) in [
+                ("d", j.d),
+                ("a", j.a),
+                ("alpha_deg", j.alpha_deg),
+                ("offset_deg", j.offset_deg),
+            ] {
+                if !v.is_finite() {
+                    return Err(bad(field(name), "must be a finite number"));
+                }
+            }
+            if j.lower_deg.is_some() != j.upper_deg.is_some() {
+                return Err(bad(
+                    field("lower_deg"),
+                    "lower_deg and upper_deg go together",
+                ));
+            }
+            if let (Some(lo), Some(hi)) = (j.lower_deg, j.upper_deg) {
+                if JointLimits::new(lo, hi).is_none() {
+                    return Err(bad(
+                        field("lower_deg"),
+                        "must be finite and not exceed upper_deg",
+                    ));
+                }
+            }
+            if j.max_torque_nm.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+                return Err(bad(field("max_torque_nm"), "must be a positive number"));
+            }
+            rows.push(DhRow::revolute(
+                j.d,
+                j.a,
+                j.alpha_deg.to_radians(),
+                j.offset_deg.to_radians(),
+            ));
+        }
+        let table = DhTable {
+            convention: self.convention,
+            rows,
+            flange: self.flange.pose(),
+        };
+        let mut chain = Chain::from_dh(self.name.clone(), table)
+            .map_err(|e| bad("joint".into(), &e.to_string()))?;
+        for (i, j) in self.joint.iter().enumerate() {
+            chain.set_joint_name(i, j.name.clone());
+            if let (Some(lo), Some(hi)) = (j.lower_deg, j.upper_deg) {
+                chain.set_limits(i, JointLimits::new(lo.to_radians(), hi.to_radians()));
+            }
+            chain.set_max_effort(i, j.max_torque_nm);
+        }
+        chain.set_base(self.base.pose());
+        chain.set_tool(self.tool.pose());
+        Ok(Preset {
+            name: self.name,
+            description: self.description,
+            source: self.source,
+            convention: self.convention,
+            chain,
+        })
+    }
+}
