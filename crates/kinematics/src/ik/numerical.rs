@@ -1,6 +1,6 @@
 //! Bounded damped-least-squares IK.
 
-use crate::{Chain, Error, Matrix6xX, Pose, Result, Vector3};
+use crate::{Chain, Error, JointKind, Matrix6xX, Pose, Result, Vector3};
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -22,7 +22,7 @@ pub struct IkOptions {
     pub mode: IkMode,
     /// Weight of the position error (1/m).
     pub position_weight: f64,
-    /// Weight of the orientation error (1/rad); 0.1 m/rad means a radian counts like 10 cm.
+    /// Weight of the orientation error (m/rad): 0.5 makes a radian count like 5 dm of position error.
     pub orientation_weight: f64,
     /// Converged when the position error is below this (m).
     pub position_tolerance: f64,
@@ -34,6 +34,10 @@ pub struct IkOptions {
     pub min_damping: f64,
     /// Keep every iterate within the joint limits (projected steps).
     pub respect_limits: bool,
+    /// When the solve from the seed does not converge, try again from up to this many
+    /// deterministic pseudo-random configurations inside the limits and keep the best answer
+    /// (the seed's own basin always comes first). 0 = only the seed.
+    pub restarts: usize,
 }
 
 impl Default for IkOptions {
@@ -41,12 +45,13 @@ impl Default for IkOptions {
         Self {
             mode: IkMode::Pose,
             position_weight: 1.0,
-            orientation_weight: 0.3,
+            orientation_weight: 0.5,
             position_tolerance: 1e-9,
             orientation_tolerance: 1e-9,
-            max_iterations: 200,
+            max_iterations: 100,
             min_damping: 1e-9,
             respect_limits: true,
+            restarts: 20,
         }
     }
 }
@@ -64,6 +69,12 @@ impl IkOptions {
     pub fn with_tolerances(mut self, position: f64, orientation: f64) -> Self {
         self.position_tolerance = position;
         self.orientation_tolerance = orientation;
+        self
+    }
+
+    /// The same options with another number of restarts.
+    pub fn with_restarts(mut self, n: usize) -> Self {
+        self.restarts = n;
         self
     }
 
@@ -110,8 +121,13 @@ pub struct IkSolution {
 /// An unreachable target is not an error: the best bounded answer comes back with
 /// `converged == false`. Errors only for a seed of the wrong length or non-finite values.
 ///
+/// When the local solve fails and `restarts > 0`, the solve is repeated from deterministic
+/// pseudo-random configurations (a fixed SplitMix64 sequence: the same inputs always give
+/// the same answer), and the answer with the smallest weighted error is returned;
+/// `iterations` then counts all attempts.
+///
 /// # Performance
-/// Allocates its work vectors once per call, nothing per iteration.
+/// Allocates its work vectors once per attempt, nothing per iteration.
 pub fn solve(
     chain: &Chain,
     target: &Pose,
@@ -127,6 +143,52 @@ pub fn solve(
             reason: "pose has non-finite entries".into(),
         });
     }
+    let (mut best, mut best_cost) = solve_local(chain, target, seed, options)?;
+    let mut total_iterations = best.iterations;
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut restart_seed = seed.to_vec();
+    for _ in 0..options.restarts {
+        if best.converged {
+            break;
+        }
+        for (j, v) in chain.joints().iter().zip(restart_seed.iter_mut()) {
+            let u = (splitmix64(&mut state) >> 11) as f64 / (1u64 << 53) as f64;
+            *v = match (j.limits, j.kind) {
+                (Some(l), _) => {
+                    let lo = l.lower.max(-std::f64::consts::PI);
+                    let hi = l.upper.min(std::f64::consts::PI);
+                    lo + u * (hi - lo).max(0.0)
+                }
+                (None, JointKind::Revolute) => (2.0 * u - 1.0) * std::f64::consts::PI,
+                (None, JointKind::Prismatic) => 2.0 * u - 1.0,
+            };
+        }
+        let (candidate, cost) = solve_local(chain, target, &restart_seed, options)?;
+        total_iterations += candidate.iterations;
+        if candidate.converged || cost < best_cost {
+            best = candidate;
+            best_cost = cost;
+        }
+    }
+    best.iterations = total_iterations;
+    Ok(best)
+}
+
+fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// One damped-least-squares descent from `seed`; returns the answer and its weighted cost.
+fn solve_local(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+    options: &IkOptions,
+) -> Result<(IkSolution, f64)> {
     let n = chain.dof();
     let mut q = DVector::from_column_slice(seed);
     if options.respect_limits {
@@ -204,13 +266,14 @@ pub fn solve(
         }
     }
     let (position_error, orientation_error) = super::pose_error(target, &pose);
-    Ok(IkSolution {
+    let solution = IkSolution {
         q: q.as_slice().to_vec(),
         position_error,
         orientation_error,
         iterations,
         converged: within_tolerance(target, &pose, options),
-    })
+    };
+    Ok((solution, cost))
 }
 
 fn within_tolerance(target: &Pose, pose: &Pose, options: &IkOptions) -> bool {

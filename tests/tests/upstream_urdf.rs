@@ -1,0 +1,136 @@
+//! Real-world URDF files (`../shared/robots-upstream/`) against the DH presets.
+//!
+//! ROS descriptions place `base_link` and the tool frame differently from the DH tables; each
+//! test states the constant base and tool transforms `B`, `C` with
+//! `FK_urdf(q) = B · FK_dh(q) · C` for every `q`.
+
+use kinematics::{preset, urdf, Chain, Pose, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use std::path::PathBuf;
+
+fn upstream(file: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/robots-upstream")
+        .join(file)
+}
+
+fn random_q(chain: &Chain, r: &mut rand_chacha::ChaCha8Rng) -> Vec<f64> {
+    chain
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = j
+                .limits
+                .map_or((-3.14, 3.14), |l| (l.lower.max(-3.14), l.upper.min(3.14)));
+            r.random_range(lo..=hi)
+        })
+        .collect()
+}
+
+fn assert_same_up_to(a: &Chain, b: &Chain, base: Pose, tool: Pose, tol: f64) {
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(61);
+    for _ in 0..1000 {
+        let q = random_q(b, &mut r);
+        let ta = a.fk(&q).unwrap();
+        let tb = base * b.fk(&q).unwrap() * tool;
+        let dp = (ta.translation.vector - tb.translation.vector).norm();
+        let dr = (ta.rotation.inverse() * tb.rotation).angle();
+        assert!(
+            dp < tol && dr < tol,
+            "{}: {dp:e} m, {dr:e} rad at {q:?}",
+            a.name()
+        );
+    }
+}
+
+/// franka_description's `panda_link0 → panda_link8` is Franka's modified-DH table with its
+/// flange: B = C = identity. Tolerance 1e-12: both are exact to the printed digits.
+#[test]
+fn panda_urdf_equals_the_panda_preset() {
+    let u = urdf::load_file(
+        upstream("panda_description__urdf__panda.urdf"),
+        "panda_link0",
+        "panda_link8",
+    )
+    .unwrap();
+    let dh = preset::load("panda").unwrap();
+    assert_eq!(u.dof(), 7);
+    assert_same_up_to(&u, &dh, Pose::identity(), Pose::identity(), 1e-12);
+    // The URDF carries the same limits and torques as the preset (Franka's specification).
+    for (a, b) in u.joints().iter().zip(dh.joints()) {
+        let (la, lb) = (a.limits.unwrap(), b.limits.unwrap());
+        assert!(
+            (la.lower - lb.lower).abs() < 1e-9 && (la.upper - lb.upper).abs() < 1e-9,
+            "{}",
+            a.name
+        );
+        assert_eq!(a.max_effort, b.max_effort);
+    }
+}
+
+/// The CB3 UR5's `base_link → tool0`: ROS's `base_link` is the DH base turned by 180° about z
+/// (B = Rz(π)), and `tool0` is the DH flange frame (C = identity). Tolerance 1e-9: the file
+/// prints π/2 as 1.57079632679 (error 5e-12 rad per joint).
+#[test]
+fn cb3_ur5_urdf_equals_the_ur5_preset_up_to_a_base_turn() {
+    let u = urdf::load_file(
+        upstream("ur_description__urdf__ur5_robot.urdf"),
+        "base_link",
+        "tool0",
+    )
+    .unwrap();
+    let dh = preset::load("ur5").unwrap();
+    let base = Pose::from_parts(
+        Default::default(),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+    );
+    assert_same_up_to(&u, &dh, base, Pose::identity(), 1e-9);
+}
+
+#[test]
+fn every_upstream_file_loads() {
+    for (file, root, tip, dof) in [
+        (
+            "ur_description__urdf__ur3_robot.urdf",
+            "base_link",
+            "tool0",
+            6,
+        ),
+        (
+            "ur_description__urdf__ur5_robot.urdf",
+            "base_link",
+            "tool0",
+            6,
+        ),
+        (
+            "ur_description__urdf__ur10_robot.urdf",
+            "base_link",
+            "tool0",
+            6,
+        ),
+        (
+            "panda_description__urdf__panda.urdf",
+            "panda_link0",
+            "panda_hand_tcp",
+            7,
+        ),
+    ] {
+        let c = urdf::load_file(upstream(file), root, tip).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(c.dof(), dof, "{file}");
+    }
+}
+
+/// The human model: the right arm from the clavicle to the hand has 7 revolute joints
+/// (shoulder Z/X/Y, elbow Z/Y, wrist Z/X), with limits; from the pelvis the chain adds the
+/// spine and the clavicle.
+#[test]
+fn human_urdf_right_arm_loads() {
+    let path = upstream("human_description__robots__human.urdf");
+    let arm =
+        urdf::load_file(&path, "right_clavicle", "right_hand").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(arm.dof(), 7);
+    assert_eq!(arm.joints()[0].name, "right_shoulder_Z");
+    assert!(arm.joints().iter().all(|j| j.limits.is_some()));
+    let body = urdf::load_file(&path, "middle_pelvis", "right_hand").unwrap();
+    assert!(body.dof() > 7);
+}
