@@ -1,1 +1,54 @@
-fn main() {}
+//! `rehab-layout`: design cobot stations for upper-limb rehabilitation.
+//!
+//! Units at the command line: metres and degrees. Bad input prints one line on stderr and
+//! exits with code 2.
+
+mod commands;
+mod error;
+mod output;
+mod robot;
+mod values;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Design cobot stations for upper-limb rehabilitation.
+///
+/// Lengths are in metres and angles in degrees; the world frame is the patient frame
+/// (origin at the shoulder centre, +y forward, +z up).
+#[derive(Debug, Parser)]
+#[command(name = "rehab-layout", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// List the robot presets with DOF, DH convention and source.
+    Robots {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Forward kinematics of one configuration (degrees in, metres out).
+    Fk(commands::fk::FkArgs),
+    /// Inverse kinematics: numerical from a seed, or every closed-form branch (--all).
+    Ik(commands::ik::IkArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Robots { json } => commands::robots::run(*json),
+        Command::Fk(args) => commands::fk::run(args),
+        Command::Ik(args) => commands::ik::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.code as u8)
+        }
+    }
+}

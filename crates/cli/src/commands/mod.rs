@@ -1,0 +1,5 @@
+//! One module per sub-command.
+
+pub mod fk;
+pub mod ik;
+pub mod robots;

@@ -1,0 +1,44 @@
+//! `rehab-layout robots`: the presets.
+
+use crate::error::CliResult;
+use kinematics::preset;
+use serde::Serialize;
+
+#[derive(Serialize)]
+struct Row {
+    name: String,
+    dof: usize,
+    dh: &'static str,
+    source: String,
+}
+
+/// Lists the presets (and the patient's arm) with DOF, DH kind and source.
+pub fn run(json: bool) -> CliResult<()> {
+    let mut rows: Vec<Row> = preset::all()?
+        .into_iter()
+        .map(|p| Row {
+            dof: p.chain.dof(),
+            dh: p.convention.as_str(),
+            source: p.source,
+            name: p.name,
+        })
+        .collect();
+    rows.push(Row {
+        name: "human".into(),
+        dof: 7,
+        dh: "standard",
+        source: "thesis upper_limb_7Dof, segment lengths scaled from --height (SPEC §2)".into(),
+    });
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&rows).expect("serialisable")
+        );
+    } else {
+        println!("{:<12} {:>3}  {:<8}  source", "name", "dof", "dh");
+        for r in rows {
+            println!("{:<12} {:>3}  {:<8}  {}", r.name, r.dof, r.dh, r.source);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,114 @@
+//! Choosing the chain a command works on: a preset, a URDF file, or the patient's arm.
+
+use crate::error::{CliError, CliResult};
+use crate::values;
+use clap::{Args, ValueEnum};
+use kinematics::human::{HumanArm, SegmentLengths, Side};
+use kinematics::{preset, urdf, Chain, Pose, Translation3};
+use std::path::PathBuf;
+
+/// Which arm of the patient.
+#[derive(Debug, Clone, Copy, ValueEnum, Default)]
+pub enum SideArg {
+    /// Right arm (the thesis's model).
+    #[default]
+    Right,
+    /// Left arm (mirror image).
+    Left,
+}
+
+impl From<SideArg> for Side {
+    fn from(s: SideArg) -> Self {
+        match s {
+            SideArg::Right => Side::Right,
+            SideArg::Left => Side::Left,
+        }
+    }
+}
+
+/// Options that select a robot or the patient's arm.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// Preset name (see `rehab-layout robots`), or `human` for the patient's arm.
+    #[arg(long, default_value = "ur5e-thesis")]
+    pub robot: String,
+    /// Load the chain from a URDF file instead of a preset (needs --base-link and --tip-link).
+    #[arg(long, value_name = "FILE", conflicts_with = "robot")]
+    pub urdf: Option<PathBuf>,
+    /// Root link of the chain in the URDF file.
+    #[arg(long, requires = "urdf")]
+    pub base_link: Option<String>,
+    /// Tip link of the chain in the URDF file.
+    #[arg(long, requires = "urdf")]
+    pub tip_link: Option<String>,
+    /// Patient height in metres (with --robot human), 1.0–2.3.
+    #[arg(long, default_value_t = 1.70, allow_hyphen_values = true)]
+    pub height: f64,
+    /// Measured segment lengths in metres: arm,forearm,hand (with --robot human; overrides --height).
+    #[arg(long, value_name = "A,F,H", allow_hyphen_values = true)]
+    pub arm_lengths: Option<String>,
+    /// Which arm (with --robot human).
+    #[arg(long, value_enum, default_value_t = SideArg::Right)]
+    pub side: SideArg,
+    /// Base position X,Y,Z in metres (world frame); the preset's mounting rotation is kept.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub base: Option<String>,
+}
+
+/// The chain chosen, with a label for output.
+pub struct Selected {
+    /// The chain, base applied.
+    pub chain: Chain,
+    /// What to call it in output.
+    pub label: String,
+}
+
+impl RobotArgs {
+    /// Builds the chain the options describe.
+    pub fn select(&self) -> CliResult<Selected> {
+        let (mut chain, label) = if let Some(path) = &self.urdf {
+            let (Some(root), Some(tip)) = (&self.base_link, &self.tip_link) else {
+                return Err(CliError::input("--urdf needs --base-link and --tip-link"));
+            };
+            let chain = urdf::load_file(path, root, tip)?;
+            (chain, format!("{} ({})", path.display(), tip))
+        } else if self.robot == "human" {
+            let lengths = match &self.arm_lengths {
+                Some(text) => {
+                    let [a, f, h] = values::exactly::<3>("--arm-lengths", text)?;
+                    SegmentLengths::new(a, f, h)?
+                }
+                None => SegmentLengths::from_height(self.height).map_err(|_| {
+                    CliError::input(format!(
+                        "--height: {} m is outside {:.1}–{:.1} m",
+                        self.height,
+                        kinematics::human::HEIGHT_RANGE.0,
+                        kinematics::human::HEIGHT_RANGE.1
+                    ))
+                })?,
+            };
+            let arm = HumanArm {
+                lengths,
+                side: self.side.into(),
+            };
+            (
+                arm.chain()?,
+                format!("human ({:?} arm)", arm.side).to_lowercase(),
+            )
+        } else {
+            let chain = preset::load(&self.robot).map_err(|e| match e {
+                kinematics::Error::UnknownPreset { name, known } => CliError::input(format!(
+                    "--robot: unknown robot '{name}'; known robots: {known}, human"
+                )),
+                other => other.into(),
+            })?;
+            (chain, self.robot.clone())
+        };
+        if let Some(text) = &self.base {
+            let [x, y, z] = values::exactly::<3>("--base", text)?;
+            let rot = chain.base().rotation;
+            chain.set_base(Pose::from_parts(Translation3::new(x, y, z), rot));
+        }
+        Ok(Selected { chain, label })
+    }
+}

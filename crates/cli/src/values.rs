@@ -1,0 +1,34 @@
+//! Parsing of comma-separated numbers as users type them (`--base -0.2,1.1,0`).
+
+use crate::error::{CliError, CliResult};
+
+/// Parses `"a,b,c"` into finite numbers; `option` names the flag in errors.
+pub fn numbers(option: &str, text: &str) -> CliResult<Vec<f64>> {
+    text.split(',')
+        .enumerate()
+        .map(|(i, s)| {
+            let s = s.trim();
+            let v: f64 = s.parse().map_err(|_| {
+                CliError::input(format!("{option}: value {} ('{s}') is not a number", i + 1))
+            })?;
+            if !v.is_finite() {
+                return Err(CliError::input(format!(
+                    "{option}: value {} ('{s}') is not a finite number",
+                    i + 1
+                )));
+            }
+            Ok(v)
+        })
+        .collect()
+}
+
+/// Parses exactly `n` numbers.
+pub fn exactly<const N: usize>(option: &str, text: &str) -> CliResult<[f64; N]> {
+    let v = numbers(option, text)?;
+    v.as_slice().try_into().map_err(|_| {
+        CliError::input(format!(
+            "{option}: expected {N} comma-separated values, got {}",
+            v.len()
+        ))
+    })
+}
