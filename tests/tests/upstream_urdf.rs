@@ -4,7 +4,7 @@
 //! test states the constant base and tool transforms `B`, `C` with
 //! `FK_urdf(q) = B · FK_dh(q) · C` for every `q`.
 
-use kinematics::{preset, urdf, Chain, Pose, UnitQuaternion, Vector3};
+use kinematics::{preset, urdf, Chain, Pose, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 
@@ -34,7 +34,7 @@ fn assert_same_up_to(a: &Chain, b: &Chain, base: Pose, tool: Pose, tol: f64) {
         let ta = a.fk(&q).unwrap();
         let tb = base * b.fk(&q).unwrap() * tool;
         let dp = (ta.translation.vector - tb.translation.vector).norm();
-        let dr = (ta.rotation.inverse() * tb.rotation).angle();
+        let dr = kinematics::rotation_vector(&(ta.rotation.inverse() * tb.rotation)).norm();
         assert!(
             dp < tol && dr < tol,
             "{}: {dp:e} m, {dr:e} rad at {q:?}",
@@ -82,7 +82,7 @@ fn cb3_ur5_urdf_equals_the_ur5_preset_up_to_a_base_turn() {
     let dh = preset::load("ur5").unwrap();
     let base = Pose::from_parts(
         Default::default(),
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
     );
     assert_same_up_to(&u, &dh, base, Pose::identity(), 1e-9);
 }

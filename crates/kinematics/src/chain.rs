@@ -3,7 +3,7 @@
 use crate::dh::{rot_x, rot_z, trans};
 use crate::{
     DhConvention, DhTable, Error, Joint, JointKind, JointLimits, Matrix3, Matrix6xX, Pose, Result,
-    Rotation3, Translation3, UnitQuaternion, Vector3,
+    Rotation3, Translation3, Vector3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -255,7 +255,7 @@ impl Chain {
     /// [`Error::JointCount`] when `q.len() != dof()`.
     ///
     /// # Performance
-    /// No allocation; one `sin_cos` and two pose products per joint.
+    /// No allocation; one `sin_cos`, one pose product and a two-column turn per joint.
     pub fn fk(&self, q: &[f64]) -> Result<Pose> {
         if q.len() != self.joints.len() {
             return Err(Error::JointCount {
@@ -265,7 +265,8 @@ impl Chain {
         }
         let mut t = self.base;
         for (j, &v) in self.joints.iter().zip(q) {
-            t = t * j.origin * j.motion(v);
+            t *= j.origin;
+            turn(&mut t, j, v);
         }
         Ok(t * self.flange * self.tool)
     }
@@ -283,7 +284,8 @@ impl Chain {
         let mut t = self.base;
         frames.push(t);
         for (j, &v) in self.joints.iter().zip(q) {
-            t = t * j.origin * j.motion(v);
+            t *= j.origin;
+            turn(&mut t, j, v);
             frames.push(t);
         }
         frames.push(t * self.flange * self.tool);
@@ -327,7 +329,7 @@ impl Chain {
             // Store axis (angular rows) and joint origin (linear rows); fixed up below.
             out.fixed_view_mut::<3, 1>(0, i).copy_from(&p);
             out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
-            t *= j.motion(v);
+            turn(&mut t, j, v);
         }
         let end = t * self.flange * self.tool;
         let pe = end.translation.vector;
@@ -359,8 +361,8 @@ impl Chain {
     pub fn mirrored(&self) -> Chain {
         let s = Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, 1.0));
         let mirror = |p: &Pose| -> Pose {
-            let r = s * p.rotation.to_rotation_matrix().into_inner() * s;
-            let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+            let r = s * p.rotation.into_inner() * s;
+            let rot = Rotation3::from_matrix_unchecked(r);
             Pose::from_parts(Translation3::from(s * p.translation.vector), rot)
         };
         let joints = self
@@ -400,7 +402,30 @@ impl Chain {
     }
 }
 
+/// Applies joint `j`'s motion for value `v` to `t` in place: `t ← t · motion(v + offset)`.
+///
+/// A revolute joint about its local z axis (every DH joint) turns two columns of the rotation
+/// matrix (12 flops and one `sin_cos`) instead of a full matrix product.
+#[inline(always)]
+fn turn(t: &mut Pose, j: &Joint, v: f64) {
+    let a = v + j.offset;
+    let axis = j.axis;
+    match j.kind {
+        JointKind::Revolute if axis.x == 0.0 && axis.y == 0.0 && axis.z == 1.0 => {
+            let (s, c) = a.sin_cos();
+            let m = t.rotation.matrix_mut_unchecked();
+            for r in 0..3 {
+                let (x, y) = (m[(r, 0)], m[(r, 1)]);
+                m[(r, 0)] = c * x + s * y;
+                m[(r, 1)] = c * y - s * x;
+            }
+        }
+        JointKind::Revolute => t.rotation *= Rotation3::from_axis_angle(&axis, a),
+        JointKind::Prismatic => t.translation.vector += t.rotation * (axis.into_inner() * a),
+    }
+}
+
 fn pose_is_finite(p: &Pose) -> bool {
     p.translation.vector.iter().all(|v| v.is_finite())
-        && p.rotation.coords.iter().all(|v| v.is_finite())
+        && p.rotation.matrix().iter().all(|v| v.is_finite())
 }

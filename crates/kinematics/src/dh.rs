@@ -10,7 +10,7 @@
 //! For a revolute row `θ_i = q_i + offset_i` and `d_i` is fixed; for a prismatic row
 //! `d_i = d + q_i + offset_i` and `θ_i = theta` is fixed.
 
-use crate::{JointKind, Pose, Translation3, UnitQuaternion, Vector3};
+use crate::{JointKind, Pose, Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Which Denavit–Hartenberg convention a table uses.
@@ -108,17 +108,17 @@ pub struct DhTable {
 pub(crate) fn rot_z(angle: f64) -> Pose {
     Pose::from_parts(
         Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), angle),
     )
 }
 
 pub(crate) fn rot_x(angle: f64) -> Pose {
     Pose::from_parts(
         Translation3::identity(),
-        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle),
+        Rotation3::from_axis_angle(&Vector3::x_axis(), angle),
     )
 }
 
 pub(crate) fn trans(x: f64, y: f64, z: f64) -> Pose {
-    Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+    Pose::from_parts(Translation3::new(x, y, z), Rotation3::identity())
 }

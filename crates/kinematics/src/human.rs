@@ -7,7 +7,7 @@
 
 use crate::{
     Chain, DhConvention, DhRow, DhTable, Error, JointLimits, Matrix3, Pose, Result, Rotation3,
-    Translation3, UnitQuaternion,
+    Translation3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -191,12 +191,12 @@ impl HumanArm {
         let base = Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
         chain.set_base(Pose::from_parts(
             Translation3::identity(),
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(base)),
+            Rotation3::from_matrix_unchecked(base),
         ));
         let tool = Matrix3::from_diagonal(&crate::Vector3::new(-1.0, -1.0, 1.0));
         chain.set_tool(Pose::from_parts(
             Translation3::identity(),
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(tool)),
+            Rotation3::from_matrix_unchecked(tool),
         ));
         Ok(match self.side {
             Side::Right => chain,

@@ -1,6 +1,6 @@
 //! One joint of a serial chain: its fixed origin, axis, kind, offset and limits.
 
-use crate::{Pose, UnitQuaternion, UnitVector3, Vector3};
+use crate::{Pose, Rotation3, UnitVector3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// How a joint moves.
@@ -78,12 +78,11 @@ impl Joint {
         match self.kind {
             JointKind::Revolute => Pose::from_parts(
                 Vector3::zeros().into(),
-                UnitQuaternion::from_axis_angle(&self.axis, v),
+                Rotation3::from_axis_angle(&self.axis, v),
             ),
-            JointKind::Prismatic => Pose::from_parts(
-                (self.axis.into_inner() * v).into(),
-                UnitQuaternion::identity(),
-            ),
+            JointKind::Prismatic => {
+                Pose::from_parts((self.axis.into_inner() * v).into(), Rotation3::identity())
+            }
         }
     }
 

@@ -40,8 +40,11 @@ pub use dh::{DhConvention, DhRow, DhTable};
 pub use error::{Error, Result};
 pub use joint::{Joint, JointKind, JointLimits};
 
-/// A rigid transform (rotation + translation), `f64`.
-pub type Pose = nalgebra::Isometry3<f64>;
+/// A rigid transform (rotation matrix + translation), `f64`.
+///
+/// A rotation *matrix* rather than a quaternion: composing matrices along a chain and
+/// turning them about a joint's z axis is cheaper, and FK is the hot path.
+pub type Pose = nalgebra::IsometryMatrix3<f64>;
 /// 3-vector, `f64`.
 pub type Vector3 = nalgebra::Vector3<f64>;
 /// Unit 3-vector, `f64`.
@@ -82,11 +85,29 @@ pub fn pose_from_rows(position: [f64; 3], rows: [[f64; 3]; 3]) -> Option<Pose> {
     let rot = Rotation3::from_matrix(&m);
     Some(Pose::from_parts(
         Translation3::new(position[0], position[1], position[2]),
-        UnitQuaternion::from_rotation_matrix(&rot),
+        rot,
     ))
 }
 
 /// Rotation `Rz(yaw)·Ry(pitch)·Rx(roll)` (URDF's fixed-axis roll-pitch-yaw).
-pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> UnitQuaternion {
-    UnitQuaternion::from_euler_angles(roll, pitch, yaw)
+pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3 {
+    Rotation3::from_euler_angles(roll, pitch, yaw)
+}
+
+/// The rotation vector (axis × angle, radians) of a rotation: the logarithm map.
+///
+/// # Behavior
+/// Computed from the unit quaternion `(w, v)` as `2·atan2(|v|, w)·v/|v|`, which keeps full
+/// relative precision for tiny angles (the trace-based `acos` loses half the digits near 0,
+/// which matters for IK tolerances of 1e-9 rad and for finite differences). For `|v| → 0`
+/// it tends to `2v`.
+pub fn rotation_vector(r: &Rotation3) -> Vector3 {
+    let q = UnitQuaternion::from_rotation_matrix(r);
+    let (w, v) = (q.w, q.imag());
+    let (w, v) = if w < 0.0 { (-w, -v) } else { (w, v) };
+    let n = v.norm();
+    if n < 1e-300 {
+        return v * 2.0;
+    }
+    v * (2.0 * n.atan2(w) / n)
 }

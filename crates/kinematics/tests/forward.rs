@@ -59,7 +59,8 @@ fn jacobian_matches_central_finite_differences() {
                 let (tp, tm) = (chain.fk(&qp).unwrap(), chain.fk(&qm).unwrap());
                 let dp = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
                 // Angular velocity: the rotation vector of R(q+h) R(q−h)ᵀ over 2h.
-                let w = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h);
+                let w =
+                    kinematics::rotation_vector(&(tp.rotation * tm.rotation.inverse())) / (2.0 * h);
                 for k in 0..3 {
                     assert!(
                         (j[(k, i)] - dp[k]).abs() < 1e-6,

@@ -115,9 +115,9 @@ fn left_arm_is_the_mirror_image_of_the_right_arm() {
         let q = random_q(&right, &mut r);
         let (tr, tl) = (right.fk(&q).unwrap(), left.fk(&q).unwrap());
         let mirrored_p = s * tr.translation.vector;
-        let mirrored_r = s * tr.rotation.to_rotation_matrix().into_inner() * s;
+        let mirrored_r = s * tr.rotation.into_inner() * s;
         assert!((tl.translation.vector - mirrored_p).norm() < 1e-12);
-        assert!((tl.rotation.to_rotation_matrix().into_inner() - mirrored_r).amax() < 1e-12);
+        assert!((tl.rotation.into_inner() - mirrored_r).amax() < 1e-12);
         // the left hand is on the other side of the sagittal plane
         assert!((tl.translation.x + tr.translation.x).abs() < 1e-12);
         let _ = pose_gap(&tl, &tr);

@@ -49,7 +49,7 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
     let pose = chain.fk(&q)?;
     let out = FkOutput {
         position: pose.translation.vector.into(),
-        rotation: matrix_rows(&pose.rotation.to_rotation_matrix().into_inner()),
+        rotation: matrix_rows(&pose.rotation.into_inner()),
         within_limits: chain.within_limits(&q, 1e-9),
         jacobian: if args.jacobian {
             Some(matrix_rows(&chain.jacobian(&q)?))

@@ -13,9 +13,10 @@ use crate::{Pose, Vector3};
 
 /// Position error (m) and orientation error (rad) of `actual` relative to `target`.
 ///
-/// The orientation error is the angle of `R_target · R_actualᵀ`.
+/// The orientation error is the angle of `R_target · R_actualᵀ` (full precision near 0, see
+/// [`crate::rotation_vector`]).
 pub fn pose_error(target: &Pose, actual: &Pose) -> (f64, f64) {
     let dp: Vector3 = target.translation.vector - actual.translation.vector;
     let dr = target.rotation * actual.rotation.inverse();
-    (dp.norm(), dr.angle())
+    (dp.norm(), crate::rotation_vector(&dr).norm())
 }

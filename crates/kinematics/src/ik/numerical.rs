@@ -136,7 +136,7 @@ pub fn solve(
 ) -> Result<IkSolution> {
     chain.check_q(seed)?;
     if !target.translation.vector.iter().all(|v| v.is_finite())
-        || !target.rotation.coords.iter().all(|v| v.is_finite())
+        || !target.rotation.matrix().iter().all(|v| v.is_finite())
     {
         return Err(Error::InvalidValue {
             field: "target".into(),
@@ -287,7 +287,8 @@ fn weighted_error(target: &Pose, pose: &Pose, options: &IkOptions) -> Vector6<f6
         (target.translation.vector - pose.translation.vector) * options.position_weight;
     let dr: Vector3 = match options.mode {
         IkMode::Pose => {
-            (target.rotation * pose.rotation.inverse()).scaled_axis() * options.orientation_weight
+            crate::rotation_vector(&(target.rotation * pose.rotation.inverse()))
+                * options.orientation_weight
         }
         IkMode::Position => Vector3::zeros(),
     };

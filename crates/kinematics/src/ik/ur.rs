@@ -190,7 +190,7 @@ impl UrSolver {
     /// About thirty trigonometric calls and one allocation (the solution list).
     pub fn solve(&self, target: &Pose) -> UrIkResult {
         let t = self.base_inv * target * self.tip_inv;
-        let r = t.rotation.to_rotation_matrix();
+        let r = t.rotation;
         let m = r.matrix();
         let p = t.translation.vector;
         let z6 = Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]);
@@ -263,7 +263,7 @@ impl UrSolver {
                     continue;
                 }
                 let a3v = c3.clamp(-1.0, 1.0).acos();
-                let r14 = t14.rotation.to_rotation_matrix();
+                let r14 = t14.rotation;
                 let theta234 = r14[(1, 0)].atan2(r14[(0, 0)]);
                 for theta3 in [a3v, -a3v] {
                     let (s3, c3v) = theta3.sin_cos();

@@ -31,8 +31,6 @@ pub fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
 /// Largest difference between two poses: (position m, rotation-matrix entry).
 pub fn pose_gap(a: &Pose, b: &Pose) -> (f64, f64) {
     let dp = (a.translation.vector - b.translation.vector).norm();
-    let dr = (a.rotation.to_rotation_matrix().into_inner()
-        - b.rotation.to_rotation_matrix().into_inner())
-    .amax();
+    let dr = (a.rotation.into_inner() - b.rotation.into_inner()).amax();
     (dp, dr)
 }
