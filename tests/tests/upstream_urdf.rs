@@ -6,6 +6,7 @@
 
 use kinematics::{preset, urdf, Chain, Pose, Rotation3, Vector3};
 use rand::{Rng, SeedableRng};
+use std::f64::consts::PI;
 use std::path::PathBuf;
 
 fn upstream(file: &str) -> PathBuf {
@@ -21,7 +22,7 @@ fn random_q(chain: &Chain, r: &mut rand_chacha::ChaCha8Rng) -> Vec<f64> {
         .map(|j| {
             let (lo, hi) = j
                 .limits
-                .map_or((-3.14, 3.14), |l| (l.lower.max(-3.14), l.upper.min(3.14)));
+                .map_or((-PI, PI), |l| (l.lower.max(-PI), l.upper.min(PI)));
             r.random_range(lo..=hi)
         })
         .collect()

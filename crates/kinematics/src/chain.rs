@@ -5,7 +5,6 @@ use crate::{
     DhConvention, DhTable, Error, Joint, JointKind, JointLimits, Matrix3, Matrix6xX, Pose, Result,
     Rotation3, Translation3, Vector3,
 };
-use serde::{Deserialize, Serialize};
 
 /// Largest number of joints a chain may have (keeps the hot paths free of heap allocation).
 pub const MAX_DOF: usize = 32;
@@ -19,13 +18,17 @@ pub const MAX_DOF: usize = 32;
 /// A `Chain` is plain data with no interior mutability: share it across threads
 /// by reference, clone it to change it. All kinematics are pure functions of
 /// `(&Chain, q)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     name: String,
     joints: Vec<Joint>,
     flange: Pose,
     base: Pose,
     tool: Pose,
+    /// `flange · tool`, kept in step by every setter (one product less per FK).
+    tip: Pose,
+    /// `base · origin_1`, kept in step by every setter (one product less per FK).
+    root: Pose,
     dh: Option<DhTable>,
 }
 
@@ -67,10 +70,12 @@ impl Chain {
         }
         Ok(Self {
             name,
-            joints,
             flange,
             base: Pose::identity(),
             tool: Pose::identity(),
+            tip: flange,
+            root: joints[0].origin,
+            joints,
             dh: None,
         })
     }
@@ -165,22 +170,24 @@ impl Chain {
     /// Sets the base pose.
     pub fn set_base(&mut self, base: Pose) {
         self.base = base;
+        self.root = base * self.joints[0].origin;
     }
 
     /// Sets the tool transform.
     pub fn set_tool(&mut self, tool: Pose) {
         self.tool = tool;
+        self.tip = self.flange * tool;
     }
 
     /// The chain with another base pose.
     pub fn with_base(mut self, base: Pose) -> Self {
-        self.base = base;
+        self.set_base(base);
         self
     }
 
     /// The chain with another tool transform.
     pub fn with_tool(mut self, tool: Pose) -> Self {
-        self.tool = tool;
+        self.set_tool(tool);
         self
     }
 
@@ -256,6 +263,7 @@ impl Chain {
     ///
     /// # Performance
     /// No allocation; one `sin_cos`, one pose product and a two-column turn per joint.
+    #[inline]
     pub fn fk(&self, q: &[f64]) -> Result<Pose> {
         if q.len() != self.joints.len() {
             return Err(Error::JointCount {
@@ -263,12 +271,19 @@ impl Chain {
                 got: q.len(),
             });
         }
-        let mut t = self.base;
-        for (j, &v) in self.joints.iter().zip(q) {
+        Ok(self.end_pose(q))
+    }
+
+    /// The loop of [`Chain::fk`], for a `q` whose length has been checked.
+    #[inline]
+    fn end_pose(&self, q: &[f64]) -> Pose {
+        let mut t = self.root;
+        turn(&mut t, &self.joints[0], q[0]);
+        for (j, &v) in self.joints[1..].iter().zip(&q[1..]) {
             t *= j.origin;
             turn(&mut t, j, v);
         }
-        Ok(t * self.flange * self.tool)
+        t * self.tip
     }
 
     /// Every frame along the chain, for drawing and collision checks.
@@ -288,7 +303,7 @@ impl Chain {
             turn(&mut t, j, v);
             frames.push(t);
         }
-        frames.push(t * self.flange * self.tool);
+        frames.push(t * self.tip);
         Ok(frames)
     }
 
@@ -331,7 +346,7 @@ impl Chain {
             out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
             turn(&mut t, j, v);
         }
-        let end = t * self.flange * self.tool;
+        let end = t * self.tip;
         let pe = end.translation.vector;
         for (i, j) in self.joints.iter().enumerate() {
             let z = Vector3::new(out[(3, i)], out[(4, i)], out[(5, i)]);
@@ -381,12 +396,18 @@ impl Chain {
                 }
             })
             .collect();
+        let flange = mirror(&self.flange);
+        let tool = mirror(&self.tool);
+        let base = mirror(&self.base);
+        let joints: Vec<Joint> = joints;
         Chain {
             name: self.name.clone(),
+            root: base * joints[0].origin,
             joints,
-            flange: mirror(&self.flange),
-            base: mirror(&self.base),
-            tool: mirror(&self.tool),
+            flange,
+            base,
+            tool,
+            tip: flange * tool,
             dh: None,
         }
     }
