@@ -1,0 +1,20 @@
+//! The one error type of the crate.
+
+/// What can go wrong while building or evaluating a station.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// An error from the kinematics layer (presets, chains, IK inputs).
+    #[error(transparent)]
+    Kinematics(#[from] kinematics::Error),
+    /// A user-supplied value is unusable; names the field and the reason.
+    #[error("{field}: {reason}")]
+    InvalidInput {
+        /// The file, option or field concerned.
+        field: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+}
+
+/// Result alias of the crate.
+pub type Result<T> = std::result::Result<T, Error>;

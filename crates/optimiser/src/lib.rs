@@ -1,0 +1,16 @@
+//! Station evaluation and layout optimisation.
+//!
+//! * [`station`] — a cobot station (patient arm, robot preset, base position, the cloud of 18
+//!   hand poses) and its layout quality `I_av`, the thesis's human–robot ellipsoid alignment
+//!   index averaged over the cloud (seed 002 §3, SPEC §4–§6).
+//! * [`fminunc`] — the quasi-Newton minimiser that imitates Matlab's `fminunc`, used to
+//!   reproduce the thesis's robot IK (`ikunc`).
+//! * [`toolbox_cost`] — the Robotics Toolbox's `ikcon`/`ikunc` pose cost.
+#![warn(missing_docs)]
+
+mod error;
+pub mod fminunc;
+pub mod station;
+pub mod toolbox_cost;
+
+pub use error::{Error, Result};

@@ -1,0 +1,173 @@
+//! The patient's IK for the cloud (thesis: the toolbox's `ikcon`, SPEC §5.1).
+
+use crate::toolbox_cost::reach;
+use kinematics::nalgebra::{DMatrix, DVector};
+use kinematics::{Chain, Matrix3, Matrix6xX, Pose, Vector3};
+
+/// The thesis's seed, `q0 = [0, 0, 0, 90°, 90°, 0, 0]` (the arm resting on the table, thumb up).
+pub const Q0_DEG: [f64; 7] = [0.0, 0.0, 0.0, 90.0, 90.0, 0.0, 0.0];
+
+/// A first solve that ends farther than this from its target (m) is retried by
+/// [`crate::station::Station::new`] from the other poses' postures.
+pub const RETRY_GAP: f64 = 1e-3;
+
+/// One solved arm posture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HumanIkSolution {
+    /// Joint values (rad), within the limits.
+    pub q: Vec<f64>,
+    /// Distance from the target position (m).
+    pub position_error: f64,
+    /// Angle from the target orientation (rad).
+    pub orientation_error: f64,
+    /// Final `ikcon` cost.
+    pub cost: f64,
+    /// Iterations used.
+    pub iterations: usize,
+}
+
+/// Minimises the `ikcon` cost `Σ(((T⁻¹·FK(q)) − I)·diag(1,1,1,3/reach))²` within the joint
+/// limits, from `seed`.
+///
+/// # Behavior
+/// Bounded Levenberg–Marquardt on the 12 non-trivial entries of the residual matrix, with
+/// Marquardt scaling and an active set: a joint at a bound whose descent points outwards is
+/// held there. Stops when the cost is below 1e-24, the step is below 1e-14 rad, or after
+/// 500 iterations (the thesis's `MaxIter`). An unreachable target returns the best bounded
+/// posture with its residual (SPEC §5.1: B, E, H, B′, H′ miss by about 3 cm because q1 stops
+/// at +90°).
+///
+/// `fmincon`, which the thesis used, is an interior-point method: on the redundant arm's
+/// solution manifold it can settle on another posture than this solver; the station reports
+/// both postures' differences in `docs/reproduction.md`.
+pub fn solve(chain: &Chain, target: &Pose, seed: &[f64]) -> kinematics::Result<HumanIkSolution> {
+    solve_with(chain, target, seed, &HumanIkOptions::default())
+}
+
+/// Settings of the bounded Levenberg–Marquardt descent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HumanIkOptions {
+    /// Initial damping λ.
+    pub initial_damping: f64,
+    /// Scale the damping by `diag(JᵀJ)` (Marquardt) rather than the identity (Levenberg).
+    pub marquardt: bool,
+}
+
+impl Default for HumanIkOptions {
+    fn default() -> Self {
+        Self {
+            initial_damping: 1e-3,
+            marquardt: true,
+        }
+    }
+}
+
+/// [`solve`] with explicit settings.
+pub fn solve_with(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+    options: &HumanIkOptions,
+) -> kinematics::Result<HumanIkSolution> {
+    chain.check_q(seed)?;
+    let n = chain.dof();
+    let w = 3.0 / reach(chain);
+    let mut q = seed.to_vec();
+    chain.clamp_to_limits(&mut q);
+    let mut jac = Matrix6xX::zeros(n);
+    let rt = *target.rotation.matrix();
+    let pt = target.translation.vector;
+
+    let residual = |pose: &Pose| -> DVector<f64> {
+        let rr = rt.transpose() * pose.rotation.matrix() - Matrix3::identity();
+        let rp = rt.transpose() * (pose.translation.vector - pt) * w;
+        DVector::from_iterator(12, rr.iter().copied().chain(rp.iter().copied()))
+    };
+    let mut pose = chain.jacobian_into(&q, &mut jac)?;
+    let mut r = residual(&pose);
+    let mut cost = r.norm_squared();
+    let mut lambda = options.initial_damping;
+    let mut iterations = 0;
+    let mut trial = q.clone();
+    let mut stalled = false;
+    while iterations < 500 && cost > 1e-24 && !stalled {
+        iterations += 1;
+        // Residual Jacobian: d(RtᵀR)/dq_i = Rtᵀ[ω_i]×R, d(w Rtᵀp)/dq_i = w Rtᵀ v_i.
+        let mut jr = DMatrix::zeros(12, n);
+        for i in 0..n {
+            let v = Vector3::new(jac[(0, i)], jac[(1, i)], jac[(2, i)]);
+            let om = Vector3::new(jac[(3, i)], jac[(4, i)], jac[(5, i)]);
+            let d_rot = rt.transpose() * om.cross_matrix() * pose.rotation.matrix();
+            let d_pos = rt.transpose() * v * w;
+            for (k, val) in d_rot.iter().chain(d_pos.iter()).enumerate() {
+                jr[(k, i)] = *val;
+            }
+        }
+        let g = jr.transpose() * &r;
+        let jtj = jr.transpose() * &jr;
+        // Active set: at a bound with the descent direction (−g) pointing out.
+        let free: Vec<bool> = (0..n)
+            .map(|i| match chain.joints()[i].limits {
+                Some(l) => !((q[i] <= l.lower && g[i] > 0.0) || (q[i] >= l.upper && g[i] < 0.0)),
+                None => true,
+            })
+            .collect();
+        let mut accepted = false;
+        while lambda < 1e16 {
+            let mut a = jtj.clone();
+            let mut b = -g.clone();
+            for i in 0..n {
+                if free[i] {
+                    a[(i, i)] += lambda
+                        * if options.marquardt {
+                            jtj[(i, i)].max(1e-9)
+                        } else {
+                            1.0
+                        };
+                } else {
+                    a.row_mut(i).fill(0.0);
+                    a.column_mut(i).fill(0.0);
+                    a[(i, i)] = 1.0;
+                    b[i] = 0.0;
+                }
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&b)) else {
+                lambda *= 4.0;
+                continue;
+            };
+            for i in 0..n {
+                trial[i] = q[i] + step[i];
+            }
+            chain.clamp_to_limits(&mut trial);
+            let tp = chain.fk(&trial)?;
+            let tr = residual(&tp);
+            let tc = tr.norm_squared();
+            if tc < cost {
+                let moved = trial
+                    .iter()
+                    .zip(&q)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                q.copy_from_slice(&trial);
+                lambda = (lambda / 3.0).max(1e-12);
+                accepted = true;
+                stalled = moved < 1e-14;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !accepted {
+            break;
+        }
+        pose = chain.jacobian_into(&q, &mut jac)?;
+        r = residual(&pose);
+        cost = r.norm_squared();
+    }
+    let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
+    Ok(HumanIkSolution {
+        q,
+        position_error,
+        orientation_error,
+        cost,
+        iterations,
+    })
+}

@@ -1,0 +1,428 @@
+//! A cobot station and its layout quality `I_av` (thesis §3.3–3.6; SPEC §4–§6).
+//!
+//! The pipeline of the thesis's grid script, for one robot base position:
+//! 1. the cloud of 18 hand poses ([`cloud`]) and the patient's posture at each
+//!    ([`human_ik`], `ikcon`; or postures read from a file, [`postures`]) — solved once per
+//!    patient and cached in the [`Station`];
+//! 2. the robot target: the hand position, rotation `(−o, −n, −a)` of the hand's `(n, o, a)`
+//!    (the handle is gripped from the opposite side);
+//! 3. robot IK under an [`IkPolicy`] ([`robot_ik`]);
+//! 4. the chain is closed when the robot reaches within 1 cm of the hand (else the pose scores 0);
+//! 5. at each closed pose the alignment index of the normalised velocity ellipsoids and of the
+//!    normalised force ellipsoids (`manipulability`), and `I_av`, their mean over all 18 poses.
+
+pub mod cloud;
+pub mod human_ik;
+pub mod postures;
+pub mod robot_ik;
+
+use crate::toolbox_cost::reach;
+use crate::{Error, Result};
+use kinematics::human::HumanArm;
+use kinematics::ik::ur::{Branch, UrSolver};
+use kinematics::{Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
+use manipulability::{alignment_index, Convention, Ellipsoid, EllipsoidPair};
+use serde::{Deserialize, Serialize};
+
+pub use robot_ik::IkPolicy;
+
+/// The chain is closed when the robot's tool is within this distance of the hand (m).
+pub const CLOSURE_TOLERANCE: f64 = 0.01;
+
+/// What a layout is scored by.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Objective {
+    /// The velocity-ellipsoid index.
+    Velocity,
+    /// The force-ellipsoid index.
+    Force,
+    /// `w·velocity + (1 − w)·force`.
+    Weighted(f64),
+}
+
+impl Objective {
+    /// The objective's value for a pair of indices.
+    pub fn of(self, velocity: f64, force: f64) -> f64 {
+        match self {
+            Objective::Velocity => velocity,
+            Objective::Force => force,
+            Objective::Weighted(w) => w * velocity + (1.0 - w) * force,
+        }
+    }
+}
+
+impl Default for Objective {
+    /// The mean of both indices.
+    fn default() -> Self {
+        Objective::Weighted(0.5)
+    }
+}
+
+/// Settings of a station (builder style: start from `StationOptions::default()`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StationOptions {
+    /// Names of the ellipsoids (thesis by default).
+    pub convention: Convention,
+    /// Robot branch policy.
+    pub ik_policy: IkPolicy,
+    /// What `Best`/`Limits` maximise per pose.
+    pub objective: Objective,
+    /// Closure tolerance (m).
+    pub closure_tolerance: f64,
+    /// Seed of the `Seeded` and `Nearest` policies (rad).
+    pub robot_seed: [f64; 6],
+}
+
+impl Default for StationOptions {
+    fn default() -> Self {
+        Self {
+            convention: Convention::Thesis,
+            ik_policy: IkPolicy::Seeded,
+            objective: Objective::default(),
+            closure_tolerance: CLOSURE_TOLERANCE,
+            robot_seed: robot_ik::Q0_UR_DEG.map(f64::to_radians),
+        }
+    }
+}
+
+impl StationOptions {
+    /// With another policy.
+    pub fn with_policy(mut self, policy: IkPolicy) -> Self {
+        self.ik_policy = policy;
+        self
+    }
+
+    /// With another convention.
+    pub fn with_convention(mut self, convention: Convention) -> Self {
+        self.convention = convention;
+        self
+    }
+}
+
+/// The patient at one hand pose (independent of the robot).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HumanPose {
+    /// Cloud label.
+    pub label: &'static str,
+    /// The target the posture was solved for.
+    pub target: Pose,
+    /// Arm joint values (rad).
+    pub q: Vec<f64>,
+    /// Hand pose `FK_human(q)`.
+    pub hand: Pose,
+    /// The robot's target pose (world frame).
+    pub robot_target: Pose,
+    /// Normalised velocity ellipsoid of the hand.
+    pub velocity: Ellipsoid,
+    /// Normalised force ellipsoid of the hand.
+    pub force: Ellipsoid,
+    /// Residuals of the human IK, when it was solved here.
+    pub ik: Option<human_ik::HumanIkSolution>,
+}
+
+/// The robot's result at one hand pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoseScore {
+    /// Cloud label.
+    pub label: &'static str,
+    /// Whether the robot reached the hand within the closure tolerance.
+    pub closed: bool,
+    /// Distance robot tool – hand (m).
+    pub gap_m: f64,
+    /// Velocity index (0 when not closed).
+    pub velocity: f64,
+    /// Force index (0 when not closed).
+    pub force: f64,
+    /// Robot joint values (rad).
+    pub robot_q: Vec<f64>,
+    /// The closed-form branch the configuration lies on, when labelled and matched.
+    pub branch: Option<Branch>,
+}
+
+/// `I_av` of both kinds at one base.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Scores {
+    /// Mean velocity index over the 18 poses (zeros included).
+    pub velocity: f64,
+    /// Mean force index over the 18 poses (zeros included).
+    pub force: f64,
+}
+
+/// The full evaluation at one base.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// Both `I_av`.
+    pub scores: Scores,
+    /// Per-pose results, in cloud order.
+    pub poses: Vec<PoseScore>,
+}
+
+/// A station: the patient's arm with its solved postures and a robot preset.
+///
+/// The robot chain keeps its preset's mounting rotation; a base *position* is applied per
+/// evaluation, so one `Station` evaluates any number of bases, in parallel if wished
+/// (`&self` only).
+#[derive(Debug, Clone)]
+pub struct Station {
+    robot: Chain,
+    solver: Option<UrSolver>,
+    robot_reach: f64,
+    poses: Vec<HumanPose>,
+    options: StationOptions,
+}
+
+impl Station {
+    /// Builds a station, solving the patient's IK for the cloud from the thesis's seed.
+    pub fn new(arm: &HumanArm, robot: Chain, options: StationOptions) -> Result<Self> {
+        let chain = arm.chain()?;
+        let seed = human_ik::Q0_DEG.map(f64::to_radians);
+        let targets = cloud::hand_targets(&arm.lengths, arm.side);
+        let first: Vec<human_ik::HumanIkSolution> = targets
+            .iter()
+            .map(|t| human_ik::solve(&chain, &t.pose, &seed))
+            .collect::<kinematics::Result<_>>()?;
+        let mut solved = Vec::with_capacity(targets.len());
+        for (k, t) in targets.iter().enumerate() {
+            let mut best = first[k].clone();
+            // A descent from q0 that stalls short of the target (more than 1 mm away) is
+            // retried from the other poses' first answers; a retry is kept only when it
+            // reaches the target, so the best bounded answer for a target out of reach stays
+            // the descent from q0 (the thesis's B, E, H, B', H').
+            if best.position_error > human_ik::RETRY_GAP {
+                for (j, other) in first.iter().enumerate() {
+                    if j == k || other.position_error > human_ik::RETRY_GAP {
+                        continue;
+                    }
+                    let s = human_ik::solve(&chain, &t.pose, &other.q)?;
+                    if s.position_error <= human_ik::RETRY_GAP && s.cost < best.cost - 1e-12 {
+                        best = s;
+                    }
+                }
+            }
+            solved.push((t.label, t.pose, best.q.clone(), Some(best)));
+        }
+        Self::assemble(&chain, solved, robot, options)
+    }
+
+    /// Builds a station from known arm postures, one per cloud label (for example the
+    /// thesis's Table 12, [`postures::read_csv`]).
+    pub fn with_postures(
+        arm: &HumanArm,
+        postures: &[(String, Vec<f64>)],
+        robot: Chain,
+        options: StationOptions,
+    ) -> Result<Self> {
+        let chain = arm.chain()?;
+        let targets = cloud::hand_targets(&arm.lengths, arm.side);
+        let mut solved = Vec::with_capacity(targets.len());
+        for t in &targets {
+            let (_, q) =
+                postures
+                    .iter()
+                    .find(|(l, _)| l == t.label)
+                    .ok_or_else(|| Error::InvalidInput {
+                        field: "postures".into(),
+                        reason: format!("no posture for cloud point {}", t.label),
+                    })?;
+            chain.check_q(q)?;
+            solved.push((t.label, t.pose, q.clone(), None));
+        }
+        Self::assemble(&chain, solved, robot, options)
+    }
+
+    fn assemble(
+        human: &Chain,
+        solved: Vec<(
+            &'static str,
+            Pose,
+            Vec<f64>,
+            Option<human_ik::HumanIkSolution>,
+        )>,
+        mut robot: Chain,
+        options: StationOptions,
+    ) -> Result<Self> {
+        let rot = robot.base().rotation;
+        robot.set_base(Pose::from_parts(Translation3::identity(), rot));
+        let solver = UrSolver::new(&robot).ok();
+        if options.ik_policy.needs_closed_form() && solver.is_none() {
+            return Err(Error::InvalidInput {
+                field: "ik_policy".into(),
+                reason: format!(
+                    "policy '{}' needs a UR-family robot (closed-form IK); '{}' is not one",
+                    options.ik_policy.as_str(),
+                    robot.name()
+                ),
+            });
+        }
+        if robot.dof() != 6 && options.ik_policy == IkPolicy::Seeded {
+            return Err(Error::InvalidInput {
+                field: "robot".into(),
+                reason: format!(
+                    "the station needs a 6-joint robot, '{}' has {}",
+                    robot.name(),
+                    robot.dof()
+                ),
+            });
+        }
+        let mut jac = Matrix6xX::zeros(human.dof());
+        let mut poses = Vec::with_capacity(solved.len());
+        for (label, target, q, ik) in solved {
+            let hand = human.jacobian_into(&q, &mut jac)?;
+            let pair = EllipsoidPair::from_jacobian(&jac, options.convention);
+            poses.push(HumanPose {
+                label,
+                target,
+                robot_target: robot_target(&hand),
+                hand,
+                q,
+                velocity: pair.velocity.normalised(),
+                force: pair.force.normalised(),
+                ik,
+            });
+        }
+        Ok(Self {
+            robot_reach: reach(&robot),
+            robot,
+            solver,
+            poses,
+            options,
+        })
+    }
+
+    /// The patient's postures and hand ellipsoids.
+    pub fn human_poses(&self) -> &[HumanPose] {
+        &self.poses
+    }
+
+    /// The options in force.
+    pub fn options(&self) -> &StationOptions {
+        &self.options
+    }
+
+    /// The robot chain (base at the origin with the preset's mounting rotation).
+    pub fn robot(&self) -> &Chain {
+        &self.robot
+    }
+
+    /// `I_av` of both kinds for a base position.
+    ///
+    /// # Performance
+    /// Measured with `cargo bench -p optimiser` (see the README): 18 robot IK solves, 18
+    /// Jacobians and 18 eigen-decompositions.
+    pub fn scores(&self, base: &Vector3) -> Result<Scores> {
+        Ok(self.evaluate_inner(base, false)?.scores)
+    }
+
+    /// The full evaluation for a base position, with every pose's branch labelled.
+    pub fn evaluate(&self, base: &Vector3) -> Result<Evaluation> {
+        self.evaluate_inner(base, true)
+    }
+
+    fn evaluate_inner(&self, base: &Vector3, label: bool) -> Result<Evaluation> {
+        if !base.iter().all(|v| v.is_finite()) {
+            return Err(Error::InvalidInput {
+                field: "base".into(),
+                reason: "not a finite position".into(),
+            });
+        }
+        let shift = Translation3::from(-base);
+        let mut jac = Matrix6xX::zeros(self.robot.dof());
+        let mut poses = Vec::with_capacity(self.poses.len());
+        let (mut sum_v, mut sum_f) = (0.0, 0.0);
+        for hp in &self.poses {
+            // The target in a frame at the base position (the robot chain sits at the origin).
+            let target = shift * hp.robot_target;
+            let (q, branch) = self.robot_ik(&target, hp)?;
+            let tool = self.robot.jacobian_into(&q, &mut jac)?;
+            let gap = (tool.translation.vector - target.translation.vector).norm();
+            let closed = gap < self.options.closure_tolerance;
+            let (v, f) = if closed {
+                let pair = EllipsoidPair::from_jacobian(&jac, self.options.convention);
+                (
+                    alignment_index(&hp.velocity, &pair.velocity.normalised()),
+                    alignment_index(&hp.force, &pair.force.normalised()),
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            sum_v += v;
+            sum_f += f;
+            let branch = match (branch, label, &self.solver) {
+                (Some(b), _, _) => Some(b),
+                (None, true, Some(s)) if closed => robot_ik::label(s, &target, &q, 1e-3),
+                _ => None,
+            };
+            poses.push(PoseScore {
+                label: hp.label,
+                closed,
+                gap_m: gap,
+                velocity: v,
+                force: f,
+                robot_q: q,
+                branch,
+            });
+        }
+        let n = self.poses.len() as f64;
+        Ok(Evaluation {
+            scores: Scores {
+                velocity: sum_v / n,
+                force: sum_f / n,
+            },
+            poses,
+        })
+    }
+
+    /// Robot configuration at one (base-relative) target, and its branch when the policy knows it.
+    fn robot_ik(&self, target: &Pose, hp: &HumanPose) -> Result<(Vec<f64>, Option<Branch>)> {
+        let seed = &self.options.robot_seed;
+        if self.options.ik_policy == IkPolicy::Seeded {
+            return Ok((
+                robot_ik::seeded(&self.robot, self.robot_reach, target, seed),
+                None,
+            ));
+        }
+        let solver = self.solver.as_ref().expect("checked in assemble");
+        let sols = solver.solve(target).solutions;
+        let pick = match self.options.ik_policy {
+            IkPolicy::Nearest => sols.iter().min_by(|a, b| {
+                robot_ik::joint_distance2(&a.q, seed)
+                    .total_cmp(&robot_ik::joint_distance2(&b.q, seed))
+            }),
+            IkPolicy::Best | IkPolicy::Limits => {
+                let mut jac = Matrix6xX::zeros(6);
+                let mut best: Option<(&kinematics::ik::ur::UrSolution, f64)> = None;
+                for s in &sols {
+                    if self.options.ik_policy == IkPolicy::Limits
+                        && !self.robot.within_limits(&s.q, 1e-9)
+                    {
+                        continue;
+                    }
+                    self.robot.jacobian_into(&s.q, &mut jac)?;
+                    let pair = EllipsoidPair::from_jacobian(&jac, self.options.convention);
+                    let v = alignment_index(&hp.velocity, &pair.velocity.normalised());
+                    let f = alignment_index(&hp.force, &pair.force.normalised());
+                    let score = self.options.objective.of(v, f);
+                    if best.is_none_or(|(_, b)| score > b) {
+                        best = Some((s, score));
+                    }
+                }
+                best.map(|(s, _)| s)
+            }
+            IkPolicy::Seeded => unreachable!("handled above"),
+        };
+        Ok(match pick {
+            Some(s) => (s.q.to_vec(), Some(s.branch)),
+            // No branch: keep the seed; the closure check scores the pose 0.
+            None => (seed.to_vec(), None),
+        })
+    }
+}
+
+/// The robot's target for a hand pose: the hand's position, rotation columns `(−o, −n, −a)`.
+pub fn robot_target(hand: &Pose) -> Pose {
+    let r = hand.rotation.matrix();
+    let (n, o, a) = (r.column(0), r.column(1), r.column(2));
+    let m = kinematics::Matrix3::from_columns(&[-o, -n, -a]);
+    Pose::from_parts(hand.translation, Rotation3::from_matrix_unchecked(m))
+}
