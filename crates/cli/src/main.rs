@@ -35,6 +35,8 @@ enum Command {
     Fk(commands::fk::FkArgs),
     /// Inverse kinematics: numerical from a seed, or every closed-form branch (--all).
     Ik(commands::ik::IkArgs),
+    /// Layout quality I_av (human-robot ellipsoid alignment) of one robot base position.
+    Index(commands::index::IndexArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Command::Robots { json } => commands::robots::run(*json),
         Command::Fk(args) => commands::fk::run(args),
         Command::Ik(args) => commands::ik::run(args),
+        Command::Index(args) => commands::index::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -41,18 +41,59 @@ pub struct RobotArgs {
     /// Tip link of the chain in the URDF file.
     #[arg(long, requires = "urdf")]
     pub tip_link: Option<String>,
-    /// Patient height in metres (with --robot human), 1.0–2.3.
-    #[arg(long, default_value_t = 1.70, allow_hyphen_values = true)]
-    pub height: f64,
-    /// Measured segment lengths in metres: arm,forearm,hand (with --robot human; overrides --height).
-    #[arg(long, value_name = "A,F,H", allow_hyphen_values = true)]
-    pub arm_lengths: Option<String>,
-    /// Which arm (with --robot human).
-    #[arg(long, value_enum, default_value_t = SideArg::Right)]
-    pub side: SideArg,
+    #[command(flatten)]
+    pub patient: PatientArgs,
     /// Base position X,Y,Z in metres (world frame); the preset's mounting rotation is kept.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     pub base: Option<String>,
+}
+
+/// Options that describe the patient.
+#[derive(Debug, Args)]
+pub struct PatientArgs {
+    /// Patient height in metres, 1.0–2.3 (segment lengths scale with it, SPEC §2).
+    #[arg(long, default_value_t = 1.70, allow_hyphen_values = true)]
+    pub height: f64,
+    /// Measured segment lengths in metres: arm,forearm,hand (overrides --height).
+    #[arg(long, value_name = "A,F,H", allow_hyphen_values = true)]
+    pub arm_lengths: Option<String>,
+    /// Which arm.
+    #[arg(long, value_enum, default_value_t = SideArg::Right)]
+    pub side: SideArg,
+}
+
+impl PatientArgs {
+    /// The patient's arm model.
+    pub fn arm(&self) -> CliResult<HumanArm> {
+        let lengths = match &self.arm_lengths {
+            Some(text) => {
+                let [a, f, h] = values::exactly::<3>("--arm-lengths", text)?;
+                SegmentLengths::new(a, f, h).map_err(|e| CliError::input(format!("--arm-lengths: {e}")))?
+            }
+            None => SegmentLengths::from_height(self.height).map_err(|_| {
+                CliError::input(format!(
+                    "--height: {} m is outside {:.1}–{:.1} m",
+                    self.height,
+                    kinematics::human::HEIGHT_RANGE.0,
+                    kinematics::human::HEIGHT_RANGE.1
+                ))
+            })?,
+        };
+        Ok(HumanArm {
+            lengths,
+            side: self.side.into(),
+        })
+    }
+}
+
+/// A preset robot by name, with the CLI's error wording.
+pub fn load_preset(name: &str) -> CliResult<Chain> {
+    preset::load(name).map_err(|e| match e {
+        kinematics::Error::UnknownPreset { name, known } => {
+            CliError::input(format!("--robot: unknown robot '{name}'; known robots: {known}, human"))
+        }
+        other => other.into(),
+    })
 }
 
 /// The chain chosen, with a label for output.
@@ -73,36 +114,10 @@ impl RobotArgs {
             let chain = urdf::load_file(path, root, tip)?;
             (chain, format!("{} ({})", path.display(), tip))
         } else if self.robot == "human" {
-            let lengths = match &self.arm_lengths {
-                Some(text) => {
-                    let [a, f, h] = values::exactly::<3>("--arm-lengths", text)?;
-                    SegmentLengths::new(a, f, h)?
-                }
-                None => SegmentLengths::from_height(self.height).map_err(|_| {
-                    CliError::input(format!(
-                        "--height: {} m is outside {:.1}–{:.1} m",
-                        self.height,
-                        kinematics::human::HEIGHT_RANGE.0,
-                        kinematics::human::HEIGHT_RANGE.1
-                    ))
-                })?,
-            };
-            let arm = HumanArm {
-                lengths,
-                side: self.side.into(),
-            };
-            (
-                arm.chain()?,
-                format!("human ({:?} arm)", arm.side).to_lowercase(),
-            )
+            let arm = self.patient.arm()?;
+            (arm.chain()?, format!("human ({:?} arm)", arm.side).to_lowercase())
         } else {
-            let chain = preset::load(&self.robot).map_err(|e| match e {
-                kinematics::Error::UnknownPreset { name, known } => CliError::input(format!(
-                    "--robot: unknown robot '{name}'; known robots: {known}, human"
-                )),
-                other => other.into(),
-            })?;
-            (chain, self.robot.clone())
+            (load_preset(&self.robot)?, self.robot.clone())
         };
         if let Some(text) = &self.base {
             let [x, y, z] = values::exactly::<3>("--base", text)?;

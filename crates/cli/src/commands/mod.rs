@@ -2,4 +2,5 @@
 
 pub mod fk;
 pub mod ik;
+pub mod index;
 pub mod robots;

@@ -1,0 +1,172 @@
+//! `rehab-layout index`: the layout quality I_av of one robot base position.
+
+use crate::error::{CliError, CliResult};
+use crate::robot::{load_preset, PatientArgs};
+use crate::values;
+use clap::{Args, ValueEnum};
+use kinematics::Vector3;
+use manipulability::Convention;
+use optimiser::station::{postures, IkPolicy, Station, StationOptions};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Robot branch policy (SPEC §5.3).
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PolicyArg {
+    /// The thesis's local solve from q0_ur = [0,-90,0,0,-90,0] deg (fminunc-like BFGS).
+    Seeded,
+    /// The closed-form branch nearest q0_ur.
+    Nearest,
+    /// The closed-form branch that maximises the pose's mean index.
+    Best,
+    /// Like best, among branches inside the robot's joint limits.
+    Limits,
+}
+
+impl From<PolicyArg> for IkPolicy {
+    fn from(p: PolicyArg) -> Self {
+        match p {
+            PolicyArg::Seeded => IkPolicy::Seeded,
+            PolicyArg::Nearest => IkPolicy::Nearest,
+            PolicyArg::Best => IkPolicy::Best,
+            PolicyArg::Limits => IkPolicy::Limits,
+        }
+    }
+}
+
+/// Ellipsoid naming (SPEC §6).
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ConventionArg {
+    /// The thesis's names: velocity semi-axes 1/sqrt(mu), force sqrt(mu).
+    Thesis,
+    /// Yoshikawa's names: velocity sqrt(mu), force 1/sqrt(mu).
+    Textbook,
+}
+
+impl From<ConventionArg> for Convention {
+    fn from(c: ConventionArg) -> Self {
+        match c {
+            ConventionArg::Thesis => Convention::Thesis,
+            ConventionArg::Textbook => Convention::Textbook,
+        }
+    }
+}
+
+/// Options of `index`.
+#[derive(Debug, Args)]
+pub struct IndexArgs {
+    /// Robot base position X,Y,Z in metres (patient frame).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    base: String,
+    #[command(flatten)]
+    patient: PatientArgs,
+    /// Robot preset (a UR-family arm for the closed-form policies).
+    #[arg(long, default_value = "ur5e-thesis")]
+    robot: String,
+    /// Arm postures for the 18 cloud points from a CSV file (label,q1..q7 in degrees),
+    /// for example data/thesis/table12.csv; default: solve the patient's IK.
+    #[arg(long, value_name = "FILE.csv")]
+    human_q: Option<PathBuf>,
+    /// Robot branch policy.
+    #[arg(long, value_enum, default_value_t = PolicyArg::Seeded)]
+    ik_policy: PolicyArg,
+    /// Ellipsoid naming.
+    #[arg(long, value_enum, default_value_t = ConventionArg::Thesis)]
+    convention: ConventionArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct PoseOut {
+    label: &'static str,
+    closed: bool,
+    gap_m: f64,
+    velocity: f64,
+    force: f64,
+    human_q_deg: Vec<f64>,
+    robot_q_deg: Vec<f64>,
+    branch: Option<String>,
+}
+
+#[derive(Serialize)]
+struct IndexOut {
+    velocity: f64,
+    force: f64,
+    convention: &'static str,
+    ik_policy: &'static str,
+    base: [f64; 3],
+    poses: Vec<PoseOut>,
+}
+
+/// Runs `index`.
+pub fn run(args: &IndexArgs) -> CliResult<()> {
+    let [x, y, z] = values::exactly::<3>("--base", &args.base)?;
+    let arm = args.patient.arm()?;
+    let robot = load_preset(&args.robot)?;
+    let options = StationOptions::default()
+        .with_policy(args.ik_policy.into())
+        .with_convention(args.convention.into());
+    let station = match &args.human_q {
+        Some(path) => {
+            let q = postures::read_csv(path, &arm.chain()?).map_err(|e| CliError::input(e.to_string()))?;
+            Station::with_postures(&arm, &q, robot, options)
+        }
+        None => Station::new(&arm, robot, options),
+    }
+    .map_err(|e| CliError::input(e.to_string()))?;
+    let eval = station
+        .evaluate(&Vector3::new(x, y, z))
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let out = IndexOut {
+        velocity: eval.scores.velocity,
+        force: eval.scores.force,
+        convention: options.convention.as_str(),
+        ik_policy: options.ik_policy.as_str(),
+        base: [x, y, z],
+        poses: eval
+            .poses
+            .iter()
+            .zip(station.human_poses())
+            .map(|(p, h)| PoseOut {
+                label: p.label,
+                closed: p.closed,
+                gap_m: p.gap_m,
+                velocity: p.velocity,
+                force: p.force,
+                human_q_deg: h.q.iter().map(|v| v.to_degrees()).collect(),
+                robot_q_deg: p.robot_q.iter().map(|v| v.to_degrees()).collect(),
+                branch: p.branch.map(|b| b.to_string()),
+            })
+            .collect(),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&out).expect("serialisable"));
+        return Ok(());
+    }
+    println!(
+        "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; policy {}; convention {}",
+        args.robot,
+        format!("{:?}", arm.side).to_lowercase(),
+        arm.lengths.arm,
+        arm.lengths.forearm,
+        arm.lengths.hand,
+        out.ik_policy,
+        out.convention
+    );
+    println!("pose  closed  gap (mm)  branch             velocity   force");
+    for p in &out.poses {
+        println!(
+            "{:<4}  {:<6}  {:>8.2}  {:<17}  {:>8.4}  {:>6.4}",
+            p.label,
+            if p.closed { "yes" } else { "no" },
+            p.gap_m * 1000.0,
+            p.branch.as_deref().unwrap_or("-"),
+            p.velocity,
+            p.force
+        );
+    }
+    println!("I_av  velocity {:.4}  force {:.4}  ({} ellipsoid names)", out.velocity, out.force, out.convention);
+    Ok(())
+}
