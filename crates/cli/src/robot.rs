@@ -68,7 +68,8 @@ impl PatientArgs {
         let lengths = match &self.arm_lengths {
             Some(text) => {
                 let [a, f, h] = values::exactly::<3>("--arm-lengths", text)?;
-                SegmentLengths::new(a, f, h).map_err(|e| CliError::input(format!("--arm-lengths: {e}")))?
+                SegmentLengths::new(a, f, h)
+                    .map_err(|e| CliError::input(format!("--arm-lengths: {e}")))?
             }
             None => SegmentLengths::from_height(self.height).map_err(|_| {
                 CliError::input(format!(
@@ -89,9 +90,9 @@ impl PatientArgs {
 /// A preset robot by name, with the CLI's error wording.
 pub fn load_preset(name: &str) -> CliResult<Chain> {
     preset::load(name).map_err(|e| match e {
-        kinematics::Error::UnknownPreset { name, known } => {
-            CliError::input(format!("--robot: unknown robot '{name}'; known robots: {known}, human"))
-        }
+        kinematics::Error::UnknownPreset { name, known } => CliError::input(format!(
+            "--robot: unknown robot '{name}'; known robots: {known}, human"
+        )),
         other => other.into(),
     })
 }
@@ -115,7 +116,10 @@ impl RobotArgs {
             (chain, format!("{} ({})", path.display(), tip))
         } else if self.robot == "human" {
             let arm = self.patient.arm()?;
-            (arm.chain()?, format!("human ({:?} arm)", arm.side).to_lowercase())
+            (
+                arm.chain()?,
+                format!("human ({:?} arm)", arm.side).to_lowercase(),
+            )
         } else {
             (load_preset(&self.robot)?, self.robot.clone())
         };

@@ -275,7 +275,14 @@ const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/thesis/ta
 
 #[test]
 fn index_json_has_the_documented_shape() {
-    let v = json(&["index", "--base", "-0.2,1.1,0", "--ik-policy", "best", "--json"]);
+    let v = json(&[
+        "index",
+        "--base",
+        "-0.2,1.1,0",
+        "--ik-policy",
+        "best",
+        "--json",
+    ]);
     assert_eq!(v["convention"], "thesis");
     assert_eq!(v["ik_policy"], "best");
     let poses = v["poses"].as_array().unwrap();
@@ -286,13 +293,24 @@ fn index_json_has_the_documented_shape() {
         assert_eq!(p["robot_q_deg"].as_array().unwrap().len(), 6);
         assert!(p["branch"].as_str().is_some());
     }
-    let mean_v: f64 = poses.iter().map(|p| p["velocity"].as_f64().unwrap()).sum::<f64>() / 18.0;
+    let mean_v: f64 = poses
+        .iter()
+        .map(|p| p["velocity"].as_f64().unwrap())
+        .sum::<f64>()
+        / 18.0;
     assert!((mean_v - v["velocity"].as_f64().unwrap()).abs() < 1e-12);
 }
 
 #[test]
 fn index_with_table_12_postures_reproduces_the_plane_i_maximum() {
-    let v = json(&["index", "--base", "-0.2,1.1,0", "--human-q", TABLE12, "--json"]);
+    let v = json(&[
+        "index",
+        "--base",
+        "-0.2,1.1,0",
+        "--human-q",
+        TABLE12,
+        "--json",
+    ]);
     assert!((v["velocity"].as_f64().unwrap() - 0.7367).abs() < 0.01);
     assert!((v["force"].as_f64().unwrap() - 0.8342).abs() < 0.01);
 }
@@ -300,14 +318,39 @@ fn index_with_table_12_postures_reproduces_the_plane_i_maximum() {
 #[test]
 fn index_bad_input_is_a_clear_error() {
     fails_with(&["index", "--base", "0,nan,0"], "--base");
-    fails_with(&["index", "--base", "0,1,0", "--robot", "panda", "--ik-policy", "best"], "UR-family");
-    fails_with(&["index", "--base", "0,1,0", "--human-q", "/nonexistent.csv"], "/nonexistent.csv");
+    fails_with(
+        &[
+            "index",
+            "--base",
+            "0,1,0",
+            "--robot",
+            "panda",
+            "--ik-policy",
+            "best",
+        ],
+        "UR-family",
+    );
+    fails_with(
+        &["index", "--base", "0,1,0", "--human-q", "/nonexistent.csv"],
+        "/nonexistent.csv",
+    );
     fails_with(&["index", "--base", "0,1,0", "--height", "0.5"], "--height");
     let dir = std::env::temp_dir().join(format!("rehab-layout-idx-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.csv");
-    let text = std::fs::read_to_string(TABLE12).unwrap().replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
+    let text = std::fs::read_to_string(TABLE12)
+        .unwrap()
+        .replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
     std::fs::write(&path, text).unwrap();
-    fails_with(&["index", "--base", "0,1,0", "--human-q", path.to_str().unwrap()], "q5 (elbow_pronation) = 95");
+    fails_with(
+        &[
+            "index",
+            "--base",
+            "0,1,0",
+            "--human-q",
+            path.to_str().unwrap(),
+        ],
+        "q5 (elbow_pronation) = 95",
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

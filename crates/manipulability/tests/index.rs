@@ -79,9 +79,10 @@ fn null_ellipsoid_gives_zero_not_nan() {
 fn semi_axes_by_hand_in_both_conventions() {
     let jp = Matrix3xX::from_column_slice(&[2.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5]);
     let t = EllipsoidPair::from_translational(&jp, Convention::Thesis);
-    assert_eq!(t.force.semi_axes, [2.0, 1.0, 0.5]);
+    let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+    assert!(close(t.force.semi_axes, [2.0, 1.0, 0.5]));
     assert!((t.force.axes[0].x.abs() - 1.0).abs() < 1e-12);
-    assert_eq!(t.velocity.semi_axes, [2.0, 1.0, 0.5]);
+    assert!(close(t.velocity.semi_axes, [2.0, 1.0, 0.5]));
     assert!((t.velocity.axes[0].z.abs() - 1.0).abs() < 1e-12);
     let b = EllipsoidPair::from_translational(&jp, Convention::Textbook);
     assert_eq!(b.velocity, t.force);
@@ -96,8 +97,17 @@ fn semi_axes_by_hand_in_both_conventions() {
 fn singular_jacobian_uses_the_pseudo_inverse() {
     let jp = Matrix3xX::from_column_slice(&[1.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
     let t = EllipsoidPair::from_translational(&jp, Convention::Thesis);
-    assert_eq!(t.force.semi_axes, [2.0, 1.0, 0.0]);
-    assert_eq!(t.velocity.semi_axes, [1.0, 0.5, 0.0]);
+    let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+    assert!(
+        close(t.force.semi_axes, [2.0, 1.0, 0.0]),
+        "{:?}",
+        t.force.semi_axes
+    );
+    assert!(
+        close(t.velocity.semi_axes, [1.0, 0.5, 0.0]),
+        "{:?}",
+        t.velocity.semi_axes
+    );
     assert!((t.velocity.axes[2].z.abs() - 1.0).abs() < 1e-12);
 }
 

@@ -110,7 +110,8 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
         .with_convention(args.convention.into());
     let station = match &args.human_q {
         Some(path) => {
-            let q = postures::read_csv(path, &arm.chain()?).map_err(|e| CliError::input(e.to_string()))?;
+            let q = postures::read_csv(path, &arm.chain()?)
+                .map_err(|e| CliError::input(e.to_string()))?;
             Station::with_postures(&arm, &q, robot, options)
         }
         None => Station::new(&arm, robot, options),
@@ -142,7 +143,10 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
             .collect(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out).expect("serialisable"));
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("serialisable")
+        );
         return Ok(());
     }
     println!(
@@ -167,6 +171,9 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
             p.force
         );
     }
-    println!("I_av  velocity {:.4}  force {:.4}  ({} ellipsoid names)", out.velocity, out.force, out.convention);
+    println!(
+        "I_av  velocity {:.4}  force {:.4}  ({} ellipsoid names)",
+        out.velocity, out.force, out.convention
+    );
     Ok(())
 }

@@ -243,8 +243,7 @@ impl UrSolver {
             let a5 = c5.clamp(-1.0, 1.0).acos();
             // R6ᵀ z1, the shoulder axis seen from the tool.
             let w = r.transpose() * z1;
-            let a1 = r1.transform(DhConvention::Standard, theta1 - r1.offset);
-            let a1_inv = a1.inverse();
+            let a1_inv = dh_standard(r1, theta1).inverse();
             for theta5 in [a5, -a5] {
                 let s5v = theta5.sin();
                 let singular = s5v.abs() < WRIST_SINGULAR_EPS;
@@ -254,9 +253,8 @@ impl UrSolver {
                     let sg = s5v.signum();
                     (-self.s4 * w.y * sg).atan2(self.s4 * w.x * sg)
                 };
-                let a6 = r6.transform(DhConvention::Standard, theta6 - r6.offset);
-                let a5m = r5.transform(DhConvention::Standard, theta5 - r5.offset);
-                let t14 = a1_inv * t * (a5m * a6).inverse();
+                let a56 = dh_standard(r5, theta5) * dh_standard(r6, theta6);
+                let t14 = a1_inv * t * a56.inverse();
                 let (px, py) = (t14.translation.x, t14.translation.y);
                 let c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
                 if c3.abs() > 1.0 + 1e-12 {
@@ -267,14 +265,22 @@ impl UrSolver {
                 let theta234 = r14[(1, 0)].atan2(r14[(0, 0)]);
                 for theta3 in [a3v, -a3v] {
                     let (s3, c3v) = theta3.sin_cos();
-                    let theta2 = py.atan2(px) - (a3 * s3).atan2(a2 + a3 * c3v);
+                    // θ2 = atan2(py, px) − atan2(a3 s3, a2 + a3 c3), and its cosine and sine
+                    // from the two directions, for the elbow label.
+                    let (vx, vy) = (a2 + a3 * c3v, a3 * s3);
+                    let theta2 = py.atan2(px) - vy.atan2(vx);
+                    let (nu, nv) = ((px * px + py * py).sqrt(), (vx * vx + vy * vy).sqrt());
+                    let (c2, s2) = (
+                        (px * vx + py * vy) / (nu * nv),
+                        (py * vx - px * vy) / (nu * nv),
+                    );
                     let theta4 = theta234 - theta2 - theta3;
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
                     let mut q = [0.0; 6];
                     for i in 0..6 {
-                        q[i] = wrap_angle(thetas[i] - self.rows[i].offset);
+                        q[i] = wrap_near(thetas[i] - self.rows[i].offset);
                     }
-                    let elbow = elbow_label(theta2, a2, px, py, self.s1);
+                    let elbow = elbow_label(c2, s2, a2, px, py, self.s1);
                     let wrist = if q[4].sin() >= 0.0 {
                         Wrist::NoFlip
                     } else {
@@ -306,10 +312,42 @@ impl UrSolver {
     }
 }
 
+/// [`wrap_angle`] for angles within a few turns of (−π, π] (every angle here is a sum or
+/// difference of a few `atan2`/`acos` results and offsets): subtraction instead of `fmod`.
+#[inline]
+fn wrap_near(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if a.abs() > 8.0 * PI {
+        return wrap_angle(a);
+    }
+    let mut w = a;
+    while w > PI {
+        w -= TAU;
+    }
+    while w <= -PI {
+        w += TAU;
+    }
+    w
+}
+
+/// The standard-DH matrix `Rz(θ) Tz(d) Tx(a) Rx(α)` of a row for the full angle θ, written out
+/// (one `sin_cos` for θ; α is 0 or ±90° here, so its sine and cosine are read off exactly).
+#[inline]
+fn dh_standard(row: &DhRow, theta: f64) -> Pose {
+    let (st, ct) = theta.sin_cos();
+    // α is a multiple of 90° (checked by `UrSolver::new`), so these are exact.
+    let (sa, ca) = (row.alpha.sin().round(), row.alpha.cos().round());
+    let m = crate::Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca);
+    Pose::from_parts(
+        crate::Translation3::new(row.a * ct, row.a * st, row.d),
+        crate::Rotation3::from_matrix_unchecked(m),
+    )
+}
+
 /// Elbow up when the elbow (origin of frame 2, `(a2 cosθ2, a2 sinθ2)` in frame 1) lies on the
 /// side of the shoulder–wrist line towards the base's +z, which in frame 1 is `s1·y1`.
-fn elbow_label(theta2: f64, a2: f64, wx: f64, wy: f64, s1: f64) -> Elbow {
-    let (ex, ey) = (a2 * theta2.cos(), a2 * theta2.sin());
+fn elbow_label(c2: f64, s2: f64, a2: f64, wx: f64, wy: f64, s1: f64) -> Elbow {
+    let (ex, ey) = (a2 * c2, a2 * s2);
     // Normal to the shoulder–wrist line, oriented towards s1·y1.
     let (mut nx, mut ny) = (-wy, wx);
     if ny * s1 < 0.0 || (ny == 0.0 && nx < 0.0) {
