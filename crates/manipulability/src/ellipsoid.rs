@@ -169,7 +169,7 @@ fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
     let p2 = (m[(0, 0)] - q).powi(2) + (m[(1, 1)] - q).powi(2) + (m[(2, 2)] - q).powi(2) + 2.0 * p1;
     let p = (p2 / 6.0).sqrt();
     let scale = m.amax();
-    if !(p > 1e-9 * scale) || !p.is_finite() {
+    if !p.is_finite() || p <= 1e-9 * scale {
         return None; // (nearly) a multiple of the identity
     }
     let b = (m - Matrix3::identity() * q) / p;
