@@ -242,6 +242,16 @@ fn iterative_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {
     (values, vectors)
 }
 
+/// `Jp·Jpᵀ` without allocating.
+pub(crate) fn gram<S: RawStorage<f64, U3, Dyn>>(jp: &Matrix<f64, U3, Dyn, S>) -> Matrix3 {
+    let mut m = Matrix3::zeros();
+    for k in 0..jp.ncols() {
+        let c = Vector3::new(jp[(0, k)], jp[(1, k)], jp[(2, k)]);
+        m += c * c.transpose();
+    }
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -281,14 +291,4 @@ mod tests {
         }
         assert!(checked > 1900);
     }
-}
-
-/// `Jp·Jpᵀ` without allocating.
-pub(crate) fn gram<S: RawStorage<f64, U3, Dyn>>(jp: &Matrix<f64, U3, Dyn, S>) -> Matrix3 {
-    let mut m = Matrix3::zeros();
-    for k in 0..jp.ncols() {
-        let c = Vector3::new(jp[(0, k)], jp[(1, k)], jp[(2, k)]);
-        m += c * c.transpose();
-    }
-    m
 }
