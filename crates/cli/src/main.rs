@@ -5,7 +5,9 @@
 
 mod commands;
 mod error;
+mod files;
 mod output;
+mod plot;
 mod robot;
 mod values;
 
@@ -37,6 +39,8 @@ enum Command {
     Ik(commands::ik::IkArgs),
     /// Layout quality I_av (human-robot ellipsoid alignment) of one robot base position.
     Index(commands::index::IndexArgs),
+    /// Optimise the robot base position: grid over candidate planes, then Nelder-Mead.
+    Optimise(commands::optimise::OptimiseArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +50,7 @@ fn main() -> ExitCode {
         Command::Fk(args) => commands::fk::run(args),
         Command::Ik(args) => commands::ik::run(args),
         Command::Index(args) => commands::index::run(args),
+        Command::Optimise(args) => commands::optimise::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,11 +5,17 @@
 //!   index averaged over the cloud (seed 002 §3, SPEC §4–§6).
 //! * [`fminunc`] — the quasi-Newton minimiser that imitates Matlab's `fminunc`, used to
 //!   reproduce the thesis's robot IK (`ikunc`).
+//! * [`grid`] and [`layout`] — the global grid over candidate planes (rayon) and the
+//!   Nelder–Mead refinement ([`nelder_mead`], `fminsearch`'s rules).
 //! * [`toolbox_cost`] — the Robotics Toolbox's `ikcon`/`ikunc` pose cost.
 #![warn(missing_docs)]
 
 mod error;
 pub mod fminunc;
+pub mod grid;
+pub mod layout;
+pub mod nelder_mead;
+pub mod scenario;
 pub mod station;
 pub mod toolbox_cost;
 

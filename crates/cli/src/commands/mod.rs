@@ -3,4 +3,5 @@
 pub mod fk;
 pub mod ik;
 pub mod index;
+pub mod optimise;
 pub mod robots;

@@ -1,0 +1,283 @@
+//! `rehab-layout optimise`: the layout optimisation of a scenario (grid + Nelder–Mead).
+
+use crate::commands::index::PolicyArg;
+use crate::error::{CliError, CliResult};
+use crate::files::{ensure_dir, write_atomic};
+use crate::plot::{heat_map_svg, MapPicture};
+use crate::robot::load_preset;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use optimiser::layout::{self, LayoutProblem, Optimum, PlaneResult};
+use optimiser::scenario::Scenario;
+use optimiser::station::{postures, Station};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `optimise`.
+#[derive(Debug, Args)]
+pub struct OptimiseArgs {
+    /// Scenario file (TOML, see data/scenarios/README.md); default: the embedded thesis scenario.
+    scenario: Option<PathBuf>,
+    /// Override the patient's height (m).
+    #[arg(long, allow_hyphen_values = true)]
+    height: Option<f64>,
+    /// Override the robot preset.
+    #[arg(long)]
+    robot: Option<String>,
+    /// Override the robot branch policy.
+    #[arg(long, value_enum)]
+    ik_policy: Option<PolicyArg>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Write summary.json, one CSV map per plane and SVG heat maps into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct OptimumOut {
+    base: [f64; 3],
+    value: f64,
+    velocity: f64,
+    force: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    evaluations: Option<usize>,
+}
+
+impl From<&Optimum> for OptimumOut {
+    fn from(o: &Optimum) -> Self {
+        Self {
+            base: o.base,
+            value: o.value,
+            velocity: o.scores.velocity,
+            force: o.scores.force,
+            evaluations: o.evaluations,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct PlaneOut {
+    name: String,
+    z: f64,
+    grid: BTreeMap<String, OptimumOut>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    refined: BTreeMap<String, OptimumOut>,
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    scenario: &'a Scenario,
+    planes: Vec<PlaneOut>,
+    elapsed_s: f64,
+}
+
+/// Runs `optimise`.
+pub fn run(args: &OptimiseArgs) -> CliResult<()> {
+    let start = Instant::now();
+    let mut scenario = match &args.scenario {
+        Some(path) => Scenario::from_file(path),
+        None => Ok(Scenario::thesis()),
+    }
+    .map_err(|e| CliError::input(e.to_string()))?;
+    if let Some(h) = args.height {
+        scenario.patient.height = h;
+        scenario.patient.arm_lengths = None;
+    }
+    if let Some(r) = &args.robot {
+        scenario.robot.preset = r.clone();
+    }
+    if let Some(p) = args.ik_policy {
+        scenario.station.ik_policy = p.into();
+    }
+    let arm = scenario
+        .arm()
+        .map_err(|e| CliError::input(format!("--height / patient: {e}")))?;
+    let robot = load_preset(&scenario.robot.preset)?;
+    let options = scenario.station_options();
+    let station = match &scenario.station.human_q {
+        Some(path) => {
+            let q = postures::read_csv(path, &arm.chain()?)
+                .map_err(|e| CliError::input(e.to_string()))?;
+            Station::with_postures(&arm, &q, robot, options)
+        }
+        None => Station::new(&arm, robot, options),
+    }
+    .map_err(|e| CliError::input(e.to_string()))?;
+    let problem = LayoutProblem {
+        station: &station,
+        planes: scenario.planes(),
+        grid: scenario.grid(),
+        exclusions: scenario.exclusions(),
+        objectives: scenario.objectives(),
+        refine: scenario.refine(),
+    };
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = args.threads {
+        if n == 0 {
+            return Err(CliError::input("--threads: must be at least 1"));
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| CliError::input(format!("--threads: {e}")))?;
+    let bar = if std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(layout::progress_total(&problem) as u64);
+        b.set_style(
+            ProgressStyle::with_template("{bar:40} {pos}/{len} evaluations, {elapsed}")
+                .expect("valid template"),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let results = pool
+        .install(|| layout::optimise(&problem, &|| bar.inc(1)))
+        .map_err(|e| CliError::input(e.to_string()))?;
+    bar.finish_and_clear();
+    let elapsed = start.elapsed().as_secs_f64();
+    let planes: Vec<PlaneOut> = results.iter().map(plane_out).collect();
+    let summary = Summary {
+        scenario: &scenario,
+        planes,
+        elapsed_s: elapsed,
+    };
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &summary, &results, &problem)?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).expect("serialisable")
+        );
+        return Ok(());
+    }
+    print_summary(
+        &scenario,
+        &summary,
+        args.threads.unwrap_or_else(|| pool.current_num_threads()),
+    );
+    if let Some(dir) = &args.out {
+        println!("wrote {}", dir.display());
+    }
+    Ok(())
+}
+
+fn plane_out(p: &PlaneResult) -> PlaneOut {
+    PlaneOut {
+        name: p.map.plane.name.clone(),
+        z: p.map.plane.z,
+        grid: p
+            .objectives
+            .iter()
+            .map(|o| (o.name.clone(), (&o.grid).into()))
+            .collect(),
+        refined: p
+            .objectives
+            .iter()
+            .filter_map(|o| o.refined.as_ref().map(|r| (o.name.clone(), r.into())))
+            .collect(),
+    }
+}
+
+fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
+    println!(
+        "scenario {}: patient {:.2} m ({:?} arm), robot {}, policy {}, convention {}",
+        scenario.name,
+        scenario.patient.height,
+        scenario.patient.side,
+        scenario.robot.preset,
+        scenario.station.ik_policy.as_str(),
+        scenario.station.convention.as_str()
+    );
+    println!("plane  z (m)     objective  grid optimum (x, y, z) m       I_av    refined optimum (x, y, z) m        I_av    evals");
+    for p in &s.planes {
+        for (name, g) in &p.grid {
+            let r = p.refined.get(name);
+            println!(
+                "{:<5} {:>7.4}   {:<9}  ({:>6.3}, {:>6.3}, {:>7.4})   {:.4}   {}",
+                p.name,
+                p.z,
+                name,
+                g.base[0],
+                g.base[1],
+                g.base[2],
+                g.value,
+                r.map_or("-".to_string(), |r| format!(
+                    "({:>7.4}, {:>7.4}, {:>7.4})   {:.4}   {}",
+                    r.base[0],
+                    r.base[1],
+                    r.base[2],
+                    r.value,
+                    r.evaluations.unwrap_or(0)
+                ))
+            );
+        }
+    }
+    println!("elapsed {:.3} s on {threads} thread(s)", s.elapsed_s);
+}
+
+fn write_outputs(
+    dir: &std::path::Path,
+    summary: &Summary<'_>,
+    results: &[PlaneResult],
+    problem: &LayoutProblem<'_>,
+) -> CliResult<()> {
+    ensure_dir(dir)?;
+    let json = serde_json::to_string_pretty(summary).expect("serialisable");
+    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    for p in results {
+        let stem = file_stem(&p.map.plane.name);
+        let mut csv = String::from("x,y,z,velocity,force\n");
+        for c in &p.map.cells {
+            csv.push_str(&format!(
+                "{},{},{},{},{}\n",
+                c.base[0], c.base[1], c.base[2], c.scores.velocity, c.scores.force
+            ));
+        }
+        write_atomic(&dir.join(format!("plane-{stem}.csv")), csv.as_bytes())?;
+        for index in ["velocity", "force"] {
+            let opt = p.objectives.iter().find(|o| o.name == index);
+            let picture = MapPicture {
+                map: &p.map,
+                index,
+                title: format!(
+                    "plane {} (z = {:.4} m): {index} I_av ({} names)",
+                    p.map.plane.name,
+                    p.map.plane.z,
+                    problem.station.options().convention.as_str()
+                ),
+                exclusions: &problem.exclusions,
+                grid_optimum: opt.map(|o| o.grid),
+                refined_optimum: opt.and_then(|o| o.refined),
+            };
+            let svg = heat_map_svg(&picture)
+                .map_err(|e| CliError::input(format!("drawing plane {}: {e}", p.map.plane.name)))?;
+            write_atomic(
+                &dir.join(format!("plane-{stem}-{index}.svg")),
+                svg.as_bytes(),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}

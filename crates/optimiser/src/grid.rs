@@ -1,0 +1,168 @@
+//! The global step: I_av over a grid of base positions on candidate planes (thesis §3.7,
+//! SPEC §7), evaluated in parallel.
+
+use crate::station::{Objective, Scores, Station};
+use crate::Result;
+use kinematics::Vector3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// A horizontal plane of candidate base positions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plane {
+    /// Name for reports (`I`, `II`, …).
+    pub name: String,
+    /// Height of the base (m, patient frame).
+    pub z: f64,
+}
+
+/// The x–y grid of a plane: `lo + i·step` up to `hi` on each axis (Matlab's `lo:step:hi`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridSpec {
+    /// x range (m).
+    pub x: (f64, f64),
+    /// y range (m).
+    pub y: (f64, f64),
+    /// Spacing (m).
+    pub step: f64,
+}
+
+impl GridSpec {
+    /// The x values.
+    pub fn xs(&self) -> Vec<f64> {
+        axis(self.x, self.step)
+    }
+
+    /// The y values.
+    pub fn ys(&self) -> Vec<f64> {
+        axis(self.y, self.step)
+    }
+}
+
+fn axis((lo, hi): (f64, f64), step: f64) -> Vec<f64> {
+    let n = ((hi - lo) / step + 1e-9).floor() as usize;
+    (0..=n).map(|i| lo + i as f64 * step).collect()
+}
+
+/// A region where the robot base may not stand (the thesis's rectangle beside the patient):
+/// open intervals on each axis; `I_av := 0` inside.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ExclusionBox {
+    /// x interval (m).
+    pub x: (f64, f64),
+    /// y interval (m).
+    pub y: (f64, f64),
+    /// z interval (m).
+    pub z: (f64, f64),
+}
+
+impl ExclusionBox {
+    /// Whether `p` lies strictly inside.
+    pub fn contains(&self, p: &Vector3) -> bool {
+        let inside = |v: f64, (lo, hi): (f64, f64)| v > lo && v < hi;
+        inside(p.x, self.x) && inside(p.y, self.y) && inside(p.z, self.z)
+    }
+}
+
+/// One grid cell.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Cell {
+    /// Base position (m).
+    pub base: [f64; 3],
+    /// Both I_av (0 in an exclusion zone).
+    pub scores: Scores,
+    /// Whether the cell lies in an exclusion zone.
+    pub excluded: bool,
+}
+
+/// I_av over one plane, cells in the thesis's order (x outer, y inner).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlaneMap {
+    /// The plane.
+    pub plane: Plane,
+    /// x values.
+    pub xs: Vec<f64>,
+    /// y values.
+    pub ys: Vec<f64>,
+    /// `xs.len() · ys.len()` cells, index `ix·ys.len() + iy`.
+    pub cells: Vec<Cell>,
+}
+
+impl PlaneMap {
+    /// The cell with the highest objective (the first such in cell order on ties, as Matlab's `max`).
+    pub fn best(&self, objective: Objective) -> &Cell {
+        let mut best = &self.cells[0];
+        for c in &self.cells[1..] {
+            if objective.of(c.scores.velocity, c.scores.force)
+                > objective.of(best.scores.velocity, best.scores.force)
+            {
+                best = c;
+            }
+        }
+        best
+    }
+
+    /// The `k` best cells by objective (stable order on ties).
+    pub fn best_k(&self, objective: Objective, k: usize) -> Vec<&Cell> {
+        let mut idx: Vec<usize> = (0..self.cells.len()).collect();
+        let val = |c: &Cell| objective.of(c.scores.velocity, c.scores.force);
+        idx.sort_by(|&a, &b| val(&self.cells[b]).total_cmp(&val(&self.cells[a])));
+        idx.into_iter().take(k).map(|i| &self.cells[i]).collect()
+    }
+}
+
+/// I_av at `base`, 0 inside any exclusion zone.
+pub fn scores_at(
+    station: &Station,
+    base: &Vector3,
+    exclusions: &[ExclusionBox],
+) -> Result<(Scores, bool)> {
+    if exclusions.iter().any(|e| e.contains(base)) {
+        return Ok((
+            Scores {
+                velocity: 0.0,
+                force: 0.0,
+            },
+            true,
+        ));
+    }
+    Ok((station.scores(base)?, false))
+}
+
+/// Evaluates every cell of a plane in parallel (rayon's current pool).
+///
+/// # Behavior
+/// Each cell is independent and evaluated by the same pure function, and results are
+/// collected in cell order, so the map is identical whatever the number of threads.
+/// `progress` is called once per cell, from worker threads.
+pub fn map_plane(
+    station: &Station,
+    plane: &Plane,
+    grid: &GridSpec,
+    exclusions: &[ExclusionBox],
+    progress: &(dyn Fn() + Sync),
+) -> Result<PlaneMap> {
+    let (xs, ys) = (grid.xs(), grid.ys());
+    let bases: Vec<Vector3> = xs
+        .iter()
+        .flat_map(|&x| ys.iter().map(move |&y| Vector3::new(x, y, plane.z)))
+        .collect();
+    let cells = bases
+        .par_iter()
+        .map(|b| {
+            let (scores, excluded) = scores_at(station, b, exclusions)?;
+            progress();
+            Ok(Cell {
+                base: [b.x, b.y, b.z],
+                scores,
+                excluded,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(PlaneMap {
+        plane: plane.clone(),
+        xs,
+        ys,
+        cells,
+    })
+}

@@ -1,0 +1,259 @@
+//! Layout optimisation: the grid over candidate planes, then Nelder–Mead refinement from each
+//! plane's best cells (thesis §3.7: `fminsearch` on `1/I_av`; SPEC §7).
+
+use crate::grid::{self, Cell, ExclusionBox, GridSpec, Plane, PlaneMap};
+use crate::nelder_mead::{self, NelderMeadOptions};
+use crate::station::{Objective, Scores, Station};
+use crate::Result;
+use kinematics::Vector3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// An objective with the name it is reported under (`velocity`, `force`, `weighted`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedObjective {
+    /// Report key.
+    pub name: String,
+    /// What is maximised.
+    pub objective: Objective,
+}
+
+impl NamedObjective {
+    /// The thesis's two objectives, each refined on its own: velocity and force.
+    pub fn thesis() -> Vec<NamedObjective> {
+        vec![
+            NamedObjective {
+                name: "velocity".into(),
+                objective: Objective::Velocity,
+            },
+            NamedObjective {
+                name: "force".into(),
+                objective: Objective::Force,
+            },
+        ]
+    }
+}
+
+/// A box the refined base must stay in (closed intervals, m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bounds {
+    /// x interval.
+    pub x: (f64, f64),
+    /// y interval.
+    pub y: (f64, f64),
+    /// z interval.
+    pub z: (f64, f64),
+}
+
+impl Bounds {
+    fn contains(&self, p: &Vector3) -> bool {
+        let inside = |v: f64, (lo, hi): (f64, f64)| v >= lo && v <= hi;
+        inside(p.x, self.x) && inside(p.y, self.y) && inside(p.z, self.z)
+    }
+}
+
+/// Settings of the local step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefineOptions {
+    /// Nelder–Mead settings (`fminsearch` defaults).
+    pub nelder_mead: NelderMeadOptions,
+    /// Refine from this many of the best grid cells per plane and objective (thesis: 1).
+    pub starts: usize,
+    /// Optional box the base must stay in.
+    pub bounds: Option<Bounds>,
+}
+
+impl Default for RefineOptions {
+    fn default() -> Self {
+        Self {
+            nelder_mead: NelderMeadOptions::default(),
+            starts: 1,
+            bounds: None,
+        }
+    }
+}
+
+/// Everything the optimisation needs.
+#[derive(Debug, Clone)]
+pub struct LayoutProblem<'a> {
+    /// The station (patient, robot, policy).
+    pub station: &'a Station,
+    /// Candidate planes.
+    pub planes: Vec<Plane>,
+    /// The x–y grid of every plane.
+    pub grid: GridSpec,
+    /// Zones where the base may not stand.
+    pub exclusions: Vec<ExclusionBox>,
+    /// What is maximised (each reported separately).
+    pub objectives: Vec<NamedObjective>,
+    /// Local refinement, if any.
+    pub refine: Option<RefineOptions>,
+}
+
+/// An optimum: the base, its objective value and both indices there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Optimum {
+    /// Base position (m).
+    pub base: [f64; 3],
+    /// Objective value (I_av for `velocity` or `force`).
+    pub value: f64,
+    /// Both I_av at the base.
+    pub scores: Scores,
+    /// Function evaluations of the refinement (refined optima only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub evaluations: Option<usize>,
+    /// Nelder–Mead iterations (refined optima only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+}
+
+/// The result for one objective on one plane.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObjectiveResult {
+    /// The objective's report key.
+    pub name: String,
+    /// Best grid cell.
+    pub grid: Optimum,
+    /// Best refined point (when refinement ran).
+    pub refined: Option<Optimum>,
+}
+
+/// The result for one plane.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlaneResult {
+    /// The full map.
+    pub map: PlaneMap,
+    /// One entry per objective, in the problem's order.
+    pub objectives: Vec<ObjectiveResult>,
+}
+
+/// Runs the grid on every plane, then the refinements, all in rayon's current pool.
+///
+/// # Behavior
+/// Deterministic: the grid is collected in cell order and each refinement is a sequential
+/// Nelder–Mead run started from a grid cell, so results do not depend on the thread count.
+/// The refinement minimises `1/value` like the thesis; a base in an exclusion zone or outside
+/// the bounds has value 0 (cost `+∞`).
+pub fn optimise(
+    problem: &LayoutProblem<'_>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<PlaneResult>> {
+    let maps = problem
+        .planes
+        .iter()
+        .map(|p| {
+            grid::map_plane(
+                problem.station,
+                p,
+                &problem.grid,
+                &problem.exclusions,
+                progress,
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    // Every (plane, objective, start) refinement is independent: run them in parallel.
+    let mut jobs: Vec<(usize, usize, Cell)> = Vec::new();
+    for (pi, map) in maps.iter().enumerate() {
+        for (oi, o) in problem.objectives.iter().enumerate() {
+            if let Some(r) = &problem.refine {
+                for c in map.best_k(o.objective, r.starts.max(1)) {
+                    jobs.push((pi, oi, *c));
+                }
+            }
+        }
+    }
+    let refined: Vec<(usize, usize, Optimum)> = jobs
+        .par_iter()
+        .map(|(pi, oi, cell)| {
+            let r = problem.refine.as_ref().expect("jobs only with refinement");
+            let o = refine(problem, problem.objectives[*oi].objective, cell, r)?;
+            progress();
+            Ok((*pi, *oi, o))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(maps
+        .into_iter()
+        .enumerate()
+        .map(|(pi, map)| {
+            let objectives = problem
+                .objectives
+                .iter()
+                .enumerate()
+                .map(|(oi, o)| {
+                    let c = map.best(o.objective);
+                    let best_refined = refined
+                        .iter()
+                        .filter(|(p, q, _)| *p == pi && *q == oi)
+                        .map(|(_, _, r)| *r)
+                        .fold(None, |acc: Option<Optimum>, r| match acc {
+                            Some(a) if a.value >= r.value => Some(a),
+                            _ => Some(r),
+                        });
+                    ObjectiveResult {
+                        name: o.name.clone(),
+                        grid: Optimum {
+                            base: c.base,
+                            value: o.objective.of(c.scores.velocity, c.scores.force),
+                            scores: c.scores,
+                            evaluations: None,
+                            iterations: None,
+                        },
+                        refined: best_refined,
+                    }
+                })
+                .collect();
+            PlaneResult { map, objectives }
+        })
+        .collect())
+}
+
+/// The number of progress ticks [`optimise`] will make (cells plus refinements).
+pub fn progress_total(problem: &LayoutProblem<'_>) -> usize {
+    let cells = problem.grid.xs().len() * problem.grid.ys().len() * problem.planes.len();
+    let refinements = problem.refine.map_or(0, |r| {
+        r.starts.max(1) * problem.objectives.len() * problem.planes.len()
+    });
+    cells + refinements
+}
+
+fn refine(
+    problem: &LayoutProblem<'_>,
+    objective: Objective,
+    start: &Cell,
+    options: &RefineOptions,
+) -> Result<Optimum> {
+    let mut failure = None;
+    let cost = |x: &[f64]| -> f64 {
+        let p = Vector3::new(x[0], x[1], x[2]);
+        if options.bounds.is_some_and(|b| !b.contains(&p)) {
+            return f64::INFINITY;
+        }
+        match grid::scores_at(problem.station, &p, &problem.exclusions) {
+            Ok((s, _)) => {
+                let v = objective.of(s.velocity, s.force);
+                if v > 0.0 {
+                    1.0 / v
+                } else {
+                    f64::INFINITY
+                }
+            }
+            Err(e) => {
+                failure.get_or_insert(e);
+                f64::INFINITY
+            }
+        }
+    };
+    let r = nelder_mead::minimise(cost, &start.base, &options.nelder_mead);
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let base = Vector3::new(r.x[0], r.x[1], r.x[2]);
+    let (scores, _) = grid::scores_at(problem.station, &base, &problem.exclusions)?;
+    Ok(Optimum {
+        base: r.x.as_slice().try_into().expect("3 coordinates"),
+        value: objective.of(scores.velocity, scores.force),
+        scores,
+        evaluations: Some(r.evaluations),
+        iterations: Some(r.iterations),
+    })
+}

@@ -1,0 +1,475 @@
+//! Scenario files (TOML): everything a layout optimisation needs, with the thesis's values as
+//! defaults. The format is documented in `data/scenarios/README.md`; the thesis scenario
+//! (`data/scenarios/thesis-h170.toml`) is embedded as [`DEFAULT_SCENARIO`].
+//!
+//! Unknown fields are errors (`deny_unknown_fields`); messages name the file, line and field.
+
+use crate::grid::{ExclusionBox, GridSpec, Plane};
+use crate::layout::{Bounds, NamedObjective, RefineOptions};
+use crate::nelder_mead::NelderMeadOptions;
+use crate::station::{IkPolicy, Objective, StationOptions};
+use crate::{Error, Result};
+use kinematics::human::{HumanArm, SegmentLengths, Side};
+use manipulability::Convention;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The thesis scenario (h = 1.70 m, UR5e as modelled in the thesis, planes I and II).
+pub const DEFAULT_SCENARIO: &str = include_str!("../../../data/scenarios/thesis-h170.toml");
+
+/// A parsed scenario. Every field has a default (the thesis's setting).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Name for reports.
+    pub name: String,
+    /// The patient.
+    pub patient: PatientSpec,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// IK policy, convention, closure tolerance, postures.
+    pub station: StationSpec,
+    /// The grid of every plane.
+    pub grid: GridSection,
+    /// Candidate planes.
+    #[serde(rename = "plane")]
+    pub planes: Vec<PlaneSpec>,
+    /// Zones where the base may not stand.
+    #[serde(rename = "exclusion")]
+    pub exclusions: Vec<BoxSpec>,
+    /// What is maximised.
+    pub objectives: Vec<ObjectiveSpec>,
+    /// Nelder–Mead refinement.
+    pub refine: RefineSpec,
+}
+
+/// The patient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PatientSpec {
+    /// Height (m), 1.0–2.3; segment lengths scale with it.
+    pub height: f64,
+    /// Measured lengths `[arm, forearm, hand]` (m), overriding `height`.
+    pub arm_lengths: Option<[f64; 3]>,
+    /// `right` or `left`.
+    pub side: Side,
+}
+
+/// The robot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotSpec {
+    /// Preset name (see `rehab-layout robots`).
+    pub preset: String,
+}
+
+/// Station settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StationSpec {
+    /// `seeded` (thesis), `nearest`, `best` or `limits`.
+    pub ik_policy: IkPolicy,
+    /// `thesis` or `textbook` ellipsoid names.
+    pub convention: Convention,
+    /// Closure tolerance (m).
+    pub closure_tolerance_m: f64,
+    /// Arm postures from a CSV file (relative to the scenario file), instead of solving the IK.
+    pub human_q: Option<PathBuf>,
+}
+
+/// The grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GridSection {
+    /// x range (m).
+    pub x: [f64; 2],
+    /// y range (m).
+    pub y: [f64; 2],
+    /// Spacing (m).
+    pub step: f64,
+}
+
+/// One plane: a fixed `z` (m), or `z_arm_lengths` times the upper-arm length (−1 = elbow level).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    /// Name for reports.
+    pub name: String,
+    /// Height (m).
+    pub z: Option<f64>,
+    /// Height in upper-arm lengths.
+    pub z_arm_lengths: Option<f64>,
+}
+
+/// A box (open intervals for exclusions), each axis unbounded by default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSpec {
+    /// x interval (m).
+    #[serde(default = "unbounded")]
+    pub x: [f64; 2],
+    /// y interval (m).
+    #[serde(default = "unbounded")]
+    pub y: [f64; 2],
+    /// z interval (m).
+    #[serde(default = "unbounded")]
+    pub z: [f64; 2],
+}
+
+fn unbounded() -> [f64; 2] {
+    [f64::NEG_INFINITY, f64::INFINITY]
+}
+
+/// An objective: `velocity`, `force`, or `weighted` with `weight` on the velocity index.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectiveSpec {
+    /// `velocity`, `force` or `weighted`.
+    pub kind: String,
+    /// Weight of the velocity index for `weighted` (0–1).
+    pub weight: Option<f64>,
+}
+
+/// Refinement settings (`fminsearch` defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RefineSpec {
+    /// Run the refinement.
+    pub enabled: bool,
+    /// `TolX`.
+    pub x_tolerance: f64,
+    /// `TolFun`.
+    pub f_tolerance: f64,
+    /// `MaxIter` (default 200·3).
+    pub max_iterations: usize,
+    /// `MaxFunEvals` (default 200·3).
+    pub max_evaluations: usize,
+    /// Start from the best `starts` grid cells.
+    pub starts: usize,
+    /// Box the base must stay in.
+    pub bounds: Option<BoxSpec>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "custom".into(),
+            patient: PatientSpec::default(),
+            robot: RobotSpec::default(),
+            station: StationSpec::default(),
+            grid: GridSection::default(),
+            planes: vec![
+                PlaneSpec {
+                    name: "I".into(),
+                    z: Some(0.0),
+                    z_arm_lengths: None,
+                },
+                PlaneSpec {
+                    name: "II".into(),
+                    z: None,
+                    z_arm_lengths: Some(-1.0),
+                },
+            ],
+            exclusions: vec![BoxSpec {
+                x: [-0.7, 0.4],
+                y: [f64::NEG_INFINITY, 0.4],
+                z: unbounded(),
+            }],
+            objectives: vec![
+                ObjectiveSpec {
+                    kind: "velocity".into(),
+                    weight: None,
+                },
+                ObjectiveSpec {
+                    kind: "force".into(),
+                    weight: None,
+                },
+            ],
+            refine: RefineSpec::default(),
+        }
+    }
+}
+
+impl Default for PatientSpec {
+    fn default() -> Self {
+        Self {
+            height: 1.70,
+            arm_lengths: None,
+            side: Side::Right,
+        }
+    }
+}
+
+impl Default for RobotSpec {
+    fn default() -> Self {
+        Self {
+            preset: "ur5e-thesis".into(),
+        }
+    }
+}
+
+impl Default for StationSpec {
+    fn default() -> Self {
+        Self {
+            ik_policy: IkPolicy::Seeded,
+            convention: Convention::Thesis,
+            closure_tolerance_m: crate::station::CLOSURE_TOLERANCE,
+            human_q: None,
+        }
+    }
+}
+
+impl Default for GridSection {
+    fn default() -> Self {
+        Self {
+            x: [-1.5, 1.5],
+            y: [0.0, 1.5],
+            step: 0.1,
+        }
+    }
+}
+
+impl Default for RefineSpec {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            x_tolerance: 1e-4,
+            f_tolerance: 1e-4,
+            max_iterations: 600,
+            max_evaluations: 600,
+            starts: 1,
+            bounds: None,
+        }
+    }
+}
+
+impl Scenario {
+    /// Parses a scenario; `origin` names it in errors.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
+        let s: Scenario = toml::from_str(text).map_err(|e| Error::InvalidInput {
+            field: origin.to_string(),
+            reason: e
+                .to_string()
+                .split('\n')
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect::<Vec<_>>()
+                .join("; "),
+        })?;
+        s.validate(origin)?;
+        Ok(s)
+    }
+
+    /// Reads a scenario file; relative paths inside it are resolved against its folder.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::InvalidInput {
+            field: path.display().to_string(),
+            reason: format!("cannot read file: {e}"),
+        })?;
+        let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
+        if let (Some(q), Some(dir)) = (&s.station.human_q, path.parent()) {
+            if q.is_relative() {
+                s.station.human_q = Some(dir.join(q));
+            }
+        }
+        Ok(s)
+    }
+
+    /// The embedded thesis scenario.
+    pub fn thesis() -> Self {
+        Self::from_toml_str(DEFAULT_SCENARIO, "thesis-h170.toml")
+            .expect("the embedded scenario is valid")
+    }
+
+    fn validate(&self, origin: &str) -> Result<()> {
+        let bad = |field: &str, reason: String| {
+            Err(Error::InvalidInput {
+                field: format!("{origin}: {field}"),
+                reason,
+            })
+        };
+        self.arm().map_err(|e| Error::InvalidInput {
+            field: format!("{origin}: patient"),
+            reason: e.to_string(),
+        })?;
+        let g = &self.grid;
+        if !(g.step.is_finite() && g.step > 0.0) {
+            return bad("grid.step", format!("{} must be a positive number", g.step));
+        }
+        for (name, r) in [("grid.x", g.x), ("grid.y", g.y)] {
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                return bad(name, format!("{r:?} must be finite with min <= max"));
+            }
+        }
+        let cells = ((g.x[1] - g.x[0]) / g.step + 1.0) * ((g.y[1] - g.y[0]) / g.step + 1.0);
+        if cells > 5e6 {
+            return bad(
+                "grid.step",
+                format!("{cells:.0} cells per plane is more than 5,000,000"),
+            );
+        }
+        if self.planes.is_empty() {
+            return bad("plane", "at least one [[plane]] is needed".into());
+        }
+        for (i, p) in self.planes.iter().enumerate() {
+            match (p.z, p.z_arm_lengths) {
+                (Some(z), None) | (None, Some(z)) if z.is_finite() => {}
+                _ => {
+                    return bad(
+                        &format!("plane[{i}] ('{}')", p.name),
+                        "give exactly one finite z or z_arm_lengths".into(),
+                    )
+                }
+            }
+            if self.planes[..i].iter().any(|q| q.name == p.name) {
+                return bad(
+                    &format!("plane[{i}].name"),
+                    format!("'{}' is used twice", p.name),
+                );
+            }
+        }
+        for (i, b) in self.exclusions.iter().enumerate() {
+            for (axis, r) in [("x", b.x), ("y", b.y), ("z", b.z)] {
+                if r[0].is_nan() || r[1].is_nan() || r[0] > r[1] {
+                    return bad(
+                        &format!("exclusion[{i}].{axis}"),
+                        format!("{r:?} must have min <= max"),
+                    );
+                }
+            }
+        }
+        if self.objectives.is_empty() {
+            return bad("objectives", "at least one objective is needed".into());
+        }
+        for (i, o) in self.objectives.iter().enumerate() {
+            match (o.kind.as_str(), o.weight) {
+                ("velocity" | "force", None) => {}
+                ("weighted", Some(w)) if (0.0..=1.0).contains(&w) => {}
+                ("weighted", _) => {
+                    return bad(
+                        &format!("objectives[{i}].weight"),
+                        "weighted needs a weight in [0, 1]".into(),
+                    )
+                }
+                ("velocity" | "force", Some(_)) => {
+                    return bad(
+                        &format!("objectives[{i}].weight"),
+                        "only for kind = \"weighted\"".into(),
+                    )
+                }
+                (k, _) => {
+                    return bad(
+                        &format!("objectives[{i}].kind"),
+                        format!("'{k}' is not velocity, force or weighted"),
+                    )
+                }
+            }
+        }
+        let c = self.station.closure_tolerance_m;
+        if !(c.is_finite() && c > 0.0) {
+            return bad(
+                "station.closure_tolerance_m",
+                format!("{c} must be a positive number"),
+            );
+        }
+        let r = &self.refine;
+        if !(r.x_tolerance > 0.0 && r.f_tolerance > 0.0)
+            || r.max_iterations == 0
+            || r.max_evaluations == 0
+        {
+            return bad("refine", "tolerances and caps must be positive".into());
+        }
+        Ok(())
+    }
+
+    /// The patient's arm.
+    pub fn arm(&self) -> kinematics::Result<HumanArm> {
+        let lengths = match self.patient.arm_lengths {
+            Some([a, f, h]) => SegmentLengths::new(a, f, h)?,
+            None => SegmentLengths::from_height(self.patient.height)?,
+        };
+        Ok(HumanArm {
+            lengths,
+            side: self.patient.side,
+        })
+    }
+
+    /// Station options.
+    pub fn station_options(&self) -> StationOptions {
+        StationOptions {
+            convention: self.station.convention,
+            ik_policy: self.station.ik_policy,
+            closure_tolerance: self.station.closure_tolerance_m,
+            ..StationOptions::default()
+        }
+    }
+
+    /// The planes with their heights resolved.
+    pub fn planes(&self) -> Vec<Plane> {
+        let arm = self.arm().map(|a| a.lengths.arm).unwrap_or(0.0);
+        self.planes
+            .iter()
+            .map(|p| Plane {
+                name: p.name.clone(),
+                z: p.z.unwrap_or_else(|| p.z_arm_lengths.unwrap_or(0.0) * arm),
+            })
+            .collect()
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> GridSpec {
+        GridSpec {
+            x: (self.grid.x[0], self.grid.x[1]),
+            y: (self.grid.y[0], self.grid.y[1]),
+            step: self.grid.step,
+        }
+    }
+
+    /// The exclusion zones.
+    pub fn exclusions(&self) -> Vec<ExclusionBox> {
+        self.exclusions
+            .iter()
+            .map(|b| ExclusionBox {
+                x: (b.x[0], b.x[1]),
+                y: (b.y[0], b.y[1]),
+                z: (b.z[0], b.z[1]),
+            })
+            .collect()
+    }
+
+    /// The objectives.
+    pub fn objectives(&self) -> Vec<NamedObjective> {
+        self.objectives
+            .iter()
+            .map(|o| NamedObjective {
+                name: o.kind.clone(),
+                objective: match o.kind.as_str() {
+                    "velocity" => Objective::Velocity,
+                    "force" => Objective::Force,
+                    _ => Objective::Weighted(o.weight.unwrap_or(0.5)),
+                },
+            })
+            .collect()
+    }
+
+    /// Refinement settings, `None` when disabled.
+    pub fn refine(&self) -> Option<RefineOptions> {
+        let r = &self.refine;
+        r.enabled.then(|| RefineOptions {
+            nelder_mead: NelderMeadOptions {
+                x_tolerance: r.x_tolerance,
+                f_tolerance: r.f_tolerance,
+                max_iterations: Some(r.max_iterations),
+                max_evaluations: Some(r.max_evaluations),
+                ..NelderMeadOptions::default()
+            },
+            starts: r.starts.max(1),
+            bounds: r.bounds.as_ref().map(|b| Bounds {
+                x: (b.x[0], b.x[1]),
+                y: (b.y[0], b.y[1]),
+                z: (b.z[0], b.z[1]),
+            }),
+        })
+    }
+}
