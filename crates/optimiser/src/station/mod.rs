@@ -128,13 +128,14 @@ pub struct PoseScore {
     pub label: &'static str,
     /// Whether the robot reached the hand within the closure tolerance.
     pub closed: bool,
-    /// Distance robot tool – hand (m).
+    /// Distance robot tool – hand (m); for a hand beyond the robot's reach (not solved), the
+    /// lower bound `distance − reach`.
     pub gap_m: f64,
     /// Velocity index (0 when not closed).
     pub velocity: f64,
     /// Force index (0 when not closed).
     pub force: f64,
-    /// Robot joint values (rad).
+    /// Robot joint values (rad); the seed for a hand beyond the robot's reach (not solved).
     pub robot_q: Vec<f64>,
     /// The closed-form branch the configuration lies on, when labelled and matched.
     pub branch: Option<Branch>,
@@ -168,6 +169,7 @@ pub struct Station {
     robot: Chain,
     solver: Option<UrSolver>,
     robot_reach: f64,
+    reach_bound: f64,
     poses: Vec<HumanPose>,
     options: StationOptions,
 }
@@ -283,6 +285,7 @@ impl Station {
         }
         Ok(Self {
             robot_reach: reach(&robot),
+            reach_bound: reach_bound(&robot),
             robot,
             solver,
             poses,
@@ -333,6 +336,21 @@ impl Station {
         for hp in &self.poses {
             // The target in a frame at the base position (the robot chain sits at the origin).
             let target = shift * hp.robot_target;
+            // Beyond the chain's total link length (plus the closure tolerance) no configuration
+            // can close the chain: skip the solve, the pose scores 0 either way.
+            if target.translation.vector.norm() > self.reach_bound + self.options.closure_tolerance
+            {
+                poses.push(PoseScore {
+                    label: hp.label,
+                    closed: false,
+                    gap_m: target.translation.vector.norm() - self.reach_bound,
+                    velocity: 0.0,
+                    force: 0.0,
+                    robot_q: self.options.robot_seed.to_vec(),
+                    branch: None,
+                });
+                continue;
+            }
             let (q, branch) = self.robot_ik(&target, hp)?;
             let tool = self.robot.jacobian_into(&q, &mut jac)?;
             let gap = (tool.translation.vector - target.translation.vector).norm();
@@ -417,6 +435,21 @@ impl Station {
             None => (seed.to_vec(), None),
         })
     }
+}
+
+/// An upper bound on the distance from the base origin to the tool: the sum of every fixed
+/// offset along the chain (a prismatic joint adds its largest travel, infinite if unlimited).
+pub fn reach_bound(chain: &Chain) -> f64 {
+    let mut r = chain.flange().translation.vector.norm() + chain.tool().translation.vector.norm();
+    for j in chain.joints() {
+        r += j.origin.translation.vector.norm();
+        if j.kind == kinematics::JointKind::Prismatic {
+            r += j.limits.map_or(f64::INFINITY, |l| {
+                l.lower.abs().max(l.upper.abs()) + j.offset.abs()
+            });
+        }
+    }
+    r
 }
 
 /// The robot's target for a hand pose: the hand's position, rotation columns `(−o, −n, −a)`.

@@ -1,0 +1,52 @@
+//! The whole default scenario (human IK, both planes, both indices, refinement), on one thread
+//! and on every core, with the `seeded` and `best` policies.
+//!
+//! `cargo bench -p optimiser --bench layout`. Targets on a 2-core machine: `seeded` ≤ 150 ms,
+//! `best` ≤ 30 ms, ≥ 1.7× faster on 2 threads than on 1.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use kinematics::preset;
+use optimiser::layout::{optimise, LayoutProblem};
+use optimiser::scenario::Scenario;
+use optimiser::station::{IkPolicy, Station};
+
+fn whole_scenario(policy: IkPolicy) {
+    let mut sc = Scenario::thesis();
+    sc.station.ik_policy = policy;
+    let station = Station::new(
+        &sc.arm().unwrap(),
+        preset::load(&sc.robot.preset).unwrap(),
+        sc.station_options(),
+    )
+    .unwrap();
+    let problem = LayoutProblem {
+        station: &station,
+        planes: sc.planes(),
+        grid: sc.grid(),
+        exclusions: sc.exclusions(),
+        objectives: sc.objectives(),
+        refine: sc.refine(),
+    };
+    optimise(&problem, &|| {}).unwrap();
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("default_scenario");
+    g.sample_size(10);
+    let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+    for (policy, name) in [(IkPolicy::Seeded, "seeded"), (IkPolicy::Best, "best")] {
+        for threads in [1, cores] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            g.bench_function(format!("{name}/{threads}_threads"), |b| {
+                b.iter(|| pool.install(|| whole_scenario(policy)))
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
