@@ -86,9 +86,9 @@ fn grid_optima_match_thesis_table_13() {
             "{plane} {name}: {}",
             o.grid.value
         );
-        for k in 0..2 {
+        for (got, want) in o.grid.base.iter().zip(base).take(2) {
             assert!(
-                (o.grid.base[k] - base[k]).abs() <= cell_tol + 1e-9,
+                (got - want).abs() <= cell_tol + 1e-9,
                 "{plane} {name}: {:?}",
                 o.grid.base
             );
