@@ -5,28 +5,15 @@
 //! `best` ≤ 30 ms, ≥ 1.7× faster on 2 threads than on 1.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use kinematics::preset;
-use optimiser::layout::{optimise, LayoutProblem};
+use optimiser::layout::optimise;
 use optimiser::scenario::Scenario;
-use optimiser::station::{IkPolicy, Station};
+use optimiser::station::IkPolicy;
 
 fn whole_scenario(policy: IkPolicy) {
     let mut sc = Scenario::thesis();
     sc.station.ik_policy = policy;
-    let station = Station::new(
-        &sc.arm().unwrap(),
-        preset::load(&sc.robot.preset).unwrap(),
-        sc.station_options(),
-    )
-    .unwrap();
-    let problem = LayoutProblem {
-        station: &station,
-        planes: sc.planes(),
-        grid: sc.grid(),
-        exclusions: sc.exclusions(),
-        objectives: sc.objectives(),
-        refine: sc.refine(),
-    };
+    let station = sc.station().unwrap();
+    let problem = sc.problem(&station);
     optimise(&problem, &|| {}).unwrap();
 }
 

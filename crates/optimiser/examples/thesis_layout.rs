@@ -1,27 +1,14 @@
 //! Runs the embedded thesis scenario and prints each plane's grid and refined optima.
 //!
 //! `cargo run --release -p optimiser --example thesis_layout`
-use kinematics::preset;
-use optimiser::layout::{optimise, LayoutProblem};
+use optimiser::layout::optimise;
 use optimiser::scenario::Scenario;
-use optimiser::station::Station;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sc = Scenario::thesis();
     let t0 = std::time::Instant::now();
-    let station = Station::new(
-        &sc.arm()?,
-        preset::load(&sc.robot.preset)?,
-        sc.station_options(),
-    )?;
-    let problem = LayoutProblem {
-        station: &station,
-        planes: sc.planes(),
-        grid: sc.grid(),
-        exclusions: sc.exclusions(),
-        objectives: sc.objectives(),
-        refine: sc.refine(),
-    };
+    let station = sc.station()?;
+    let problem = sc.problem(&station);
     for plane in optimise(&problem, &|| {})? {
         for o in &plane.objectives {
             let r = o.refined.as_ref();

@@ -5,9 +5,9 @@
 //! Unknown fields are errors (`deny_unknown_fields`); messages name the file, line and field.
 
 use crate::grid::{ExclusionBox, GridSpec, Plane};
-use crate::layout::{Bounds, NamedObjective, RefineOptions};
+use crate::layout::{Bounds, LayoutProblem, NamedObjective, RefineOptions};
 use crate::nelder_mead::NelderMeadOptions;
-use crate::station::{IkPolicy, Objective, StationOptions};
+use crate::station::{postures, IkPolicy, Objective, Station, StationOptions};
 use crate::{Error, Result};
 use kinematics::human::{HumanArm, SegmentLengths, Side};
 use manipulability::Convention;
@@ -393,6 +393,32 @@ impl Scenario {
             lengths,
             side: self.patient.side,
         })
+    }
+
+    /// The station the scenario describes: the robot preset, and the patient's postures solved
+    /// here or read from `station.human_q`.
+    pub fn station(&self) -> Result<Station> {
+        let arm = self.arm()?;
+        let robot = kinematics::preset::load(&self.robot.preset)?;
+        match &self.station.human_q {
+            Some(path) => {
+                let q = postures::read_csv(path, &arm.chain()?)?;
+                Station::with_postures(&arm, &q, robot, self.station_options())
+            }
+            None => Station::new(&arm, robot, self.station_options()),
+        }
+    }
+
+    /// The layout problem of the scenario for a station built from it.
+    pub fn problem<'a>(&self, station: &'a Station) -> LayoutProblem<'a> {
+        LayoutProblem {
+            station,
+            planes: self.planes(),
+            grid: self.grid(),
+            exclusions: self.exclusions(),
+            objectives: self.objectives(),
+            refine: self.refine(),
+        }
     }
 
     /// Station options.

@@ -1,31 +1,11 @@
 //! The layout optimisation against the thesis (Tables 13–14, SPEC §7), determinism, scenarios.
 
-use kinematics::preset;
-use optimiser::layout::{optimise, LayoutProblem, PlaneResult};
+use optimiser::layout::{optimise, PlaneResult};
 use optimiser::scenario::Scenario;
-use optimiser::station::{postures, Station};
 
 fn run(scenario: &Scenario, threads: usize) -> Vec<PlaneResult> {
-    let arm = scenario.arm().unwrap();
-    let robot = preset::load(&scenario.robot.preset).unwrap();
-    let station = match &scenario.station.human_q {
-        Some(p) => Station::with_postures(
-            &arm,
-            &postures::read_csv(p, &arm.chain().unwrap()).unwrap(),
-            robot,
-            scenario.station_options(),
-        ),
-        None => Station::new(&arm, robot, scenario.station_options()),
-    }
-    .unwrap();
-    let problem = LayoutProblem {
-        station: &station,
-        planes: scenario.planes(),
-        grid: scenario.grid(),
-        exclusions: scenario.exclusions(),
-        objectives: scenario.objectives(),
-        refine: scenario.refine(),
-    };
+    let station = scenario.station().unwrap();
+    let problem = scenario.problem(&station);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

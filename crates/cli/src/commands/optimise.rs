@@ -9,7 +9,6 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::{self, LayoutProblem, Optimum, PlaneResult};
 use optimiser::scenario::Scenario;
-use optimiser::station::{postures, Station};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -97,28 +96,14 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
     if let Some(p) = args.ik_policy {
         scenario.station.ik_policy = p.into();
     }
-    let arm = scenario
+    scenario
         .arm()
         .map_err(|e| CliError::input(format!("--height / patient: {e}")))?;
-    let robot = load_preset(&scenario.robot.preset)?;
-    let options = scenario.station_options();
-    let station = match &scenario.station.human_q {
-        Some(path) => {
-            let q = postures::read_csv(path, &arm.chain()?)
-                .map_err(|e| CliError::input(e.to_string()))?;
-            Station::with_postures(&arm, &q, robot, options)
-        }
-        None => Station::new(&arm, robot, options),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
-    let problem = LayoutProblem {
-        station: &station,
-        planes: scenario.planes(),
-        grid: scenario.grid(),
-        exclusions: scenario.exclusions(),
-        objectives: scenario.objectives(),
-        refine: scenario.refine(),
-    };
+    load_preset(&scenario.robot.preset)?;
+    let station = scenario
+        .station()
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let problem = scenario.problem(&station);
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = args.threads {
         if n == 0 {
