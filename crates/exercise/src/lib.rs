@@ -1,0 +1,30 @@
+//! The rehabilitation exercise of seed 004 (SPEC §9): the EASY/MEDIUM/HARD assist/resist force
+//! law with its variable-stiffness cone, a simulated subject on an admittance-controlled handle,
+//! session logs as MCAP (they open in Foxglove), and the clinical metrics read back from logs.
+//!
+//! * [`law`] — the robot's force for a handle position and a patient force (pure function).
+//! * [`subject`] — a model of a person reaching: minimum-jerk intent, strength cap, lateral
+//!   wander, tremor. A model, not a person: see its documentation for what it leaves out.
+//! * [`session`] — phases, repetitions and the 500 Hz admittance plant, streaming [`Sample`]s
+//!   to a [`session::SampleSink`].
+//! * [`log`] — the MCAP writer (zstd chunks, JSON messages with JSON schemas) and the
+//!   [`log::read_session`] reader, which parses bytes it is given and does no I/O of its own.
+//! * [`report`] — per-repetition and per-mode metrics (seed 004 Tables 2–4).
+//! * [`rtde`] — a recorded session from the cobot's RTDE CSV log, as the same samples.
+#![warn(missing_docs)]
+
+pub mod config;
+mod error;
+pub mod law;
+pub mod log;
+pub mod report;
+pub mod rtde;
+pub mod session;
+pub mod subject;
+
+pub use config::{ExerciseConfig, Mode, Phase};
+pub use error::{Error, Result};
+pub use session::Sample;
+
+/// 3-vector, `f64`.
+pub type Vector3 = nalgebra::Vector3<f64>;

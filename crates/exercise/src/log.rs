@@ -1,0 +1,454 @@
+//! Session logs as MCAP: zstd-compressed chunks, JSON messages with JSON schemas, so that the
+//! file opens in Foxglove; and the reader that turns a log's bytes back into samples.
+//!
+//! | topic | schema | content |
+//! |---|---|---|
+//! | `/handle/pose` | `foxglove.PoseInFrame` | tip position, identity orientation, frame `robot` |
+//! | `/patient/force` | `rehab.Vector3Stamped` | patient force on the handle (N) |
+//! | `/robot/force` | `rehab.Vector3Stamped` | robot force on the handle (N) |
+//! | `/exercise/state` | `rehab.ExerciseState` | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
+//! | `/exercise/events` | `rehab.ExerciseEvent` | phase transitions |
+//! | `/exercise/config` | `rehab.ExerciseConfig` | the configuration, subject and seed, once at the start |
+//!
+//! Every message is stamped with simulation time (log and publish time, and the `timestamp`
+//! field). Nothing depends on the wall clock, so the same session gives the same bytes.
+
+use crate::session::{Sample, SampleSink, SessionOutcome};
+use crate::subject::SubjectParams;
+use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
+use mcap::records::MessageHeader;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::io::{Seek, Write};
+use std::path::Path;
+
+/// Topic of the handle pose.
+pub const TOPIC_POSE: &str = "/handle/pose";
+/// Topic of the patient force.
+pub const TOPIC_PATIENT_FORCE: &str = "/patient/force";
+/// Topic of the robot force.
+pub const TOPIC_ROBOT_FORCE: &str = "/robot/force";
+/// Topic of the exercise state.
+pub const TOPIC_STATE: &str = "/exercise/state";
+/// Topic of the phase transitions.
+pub const TOPIC_EVENTS: &str = "/exercise/events";
+/// Topic of the configuration.
+pub const TOPIC_CONFIG: &str = "/exercise/config";
+
+const POSE_SCHEMA: &str = r#"{"title":"foxglove.PoseInFrame","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0}}},"frame_id":{"type":"string"},"pose":{"type":"object","properties":{"position":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"orientation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}"#;
+const VECTOR_SCHEMA: &str = r#"{"title":"rehab.Vector3Stamped","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"frame_id":{"type":"string"},"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}}"#;
+const STATE_SCHEMA: &str = r#"{"title":"rehab.ExerciseState","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"phase":{"type":"string","enum":["hold","guided","return","done"]},"repetition":{"type":"integer"},"mode":{"type":"string","enum":["easy","medium","hard"]},"dist_m":{"type":"number"},"d_m":{"type":"number"},"k_n_per_m":{"type":"number"},"f_parallel_n":{"type":"number"},"f_perp_n":{"type":"number"},"saturated":{"type":"boolean"}}}"#;
+const EVENT_SCHEMA: &str = r#"{"title":"rehab.ExerciseEvent","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"from":{"type":"string"},"to":{"type":"string"},"repetition":{"type":"integer"}}}"#;
+const CONFIG_SCHEMA: &str = r#"{"title":"rehab.ExerciseConfig","type":"object","properties":{"timestamp":{"type":"object"},"config":{"type":"object"},"subject":{"type":"object"},"seed":{"type":"integer"}}}"#;
+
+/// Options of the writer (builder style).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LogOptions {
+    /// Log every `n`-th control step (1 = every step, 500 Hz at the default rate).
+    pub every: u32,
+    /// zstd level.
+    pub zstd_level: u32,
+}
+
+impl Default for LogOptions {
+    fn default() -> Self {
+        Self {
+            every: 1,
+            zstd_level: 3,
+        }
+    }
+}
+
+impl LogOptions {
+    /// Log every `n`-th step.
+    pub fn every(mut self, n: u32) -> Self {
+        self.every = n.max(1);
+        self
+    }
+}
+
+/// A [`SampleSink`] writing MCAP to any `Write + Seek`.
+pub struct McapSink<W: Write + Seek> {
+    writer: mcap::Writer<W>,
+    channels: [u16; 6],
+    sequence: u32,
+    step: u64,
+    options: LogOptions,
+    mode: &'static str,
+    buf: Vec<u8>,
+}
+
+impl<W: Write + Seek> McapSink<W> {
+    /// Starts a log on `w`.
+    pub fn new(w: W, options: LogOptions) -> Result<Self> {
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(options.zstd_level)
+            .profile("")
+            .library(concat!("rehab-layout exercise ", env!("CARGO_PKG_VERSION")))
+            .create(w)?;
+        let mut channels = [0u16; 6];
+        let specs = [
+            (TOPIC_POSE, "foxglove.PoseInFrame", POSE_SCHEMA),
+            (TOPIC_PATIENT_FORCE, "rehab.Vector3Stamped", VECTOR_SCHEMA),
+            (TOPIC_ROBOT_FORCE, "rehab.Vector3Stamped", VECTOR_SCHEMA),
+            (TOPIC_STATE, "rehab.ExerciseState", STATE_SCHEMA),
+            (TOPIC_EVENTS, "rehab.ExerciseEvent", EVENT_SCHEMA),
+            (TOPIC_CONFIG, "rehab.ExerciseConfig", CONFIG_SCHEMA),
+        ];
+        let mut schema_ids = BTreeMap::new();
+        for (i, (topic, name, schema)) in specs.iter().enumerate() {
+            let sid = match schema_ids.get(name) {
+                Some(id) => *id,
+                None => {
+                    let id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
+                    schema_ids.insert(*name, id);
+                    id
+                }
+            };
+            channels[i] = writer.add_channel(sid, topic, "json", &BTreeMap::new())?;
+        }
+        Ok(Self {
+            writer,
+            channels,
+            sequence: 0,
+            step: 0,
+            options,
+            mode: "easy",
+            buf: Vec::with_capacity(512),
+        })
+    }
+
+    /// Finishes the file (summary, indexes) and returns the inner writer.
+    pub fn finish(mut self) -> Result<W> {
+        self.writer.finish()?;
+        Ok(self.writer.into_inner())
+    }
+
+    fn put(&mut self, channel: usize, t: f64) -> Result<()> {
+        let ns = (t * 1e9).round() as u64;
+        self.sequence += 1;
+        let header = MessageHeader {
+            channel_id: self.channels[channel],
+            sequence: self.sequence,
+            log_time: ns,
+            publish_time: ns,
+        };
+        self.writer.write_to_known_channel(&header, &self.buf)?;
+        Ok(())
+    }
+}
+
+fn stamp(buf: &mut Vec<u8>, t: f64) {
+    let ns = (t * 1e9).round() as u64;
+    let _ = write!(
+        buf,
+        r#""timestamp":{{"sec":{},"nsec":{}}}"#,
+        ns / 1_000_000_000,
+        ns % 1_000_000_000
+    );
+}
+
+fn vector(buf: &mut Vec<u8>, t: f64, v: &Vector3) {
+    buf.clear();
+    buf.push(b'{');
+    stamp(buf, t);
+    let _ = write!(
+        buf,
+        r#","frame_id":"robot","x":{},"y":{},"z":{}}}"#,
+        v.x, v.y, v.z
+    );
+}
+
+impl<W: Write + Seek> SampleSink for McapSink<W> {
+    fn begin(&mut self, config: &ExerciseConfig, subject: &SubjectParams, seed: u64) -> Result<()> {
+        self.mode = config.mode.as_str();
+        self.buf.clear();
+        self.buf.push(b'{');
+        stamp(&mut self.buf, 0.0);
+        let body = serde_json::json!({ "config": config, "subject": subject, "seed": seed });
+        let text = serde_json::to_string(&body).expect("serialisable");
+        self.buf.push(b',');
+        self.buf.extend_from_slice(&text.as_bytes()[1..]);
+        self.put(5, 0.0)
+    }
+
+    fn sample(&mut self, s: &Sample) -> Result<()> {
+        let log = self.step % self.options.every as u64 == 0 || s.phase == Phase::Done;
+        self.step += 1;
+        if !log {
+            return Ok(());
+        }
+        let b = &mut self.buf;
+        b.clear();
+        b.push(b'{');
+        stamp(b, s.t);
+        let p = s.position;
+        let _ = write!(
+            b,
+            r#","frame_id":"robot","pose":{{"position":{{"x":{},"y":{},"z":{}}},"orientation":{{"x":0,"y":0,"z":0,"w":1}}}}}}"#,
+            p.x, p.y, p.z
+        );
+        self.put(0, s.t)?;
+        vector(&mut self.buf, s.t, &s.f_patient);
+        self.put(1, s.t)?;
+        vector(&mut self.buf, s.t, &s.f_robot);
+        self.put(2, s.t)?;
+        let b = &mut self.buf;
+        b.clear();
+        b.push(b'{');
+        stamp(b, s.t);
+        let l = &s.law;
+        let _ = write!(
+            b,
+            r#","phase":"{}","repetition":{},"mode":"{}","dist_m":{},"d_m":{},"k_n_per_m":{},"f_parallel_n":{},"f_perp_n":{},"saturated":{}}}"#,
+            s.phase.as_str(),
+            s.repetition,
+            self.mode,
+            l.dist,
+            l.d,
+            l.k,
+            l.f_parallel,
+            l.f_perp,
+            l.saturated
+        );
+        self.put(3, s.t)
+    }
+
+    fn event(&mut self, t: f64, from: Phase, to: Phase, repetition: u32) -> Result<()> {
+        let b = &mut self.buf;
+        b.clear();
+        b.push(b'{');
+        stamp(b, t);
+        let _ = write!(
+            b,
+            r#","from":"{}","to":"{}","repetition":{}}}"#,
+            from.as_str(),
+            to.as_str(),
+            repetition
+        );
+        self.put(4, t)
+    }
+}
+
+/// Simulates a session into an MCAP file, atomically: the log is written to a temporary file
+/// in the same folder and renamed only when complete, so an interrupted run leaves no half
+/// file under the final name.
+pub fn simulate_to_file(
+    path: &Path,
+    config: &ExerciseConfig,
+    subject: &SubjectParams,
+    seed: u64,
+    options: LogOptions,
+) -> Result<SessionOutcome> {
+    write_atomically(path, |file| {
+        let mut sink = McapSink::new(std::io::BufWriter::new(file), options)?;
+        let outcome = crate::session::simulate(config, subject, seed, &mut sink)?;
+        let mut w = sink.finish()?;
+        w.flush().map_err(|e| io_err(path, e))?;
+        Ok(outcome)
+    })
+}
+
+/// Runs `fill` on a temporary file beside `path`, then renames it to `path`.
+pub fn write_atomically<T>(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> Result<T>,
+) -> Result<T> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".rehab-layout-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(|e| io_err(path, e))?;
+    let value = fill(tmp.as_file_mut())?;
+    tmp.as_file().sync_all().map_err(|e| io_err(path, e))?;
+    tmp.persist(path).map_err(|e| io_err(path, e.error))?;
+    Ok(value)
+}
+
+fn io_err(path: &Path, source: std::io::Error) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// One logged instant, joined from the pose, force and state messages of one timestamp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoggedSample {
+    /// Time (s).
+    pub t: f64,
+    /// Tip position (m).
+    pub position: Vector3,
+    /// Patient force (N).
+    pub f_patient: Vector3,
+    /// Robot force (N).
+    pub f_robot: Vector3,
+    /// Phase.
+    pub phase: Phase,
+    /// Repetition.
+    pub repetition: u32,
+    /// Saturation active.
+    pub saturated: bool,
+}
+
+/// A log read back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SessionLog {
+    /// The configuration logged at the start.
+    pub config: ExerciseConfig,
+    /// The samples, in time order.
+    pub samples: Vec<LoggedSample>,
+    /// Messages read.
+    pub messages: usize,
+}
+
+#[derive(Deserialize)]
+struct PosePosition {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+#[derive(Deserialize)]
+struct PoseBody {
+    position: PosePosition,
+}
+
+#[derive(Deserialize)]
+struct PoseMsg {
+    pose: PoseBody,
+}
+
+#[derive(Deserialize)]
+struct VectorMsg {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+#[derive(Deserialize)]
+struct StateMsg<'a> {
+    phase: &'a str,
+    repetition: u32,
+    saturated: bool,
+}
+
+#[derive(Deserialize)]
+struct ConfigMsg {
+    config: ExerciseConfig,
+}
+
+#[derive(Default)]
+struct Partial {
+    position: Option<Vector3>,
+    f_patient: Option<Vector3>,
+    f_robot: Option<Vector3>,
+    state: Option<(Phase, u32, bool)>,
+}
+
+/// Parses a session log from its bytes; `origin` names it in errors. Does no I/O.
+///
+/// # Returns
+/// An error for bytes that are not MCAP or are truncated, a log without the configuration or
+/// one of the pose/force/state channels, or a message that does not parse.
+pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
+    let bad = |reason: String| Error::BadInput {
+        origin: origin.to_string(),
+        reason,
+    };
+    let stream = mcap::MessageStream::new(bytes)
+        .map_err(|e| bad(format!("not a readable MCAP file: {e}")))?;
+    let mut config = None;
+    let mut by_time: BTreeMap<u64, Partial> = BTreeMap::new();
+    let mut seen = [false; 4];
+    let mut messages = 0;
+    for m in stream {
+        let m = m.map_err(|e| bad(format!("corrupt or truncated MCAP: {e}")))?;
+        messages += 1;
+        let data: &[u8] = &m.data;
+        let parse_err = |e: serde_json::Error| {
+            bad(format!(
+                "message on {} at {} ns: {e}",
+                m.channel.topic, m.log_time
+            ))
+        };
+        match m.channel.topic.as_str() {
+            TOPIC_CONFIG => {
+                config = Some(
+                    serde_json::from_slice::<ConfigMsg>(data)
+                        .map_err(parse_err)?
+                        .config,
+                )
+            }
+            TOPIC_POSE => {
+                let p: PoseMsg = serde_json::from_slice(data).map_err(parse_err)?;
+                by_time.entry(m.log_time).or_default().position = Some(Vector3::new(
+                    p.pose.position.x,
+                    p.pose.position.y,
+                    p.pose.position.z,
+                ));
+                seen[0] = true;
+            }
+            TOPIC_PATIENT_FORCE | TOPIC_ROBOT_FORCE => {
+                let v: VectorMsg = serde_json::from_slice(data).map_err(parse_err)?;
+                let e = by_time.entry(m.log_time).or_default();
+                if m.channel.topic == TOPIC_PATIENT_FORCE {
+                    e.f_patient = Some(Vector3::new(v.x, v.y, v.z));
+                    seen[1] = true;
+                } else {
+                    e.f_robot = Some(Vector3::new(v.x, v.y, v.z));
+                    seen[2] = true;
+                }
+            }
+            TOPIC_STATE => {
+                let s: StateMsg = serde_json::from_slice(data).map_err(parse_err)?;
+                let phase = Phase::parse(s.phase)
+                    .ok_or_else(|| bad(format!("unknown phase '{}'", s.phase)))?;
+                by_time.entry(m.log_time).or_default().state =
+                    Some((phase, s.repetition, s.saturated));
+                seen[3] = true;
+            }
+            _ => {}
+        }
+    }
+    let config =
+        config.ok_or_else(|| bad(format!("no {TOPIC_CONFIG} message: not an exercise log")))?;
+    for (i, topic) in [
+        TOPIC_POSE,
+        TOPIC_PATIENT_FORCE,
+        TOPIC_ROBOT_FORCE,
+        TOPIC_STATE,
+    ]
+    .iter()
+    .enumerate()
+    {
+        if !seen[i] {
+            return Err(bad(format!("no messages on {topic}")));
+        }
+    }
+    let samples = by_time
+        .into_iter()
+        .filter_map(|(ns, p)| {
+            let (phase, repetition, saturated) = p.state?;
+            Some(LoggedSample {
+                t: ns as f64 * 1e-9,
+                position: p.position?,
+                f_patient: p.f_patient?,
+                f_robot: p.f_robot.unwrap_or_else(Vector3::zeros),
+                phase,
+                repetition,
+                saturated,
+            })
+        })
+        .collect();
+    Ok(SessionLog {
+        config,
+        samples,
+        messages,
+    })
+}

@@ -1,0 +1,165 @@
+//! Clinical metrics of a session (seed 004 §3, Tables 2–4), computed from a log read back.
+
+use crate::law::Line;
+use crate::log::SessionLog;
+use crate::{Mode, Phase};
+use serde::Serialize;
+
+/// Metrics of one repetition (its guided phase).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RepetitionMetrics {
+    /// 1-based.
+    pub repetition: u32,
+    /// Duration of the guided phase (s).
+    pub duration_s: f64,
+    /// Mean distance of the tip from line `r` (m): the trajectory error of Table 2.
+    pub mean_error_m: f64,
+    /// Largest distance from `r` (m).
+    pub max_error_m: f64,
+    /// Patient force along `r` (N): mean, min, max (Tables 3–4; negative = braking).
+    pub force_parallel_mean_n: f64,
+    /// Minimum of the patient force along `r` (N).
+    pub force_parallel_min_n: f64,
+    /// Maximum of the patient force along `r` (N).
+    pub force_parallel_max_n: f64,
+    /// Mean magnitude of the robot force (N).
+    pub robot_force_mean_n: f64,
+    /// Largest robot force (N).
+    pub robot_force_max_n: f64,
+    /// Time with the robot force saturated (s).
+    pub saturated_s: f64,
+}
+
+/// Metrics of a session.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SessionMetrics {
+    /// Mode of the session.
+    pub mode: Mode,
+    /// One entry per repetition.
+    pub repetitions: Vec<RepetitionMetrics>,
+}
+
+/// Computes the metrics of every repetition of a logged session.
+///
+/// # Behavior
+/// Each repetition's guided samples are taken in time order; each sample stands for the
+/// interval to the next logged one (so decimated logs give the same durations). The
+/// trajectory error is recomputed from the positions and the logged `P_i`, `P_f`.
+pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
+    let line = Line::new(log.config.start(), log.config.target());
+    let mut reps: Vec<RepetitionMetrics> = Vec::new();
+    let s = &log.samples;
+    let mut i = 0;
+    while i < s.len() {
+        if s[i].phase != Phase::Guided {
+            i += 1;
+            continue;
+        }
+        let rep = s[i].repetition;
+        let start = i;
+        while i < s.len() && s[i].phase == Phase::Guided && s[i].repetition == rep {
+            i += 1;
+        }
+        let seg = &s[start..i];
+        let end_t = s.get(i).map_or(seg[seg.len() - 1].t, |n| n.t);
+        let (mut w_sum, mut err_sum, mut err_max) = (0.0, 0.0, 0.0f64);
+        let (mut f_sum, mut f_min, mut f_max) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut r_sum, mut r_max, mut sat) = (0.0, 0.0f64, 0.0);
+        for (k, x) in seg.iter().enumerate() {
+            let next_t = seg.get(k + 1).map_or(end_t, |n| n.t);
+            let w = (next_t - x.t).max(0.0);
+            let (err, fpar) = match &line {
+                Some(l) => (l.locate(&x.position).0, x.f_patient.dot(&l.dir)),
+                None => (0.0, 0.0),
+            };
+            let fr = x.f_robot.norm();
+            w_sum += w;
+            err_sum += w * err;
+            err_max = err_max.max(err);
+            f_sum += w * fpar;
+            f_min = f_min.min(fpar);
+            f_max = f_max.max(fpar);
+            r_sum += w * fr;
+            r_max = r_max.max(fr);
+            if x.saturated {
+                sat += w;
+            }
+        }
+        let mean = |v: f64| if w_sum > 0.0 { v / w_sum } else { 0.0 };
+        reps.push(RepetitionMetrics {
+            repetition: rep,
+            duration_s: end_t - seg[0].t,
+            mean_error_m: mean(err_sum),
+            max_error_m: err_max,
+            force_parallel_mean_n: mean(f_sum),
+            force_parallel_min_n: f_min,
+            force_parallel_max_n: f_max,
+            robot_force_mean_n: mean(r_sum),
+            robot_force_max_n: r_max,
+            saturated_s: sat,
+        });
+    }
+    SessionMetrics {
+        mode: log.config.mode,
+        repetitions: reps,
+    }
+}
+
+/// Mean and sample standard deviation.
+pub fn mean_std(values: &[f64]) -> (f64, f64) {
+    if values.is_empty() {
+        return (0.0, 0.0);
+    }
+    let m = values.iter().sum::<f64>() / values.len() as f64;
+    let s = if values.len() > 1 {
+        (values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (values.len() - 1) as f64).sqrt()
+    } else {
+        0.0
+    };
+    (m, s)
+}
+
+/// The cohort summary of one mode, in the shape of seed 004 Tables 2–4: across subjects, the
+/// mean ± std of each subject's mean trajectory error and of each subject's mean, min and max
+/// longitudinal force (all repetitions pooled per subject).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ModeSummary {
+    /// The mode.
+    pub mode: Mode,
+    /// Subjects.
+    pub subjects: usize,
+    /// Trajectory error (m): mean, std.
+    pub error_m: (f64, f64),
+    /// Mean longitudinal force (N): mean, std.
+    pub force_mean_n: (f64, f64),
+    /// Min longitudinal force (N): mean, std.
+    pub force_min_n: (f64, f64),
+    /// Max longitudinal force (N): mean, std.
+    pub force_max_n: (f64, f64),
+    /// Mean repetition duration (s): mean, std.
+    pub duration_s: (f64, f64),
+}
+
+/// Summarises sessions of one mode (one per subject).
+pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
+    let per_subject =
+        |f: &dyn Fn(&RepetitionMetrics) -> f64, pool: &dyn Fn(&[f64]) -> f64| -> Vec<f64> {
+            sessions
+                .iter()
+                .filter(|s| !s.repetitions.is_empty())
+                .map(|s| pool(&s.repetitions.iter().map(f).collect::<Vec<_>>()))
+                .collect()
+        };
+    let avg = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    ModeSummary {
+        mode,
+        subjects: sessions.len(),
+        error_m: mean_std(&per_subject(&|r| r.mean_error_m, &avg)),
+        force_mean_n: mean_std(&per_subject(&|r| r.force_parallel_mean_n, &avg)),
+        force_min_n: mean_std(&per_subject(&|r| r.force_parallel_min_n, &min)),
+        force_max_n: mean_std(&per_subject(&|r| r.force_parallel_max_n, &max)),
+        duration_s: mean_std(&per_subject(&|r| r.duration_s, &avg)),
+    }
+}

@@ -1,0 +1,200 @@
+//! Import of a recorded session from the cobot's RTDE CSV log.
+//!
+//! Columns used (others are ignored; the delimiter — comma, semicolon or blank — is detected
+//! from the header): `timestamp` (s), `actual_TCP_pose_0..2` (tip position, m; `_3..5`, the
+//! rotation vector, must be present but is not used), `actual_TCP_force_0..2` (the force on the
+//! tool, taken as the patient's force, N; `_3..5` torques unused).
+//!
+//! The phases are recovered with the exercise's own rules: HOLD until `|F_p| > F_t`, GUIDED until
+//! the tip is within the arrival tolerance of `P_f`, RETURN until it is back within the same
+//! tolerance of `P_i`. The robot force is the one the force law commands for the recorded
+//! position and force (during HOLD, the holding force `−F_p`; during RETURN, not recorded: 0).
+
+use crate::law::{self, Line};
+use crate::session::{Sample, SampleSink};
+use crate::subject::SubjectParams;
+use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
+
+/// The columns the importer needs.
+pub const REQUIRED_COLUMNS: [&str; 13] = [
+    "timestamp",
+    "actual_TCP_pose_0",
+    "actual_TCP_pose_1",
+    "actual_TCP_pose_2",
+    "actual_TCP_pose_3",
+    "actual_TCP_pose_4",
+    "actual_TCP_pose_5",
+    "actual_TCP_force_0",
+    "actual_TCP_force_1",
+    "actual_TCP_force_2",
+    "actual_TCP_force_3",
+    "actual_TCP_force_4",
+    "actual_TCP_force_5",
+];
+
+/// One recorded row: time (s), tip position (m), force on the tool (N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RtdeRow {
+    /// Time since the start of the recording (s).
+    pub t: f64,
+    /// Tip position (m).
+    pub position: Vector3,
+    /// Force on the tool (N).
+    pub force: Vector3,
+}
+
+/// Parses RTDE CSV text; `origin` names the file in errors (with the line and column).
+pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
+    let bad = |reason: String| Error::BadInput {
+        origin: origin.to_string(),
+        reason,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| bad("empty file: no header line".into()))?;
+    let delim: Option<char> = if header.contains(',') {
+        Some(',')
+    } else if header.contains(';') {
+        Some(';')
+    } else {
+        None
+    };
+    let split = |l: &str| -> Vec<String> {
+        match delim {
+            Some(d) => l.split(d).map(|c| c.trim().to_string()).collect(),
+            None => l.split_whitespace().map(str::to_string).collect(),
+        }
+    };
+    let names = split(header);
+    let mut idx = [0usize; 13];
+    for (k, col) in REQUIRED_COLUMNS.iter().enumerate() {
+        idx[k] = names.iter().position(|n| n == col).ok_or_else(|| {
+            bad(format!(
+                "missing column '{col}' (needs {})",
+                REQUIRED_COLUMNS.join(", ")
+            ))
+        })?;
+    }
+    let mut rows = Vec::new();
+    let mut t0 = None;
+    for (i, line) in lines {
+        let cells = split(line);
+        let get = |k: usize| -> Result<f64> {
+            let c = cells
+                .get(idx[k])
+                .ok_or_else(|| bad(format!("line {}: too few columns", i + 1)))?;
+            let v: f64 = c.parse().map_err(|_| {
+                bad(format!(
+                    "line {}: column '{}' = '{c}' is not a number",
+                    i + 1,
+                    REQUIRED_COLUMNS[k]
+                ))
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(format!(
+                    "line {}: column '{}' is not finite",
+                    i + 1,
+                    REQUIRED_COLUMNS[k]
+                )))
+            }
+        };
+        let t = get(0)?;
+        let start = *t0.get_or_insert(t);
+        rows.push(RtdeRow {
+            t: t - start,
+            position: Vector3::new(get(1)?, get(2)?, get(3)?),
+            force: Vector3::new(get(7)?, get(8)?, get(9)?),
+        });
+        for k in [4, 5, 6, 10, 11, 12] {
+            get(k)?;
+        }
+        if rows.len() > 1 && rows[rows.len() - 1].t < rows[rows.len() - 2].t {
+            return Err(bad(format!("line {}: timestamp goes backwards", i + 1)));
+        }
+    }
+    if rows.len() < 2 {
+        return Err(bad("fewer than two data rows".into()));
+    }
+    Ok(rows)
+}
+
+/// Replays recorded rows as a session into `sink` (phases recovered, the law's force computed).
+///
+/// `threshold_n` is the start threshold `F_t`. Returns the number of completed repetitions.
+pub fn replay(
+    rows: &[RtdeRow],
+    config: &ExerciseConfig,
+    threshold_n: f64,
+    sink: &mut dyn SampleSink,
+) -> Result<u32> {
+    config.validate()?;
+    let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
+        field: "target".into(),
+        reason: "P_f equals P_i".into(),
+    })?;
+    let subject = SubjectParams {
+        name: "recorded (RTDE)".into(),
+        threshold_n,
+        ..SubjectParams::control()
+    };
+    sink.begin(config, &subject, 0)?;
+    let mut phase = Phase::Hold;
+    let mut rep = 1;
+    let mut completed = 0;
+    sink.event(rows[0].t, Phase::Done, Phase::Hold, rep)?;
+    for (k, r) in rows.iter().enumerate() {
+        let last = k + 1 == rows.len();
+        let next = match phase {
+            Phase::Hold if r.force.norm() > threshold_n => Phase::Guided,
+            Phase::Guided if (r.position - line.target).norm() < config.arrival_tolerance_m => {
+                completed += 1;
+                Phase::Return
+            }
+            Phase::Return if (r.position - line.start).norm() < config.arrival_tolerance_m => {
+                Phase::Hold
+            }
+            p => p,
+        };
+        if next != phase {
+            if phase == Phase::Return {
+                rep += 1;
+            }
+            sink.event(r.t, phase, next, rep)?;
+            phase = next;
+        }
+        let (f_robot, out) = match phase {
+            Phase::Guided => {
+                let out = law::robot_force(&r.position, &r.force, &line, config.mode, config);
+                (out.force, Some(out))
+            }
+            Phase::Hold => (-r.force, None),
+            _ => (Vector3::zeros(), None),
+        };
+        let shown = if last { Phase::Done } else { phase };
+        sink.sample(&Sample {
+            t: r.t,
+            position: r.position,
+            velocity: Vector3::zeros(),
+            f_patient: r.force,
+            f_robot,
+            phase: shown,
+            repetition: rep,
+            law: out.unwrap_or(law::LawOutput {
+                dist: line.locate(&r.position).0,
+                d: line.locate(&r.position).1,
+                k: 0.0,
+                f_parallel: 0.0,
+                f_perp: 0.0,
+                force: f_robot,
+                saturated: false,
+            }),
+        })?;
+    }
+    Ok(completed)
+}

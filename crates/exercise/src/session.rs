@@ -1,0 +1,224 @@
+//! A session: phases, repetitions and the handle's admittance dynamics at the control rate.
+
+use crate::law::{self, LawOutput, Line};
+use crate::subject::{Subject, SubjectParams};
+use crate::{Error, ExerciseConfig, Mode, Phase, Result, Vector3};
+
+/// One control step, as logged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Simulation time (s).
+    pub t: f64,
+    /// Handle tip position (m).
+    pub position: Vector3,
+    /// Handle velocity (m/s).
+    pub velocity: Vector3,
+    /// Force of the patient on the handle (N).
+    pub f_patient: Vector3,
+    /// Force of the robot on the handle (N).
+    pub f_robot: Vector3,
+    /// Phase.
+    pub phase: Phase,
+    /// Repetition (1-based).
+    pub repetition: u32,
+    /// The force law's quantities (zero outside the guided phase).
+    pub law: LawOutput,
+}
+
+/// Where samples go (an MCAP writer, a collector, or nothing).
+pub trait SampleSink {
+    /// Called once before the first sample.
+    fn begin(&mut self, config: &ExerciseConfig, subject: &SubjectParams, seed: u64) -> Result<()>;
+    /// Called once per control step.
+    fn sample(&mut self, sample: &Sample) -> Result<()>;
+    /// Called at each phase transition (before the first sample of the new phase).
+    fn event(&mut self, t: f64, from: Phase, to: Phase, repetition: u32) -> Result<()>;
+}
+
+/// A sink that keeps nothing (for timing the simulation alone).
+#[derive(Debug, Default)]
+pub struct NullSink;
+
+impl SampleSink for NullSink {
+    fn begin(&mut self, _: &ExerciseConfig, _: &SubjectParams, _: u64) -> Result<()> {
+        Ok(())
+    }
+    fn sample(&mut self, _: &Sample) -> Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _: f64, _: Phase, _: Phase, _: u32) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// A sink that keeps every sample and event in memory.
+#[derive(Debug, Default)]
+pub struct Collect {
+    /// The samples.
+    pub samples: Vec<Sample>,
+    /// The events `(t, from, to, repetition)`.
+    pub events: Vec<(f64, Phase, Phase, u32)>,
+}
+
+impl SampleSink for Collect {
+    fn begin(&mut self, _: &ExerciseConfig, _: &SubjectParams, _: u64) -> Result<()> {
+        Ok(())
+    }
+    fn sample(&mut self, s: &Sample) -> Result<()> {
+        self.samples.push(*s);
+        Ok(())
+    }
+    fn event(&mut self, t: f64, from: Phase, to: Phase, repetition: u32) -> Result<()> {
+        self.events.push((t, from, to, repetition));
+        Ok(())
+    }
+}
+
+/// What happened in one repetition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RepetitionOutcome {
+    /// Duration of the guided phase (s).
+    pub duration_s: f64,
+    /// Whether the tip reached `P_f` (rather than the time cap ending the repetition).
+    pub completed: bool,
+}
+
+/// What happened in a session.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SessionOutcome {
+    /// One entry per repetition.
+    pub repetitions: Vec<RepetitionOutcome>,
+    /// Control steps simulated.
+    pub steps: u64,
+}
+
+const ZERO_LAW: LawOutput = LawOutput {
+    dist: 0.0,
+    d: 0.0,
+    k: 0.0,
+    f_parallel: 0.0,
+    f_perp: 0.0,
+    force: Vector3::new(0.0, 0.0, 0.0),
+    saturated: false,
+};
+
+/// Simulates one session and streams it to `sink`.
+///
+/// # Behavior
+/// At each step of `dt = 1/rate_hz`: the subject's force, then by phase —
+/// * HOLD: the handle stays at `P_i` (the robot holds it: its force is `−F_p`); when
+///   `|F_p| > F_t` the exercise starts;
+/// * GUIDED: the admittance `M·a + B·v = F_p + F_robot` with the force law's `F_robot`,
+///   integrated semi-implicitly (`v ← v + a·dt`, then `x ← x + v·dt`: stable for the damped
+///   plant at 500 Hz); the repetition ends when the tip is within the arrival tolerance of `P_f`
+///   (or after `max_guided_s`);
+/// * RETURN: the robot drives the handle back to `P_i` along `r` with a minimum-jerk profile;
+/// * after `n` repetitions, DONE (one last sample).
+///
+/// Deterministic: the same configuration, subject and seed give the same samples, bit for bit.
+pub fn simulate(
+    config: &ExerciseConfig,
+    subject: &SubjectParams,
+    seed: u64,
+    sink: &mut dyn SampleSink,
+) -> Result<SessionOutcome> {
+    config.validate()?;
+    let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
+        field: "target".into(),
+        reason: "P_f equals P_i".into(),
+    })?;
+    let dt = 1.0 / config.rate_hz;
+    let mode: Mode = config.mode;
+    let mut person = Subject::new(subject.clone(), seed, line);
+    sink.begin(config, subject, seed)?;
+    let (mut x, mut v) = (line.start, Vector3::zeros());
+    let mut phase = Phase::Hold;
+    let mut rep = 1u32;
+    let mut step: u64 = 0;
+    let mut phase_start = 0.0;
+    let mut return_from = line.start;
+    let mut outcomes = Vec::new();
+    person.begin_hold(0.0, rep);
+    sink.event(0.0, Phase::Done, Phase::Hold, rep)?;
+    loop {
+        let t = step as f64 * dt;
+        let fp = person.force(t, dt, &x, &v, phase);
+        let (f_robot, out) = match phase {
+            Phase::Hold => (-fp, ZERO_LAW),
+            Phase::Guided => {
+                let out = law::robot_force(&x, &fp, &line, mode, config);
+                (out.force, out)
+            }
+            Phase::Return | Phase::Done => (Vector3::zeros(), ZERO_LAW),
+        };
+        sink.sample(&Sample {
+            t,
+            position: x,
+            velocity: v,
+            f_patient: fp,
+            f_robot,
+            phase,
+            repetition: rep,
+            law: out,
+        })?;
+        if phase == Phase::Done {
+            break;
+        }
+        step += 1;
+        let t_next = step as f64 * dt;
+        match phase {
+            Phase::Hold => {
+                if fp.norm() > subject.threshold_n {
+                    sink.event(t_next, Phase::Hold, Phase::Guided, rep)?;
+                    phase = Phase::Guided;
+                    phase_start = t_next;
+                    person.begin_reach(t_next, x);
+                }
+            }
+            Phase::Guided => {
+                let a = (fp + f_robot - v * config.damping_n_s_per_m) / config.mass_kg;
+                v += a * dt;
+                x += v * dt;
+                let arrived = (x - line.target).norm() < config.arrival_tolerance_m;
+                let timed_out = t_next - phase_start >= config.max_guided_s;
+                if arrived || timed_out {
+                    outcomes.push(RepetitionOutcome {
+                        duration_s: t_next - phase_start,
+                        completed: arrived,
+                    });
+                    sink.event(t_next, Phase::Guided, Phase::Return, rep)?;
+                    phase = Phase::Return;
+                    phase_start = t_next;
+                    return_from = x;
+                }
+            }
+            Phase::Return => {
+                let tau = ((t_next - phase_start) / config.return_duration_s).min(1.0);
+                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+                let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / config.return_duration_s;
+                let span = line.start - return_from;
+                x = return_from + span * s;
+                v = span * ds;
+                if tau >= 1.0 {
+                    x = line.start;
+                    v = Vector3::zeros();
+                    if rep >= config.repetitions {
+                        sink.event(t_next, Phase::Return, Phase::Done, rep)?;
+                        phase = Phase::Done;
+                    } else {
+                        rep += 1;
+                        sink.event(t_next, Phase::Return, Phase::Hold, rep)?;
+                        phase = Phase::Hold;
+                        person.begin_hold(t_next, rep);
+                    }
+                    phase_start = t_next;
+                }
+            }
+            Phase::Done => unreachable!("left the loop"),
+        }
+    }
+    Ok(SessionOutcome {
+        repetitions: outcomes,
+        steps: step + 1,
+    })
+}

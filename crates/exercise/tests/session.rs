@@ -1,0 +1,241 @@
+//! Sessions, logs and reports.
+
+use exercise::law::Line;
+use exercise::log::{read_session, simulate_to_file, LogOptions, McapSink};
+use exercise::report::session_metrics;
+use exercise::rtde;
+use exercise::session::{simulate, Collect};
+use exercise::subject::SubjectParams;
+use exercise::{ExerciseConfig, Mode, Phase};
+use std::io::Cursor;
+
+fn log_bytes(cfg: &ExerciseConfig, subject: &SubjectParams, seed: u64) -> Vec<u8> {
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    simulate(cfg, subject, seed, &mut sink).unwrap();
+    sink.finish().unwrap().into_inner()
+}
+
+#[test]
+fn same_seed_same_bytes_other_seed_other_bytes() {
+    let cfg = ExerciseConfig::default();
+    let a = log_bytes(&cfg, &SubjectParams::patient(), 7);
+    let b = log_bytes(&cfg, &SubjectParams::patient(), 7);
+    let c = log_bytes(&cfg, &SubjectParams::patient(), 8);
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}
+
+#[test]
+fn phases_follow_the_published_sequence() {
+    let cfg = ExerciseConfig {
+        repetitions: 3,
+        ..Default::default()
+    };
+    let mut c = Collect::default();
+    let out = simulate(&cfg, &SubjectParams::control(), 1, &mut c).unwrap();
+    assert_eq!(out.repetitions.len(), 3);
+    assert!(
+        out.repetitions
+            .iter()
+            .all(|r| r.completed && r.duration_s > 0.5 && r.duration_s < 30.0),
+        "{out:?}"
+    );
+    let seq: Vec<(Phase, Phase, u32)> = c.events.iter().map(|e| (e.1, e.2, e.3)).collect();
+    let mut expected = vec![(Phase::Done, Phase::Hold, 1)];
+    for r in 1..=3 {
+        expected.push((Phase::Hold, Phase::Guided, r));
+        expected.push((Phase::Guided, Phase::Return, r));
+        expected.push(if r < 3 {
+            (Phase::Return, Phase::Hold, r + 1)
+        } else {
+            (Phase::Return, Phase::Done, 3)
+        });
+    }
+    assert_eq!(seq, expected);
+    // HOLD keeps the handle at P_i; the exercise starts only once |F_p| > F_t.
+    let first_guided = c
+        .samples
+        .iter()
+        .position(|s| s.phase == Phase::Guided)
+        .unwrap();
+    assert!(c.samples[..first_guided]
+        .iter()
+        .all(|s| (s.position - cfg.start()).norm() < 1e-12));
+    assert!(c.samples[first_guided - 1].f_patient.norm() > SubjectParams::control().threshold_n);
+    // Every repetition ends within the arrival tolerance of P_f; the robot force never exceeds 50 N.
+    assert!(c
+        .samples
+        .iter()
+        .filter(|s| s.phase == Phase::Guided)
+        .all(|s| s.f_robot.norm() <= 50.0 + 1e-9));
+    assert_eq!(c.samples.last().unwrap().phase, Phase::Done);
+}
+
+#[test]
+fn report_from_the_log_equals_the_simulation_in_memory() {
+    let cfg = ExerciseConfig {
+        mode: Mode::Hard,
+        ..Default::default()
+    };
+    let bytes = log_bytes(&cfg, &SubjectParams::patient(), 3);
+    let log = read_session(&bytes, "mem.mcap").unwrap();
+    assert_eq!(log.config, cfg);
+    let m = session_metrics(&log);
+    assert_eq!(m.mode, Mode::Hard);
+    assert_eq!(m.repetitions.len(), 3);
+    // The same numbers from the in-memory samples.
+    let mut c = Collect::default();
+    simulate(&cfg, &SubjectParams::patient(), 3, &mut c).unwrap();
+    let line = Line::new(cfg.start(), cfg.target()).unwrap();
+    let g: Vec<_> = c
+        .samples
+        .iter()
+        .filter(|s| s.phase == Phase::Guided && s.repetition == 1)
+        .collect();
+    let mean_err = g.iter().map(|s| line.locate(&s.position).0).sum::<f64>() / g.len() as f64;
+    let r1 = &m.repetitions[0];
+    assert!(
+        (r1.mean_error_m - mean_err).abs() < 1e-12,
+        "{} vs {mean_err}",
+        r1.mean_error_m
+    );
+    assert!((r1.duration_s - g.len() as f64 / cfg.rate_hz).abs() < 1e-9);
+    let fmax = g
+        .iter()
+        .map(|s| s.f_patient.dot(&line.dir))
+        .fold(f64::MIN, f64::max);
+    assert!((r1.force_parallel_max_n - fmax).abs() < 1e-12);
+}
+
+#[test]
+fn decimated_logs_give_the_same_durations() {
+    let cfg = ExerciseConfig::default();
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default().every(5)).unwrap();
+    simulate(&cfg, &SubjectParams::control(), 2, &mut sink).unwrap();
+    let bytes = sink.finish().unwrap().into_inner();
+    let full = session_metrics(
+        &read_session(&log_bytes(&cfg, &SubjectParams::control(), 2), "a").unwrap(),
+    );
+    let dec = session_metrics(&read_session(&bytes, "b").unwrap());
+    for (a, b) in full.repetitions.iter().zip(&dec.repetitions) {
+        assert!((a.duration_s - b.duration_s).abs() < 5.0 / 500.0 + 1e-9);
+        assert!((a.mean_error_m - b.mean_error_m).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn bad_logs_are_rejected_with_a_reason() {
+    let cfg = ExerciseConfig::default();
+    let bytes = log_bytes(&cfg, &SubjectParams::control(), 1);
+    let e = read_session(&bytes[..bytes.len() / 2], "cut.mcap")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("cut.mcap:") && e.contains("truncated"), "{e}");
+    let e = read_session(b"not an mcap file at all", "x.mcap")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("x.mcap:") && e.contains("MCAP"), "{e}");
+    // A valid MCAP without the exercise channels.
+    let mut w = mcap::Writer::new(Cursor::new(Vec::new())).unwrap();
+    let ch = w
+        .add_channel(0, "/other", "json", &Default::default())
+        .unwrap();
+    w.write_to_known_channel(
+        &mcap::records::MessageHeader {
+            channel_id: ch,
+            sequence: 1,
+            log_time: 0,
+            publish_time: 0,
+        },
+        b"{}",
+    )
+    .unwrap();
+    w.finish().unwrap();
+    let other = w.into_inner().into_inner();
+    let e = read_session(&other, "other.mcap").unwrap_err().to_string();
+    assert!(e.contains("/exercise/config"), "{e}");
+}
+
+#[test]
+fn log_file_is_written_atomically() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.mcap");
+    simulate_to_file(
+        &path,
+        &ExerciseConfig::default(),
+        &SubjectParams::control(),
+        1,
+        LogOptions::default(),
+    )
+    .unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(read_session(&bytes, "s.mcap").is_ok());
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["s.mcap".to_string()]);
+    // A failing run (invalid configuration) leaves nothing under the final name.
+    let bad = ExerciseConfig {
+        mass_kg: -1.0,
+        ..Default::default()
+    };
+    let p2 = dir.path().join("bad.mcap");
+    assert!(simulate_to_file(
+        &p2,
+        &bad,
+        &SubjectParams::control(),
+        1,
+        LogOptions::default()
+    )
+    .is_err());
+    assert!(!p2.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+#[test]
+fn config_errors_name_the_field() {
+    let e = ExerciseConfig::from_toml_str("gain = -0.5\n", "c.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("c.toml") && e.contains("gain"), "{e}");
+    let e = ExerciseConfig::from_toml_str(
+        "start = [0.1, 0.1, 0.1]\ntarget = [0.1, 0.1, 0.1]\n",
+        "c.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("target"), "{e}");
+    let e = ExerciseConfig::from_toml_str("gian = 0.5\n", "c.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("gian") && e.contains("line 1"), "{e}");
+}
+
+#[test]
+fn rtde_recording_replays_into_the_same_report_shape() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/rtde/sample-session.csv"
+    ))
+    .unwrap();
+    let rows = rtde::parse_csv(&text, "sample-session.csv").unwrap();
+    let cfg = ExerciseConfig::default();
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    let done = rtde::replay(&rows, &cfg, 5.0, &mut sink).unwrap();
+    assert_eq!(done, 2);
+    let bytes = sink.finish().unwrap().into_inner();
+    let m = session_metrics(&read_session(&bytes, "rtde").unwrap());
+    assert_eq!(m.repetitions.len(), 2);
+    assert!(m
+        .repetitions
+        .iter()
+        .all(|r| r.duration_s > 0.5 && r.mean_error_m < 0.05));
+    let e = rtde::parse_csv(
+        &text.replacen("actual_TCP_force_2", "actual_TCP_force_X", 1),
+        "s.csv",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("missing column 'actual_TCP_force_2'"), "{e}");
+}
