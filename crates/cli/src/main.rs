@@ -41,6 +41,12 @@ enum Command {
     Index(commands::index::IndexArgs),
     /// Optimise the robot base position: grid over candidate planes, then Nelder-Mead.
     Optimise(commands::optimise::OptimiseArgs),
+    /// Simulate an exercise session (or a cohort) and write MCAP logs.
+    Simulate(commands::exercise_cmd::SimulateArgs),
+    /// Clinical metrics of MCAP session logs, per repetition and per mode.
+    Report(commands::exercise_cmd::ReportArgs),
+    /// Convert a recorded RTDE CSV session into the same MCAP layout.
+    ImportRtde(commands::exercise_cmd::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +57,9 @@ fn main() -> ExitCode {
         Command::Ik(args) => commands::ik::run(args),
         Command::Index(args) => commands::index::run(args),
         Command::Optimise(args) => commands::optimise::run(args),
+        Command::Simulate(args) => commands::exercise_cmd::simulate(args),
+        Command::Report(args) => commands::exercise_cmd::report(args),
+        Command::ImportRtde(args) => commands::exercise_cmd::import_rtde(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

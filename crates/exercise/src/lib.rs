@@ -13,6 +13,7 @@
 //! * [`rtde`] — a recorded session from the cobot's RTDE CSV log, as the same samples.
 #![warn(missing_docs)]
 
+pub mod cohort;
 pub mod config;
 mod error;
 pub mod law;

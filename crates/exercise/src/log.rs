@@ -84,6 +84,8 @@ impl<W: Write + Seek> McapSink<W> {
         let mut writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_level(options.zstd_level)
+            // Single-threaded zstd: the same bytes on any machine, and no per-write hand-off cost.
+            .compression_threads(0)
             .profile("")
             .library(concat!("rehab-layout exercise ", env!("CARGO_PKG_VERSION")))
             .create(w)?;

@@ -163,3 +163,111 @@ pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
         duration_s: mean_std(&per_subject(&|r| r.duration_s, &avg)),
     }
 }
+
+/// `(mean, std)`.
+pub type MeanStd = (f64, f64);
+
+/// Published figures: trajectory error and `[mean, min, max]` force, each `(mean, std)`.
+pub type Published = (MeanStd, [MeanStd; 3]);
+
+/// The published figures of seed 004 for a subject group and mode:
+/// `(error mean, error std)` (Table 2) and `[(mean, std); 3]` of the mean, min and max applied
+/// force (Table 3 for patients, Table 4 for controls). `None` for another group name.
+pub fn published(group: &str, mode: Mode) -> Option<Published> {
+    let i = match mode {
+        Mode::Easy => 0,
+        Mode::Medium => 1,
+        Mode::Hard => 2,
+    };
+    match group {
+        "patient" => Some((
+            [(0.016, 0.010), (0.012, 0.004), (0.012, 0.004)][i],
+            [
+                [(7.68, 7.33), (-8.83, 8.49), (22.01, 8.18)],
+                [(4.82, 9.56), (-11.38, 7.78), (20.18, 11.26)],
+                [(7.08, 9.42), (-13.45, 5.73), (24.88, 12.49)],
+            ][i],
+        )),
+        "control" => Some((
+            [(0.008, 0.004), (0.007, 0.001), (0.008, 0.002)][i],
+            [
+                [(5.19, 4.17), (-5.46, 5.63), (16.50, 9.31)],
+                [(5.45, 4.80), (-6.46, 4.75), (16.46, 10.59)],
+                [(8.46, 6.43), (-9.51, 5.54), (22.75, 17.62)],
+            ][i],
+        )),
+        _ => None,
+    }
+}
+
+/// A sink that keeps the samples needed for [`session_metrics`], without any file.
+#[derive(Debug, Default)]
+pub struct MetricsSink {
+    config: Option<crate::ExerciseConfig>,
+    samples: Vec<crate::log::LoggedSample>,
+}
+
+impl MetricsSink {
+    /// The metrics of the session simulated into this sink.
+    pub fn metrics(self) -> SessionMetrics {
+        let log = SessionLog {
+            config: self.config.unwrap_or_default(),
+            samples: self.samples,
+            messages: 0,
+        };
+        session_metrics(&log)
+    }
+}
+
+impl crate::session::SampleSink for MetricsSink {
+    fn begin(
+        &mut self,
+        config: &crate::ExerciseConfig,
+        _: &crate::subject::SubjectParams,
+        _: u64,
+    ) -> crate::Result<()> {
+        self.config = Some(config.clone());
+        Ok(())
+    }
+    fn sample(&mut self, s: &crate::Sample) -> crate::Result<()> {
+        self.samples.push(crate::log::LoggedSample {
+            t: s.t,
+            position: s.position,
+            f_patient: s.f_patient,
+            f_robot: s.f_robot,
+            phase: s.phase,
+            repetition: s.repetition,
+            saturated: s.law.saturated,
+        });
+        Ok(())
+    }
+    fn event(&mut self, _: f64, _: Phase, _: Phase, _: u32) -> crate::Result<()> {
+        Ok(())
+    }
+}
+
+/// Forwards everything to two sinks (for example an MCAP log and a [`MetricsSink`]).
+pub struct Tee<'a>(
+    pub &'a mut dyn crate::session::SampleSink,
+    pub &'a mut dyn crate::session::SampleSink,
+);
+
+impl crate::session::SampleSink for Tee<'_> {
+    fn begin(
+        &mut self,
+        c: &crate::ExerciseConfig,
+        s: &crate::subject::SubjectParams,
+        seed: u64,
+    ) -> crate::Result<()> {
+        self.0.begin(c, s, seed)?;
+        self.1.begin(c, s, seed)
+    }
+    fn sample(&mut self, s: &crate::Sample) -> crate::Result<()> {
+        self.0.sample(s)?;
+        self.1.sample(s)
+    }
+    fn event(&mut self, t: f64, from: Phase, to: Phase, r: u32) -> crate::Result<()> {
+        self.0.event(t, from, to, r)?;
+        self.1.event(t, from, to, r)
+    }
+}

@@ -1,5 +1,6 @@
 //! One module per sub-command.
 
+pub mod exercise_cmd;
 pub mod fk;
 pub mod ik;
 pub mod index;

@@ -1,0 +1,418 @@
+//! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (seed 004, SPEC §9).
+
+use crate::error::{CliError, CliResult};
+use crate::files::ensure_dir;
+use crate::values;
+use clap::{Args, ValueEnum};
+use exercise::log::{read_session, simulate_to_file, write_atomically, LogOptions, McapSink};
+use exercise::report::{mode_summary, published, session_metrics, ModeSummary, SessionMetrics};
+use exercise::subject::SubjectParams;
+use exercise::{cohort, rtde, ExerciseConfig, Mode};
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Exercise mode.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModeArg {
+    /// The robot helps along the line (F∥ = c·F_p∥).
+    Easy,
+    /// Free drive along the line.
+    Medium,
+    /// The robot resists (F∥ = −c·F_p∥).
+    Hard,
+}
+
+impl From<ModeArg> for Mode {
+    fn from(m: ModeArg) -> Self {
+        match m {
+            ModeArg::Easy => Mode::Easy,
+            ModeArg::Medium => Mode::Medium,
+            ModeArg::Hard => Mode::Hard,
+        }
+    }
+}
+
+/// Simulated subject preset.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SubjectArg {
+    /// A healthy control subject.
+    Control,
+    /// A chronic-stroke patient.
+    Patient,
+}
+
+/// Options of `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Exercise mode (a cohort runs all three unless given).
+    #[arg(long, value_enum)]
+    mode: Option<ModeArg>,
+    /// Repetitions.
+    #[arg(long)]
+    reps: Option<u32>,
+    /// Simulated subject.
+    #[arg(long, value_enum, default_value_t = SubjectArg::Control)]
+    subject: SubjectArg,
+    /// Start point P_i X,Y,Z (m).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Target point P_f X,Y,Z (m).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    target: Option<String>,
+    /// Random seed (the same seed gives the same log, byte for byte).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Exercise configuration (TOML; every field optional, see data/exercise/README.md).
+    #[arg(long, value_name = "FILE.toml")]
+    config: Option<PathBuf>,
+    /// Simulate N subjects in parallel; --out is then a folder (optional).
+    #[arg(long, value_name = "N")]
+    cohort: Option<usize>,
+    /// Log every K-th control step (default 1 for a session, 5 = 100 Hz for a cohort).
+    #[arg(long, value_name = "K")]
+    log_every: Option<u32>,
+    /// The MCAP file to write (a folder with --cohort).
+    #[arg(long, value_name = "PATH")]
+    out: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn subject_of(s: SubjectArg) -> SubjectParams {
+    match s {
+        SubjectArg::Control => SubjectParams::control(),
+        SubjectArg::Patient => SubjectParams::patient(),
+    }
+}
+
+fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
+    let mut cfg = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                CliError::input(format!("{}: cannot read file: {e}", path.display()))
+            })?;
+            ExerciseConfig::from_toml_str(&text, &path.display().to_string())
+                .map_err(|e| CliError::input(e.to_string()))?
+        }
+        None => ExerciseConfig::default(),
+    };
+    if let Some(m) = args.mode {
+        cfg.mode = m.into();
+    }
+    if let Some(r) = args.reps {
+        cfg.repetitions = r;
+    }
+    if let Some(s) = &args.start {
+        cfg.start = values::exactly::<3>("--start", s)?;
+    }
+    if let Some(t) = &args.target {
+        cfg.target = values::exactly::<3>("--target", t)?;
+    }
+    cfg.validate().map_err(|e| CliError::input(e.to_string()))?;
+    Ok(cfg)
+}
+
+/// Runs `simulate`.
+pub fn simulate(args: &SimulateArgs) -> CliResult<()> {
+    let cfg = config_of(args)?;
+    let subject = subject_of(args.subject);
+    if let Some(n) = args.cohort {
+        return simulate_cohort(args, &cfg, &subject, n);
+    }
+    let Some(out) = &args.out else {
+        return Err(CliError::input(
+            "--out FILE.mcap is required (or --cohort N)",
+        ));
+    };
+    let options = LogOptions::default().every(args.log_every.unwrap_or(1));
+    let outcome = simulate_to_file(out, &cfg, &subject, args.seed, options)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let bytes =
+        std::fs::read(out).map_err(|e| CliError::input(format!("{}: {e}", out.display())))?;
+    let log = read_session(&bytes, &out.display().to_string())
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let m = session_metrics(&log);
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&session_json(&out.display().to_string(), &m))
+                .expect("serialisable")
+        );
+        return Ok(());
+    }
+    println!(
+        "session: {} subject, {} mode, {} repetitions, seed {}, P_i {:?} → P_f {:?} m; {} steps at {} Hz",
+        subject.name,
+        cfg.mode.as_str(),
+        cfg.repetitions,
+        args.seed,
+        cfg.start,
+        cfg.target,
+        outcome.steps,
+        cfg.rate_hz
+    );
+    print_repetitions(&m);
+    println!(
+        "wrote {} ({} bytes, {} messages)",
+        out.display(),
+        bytes.len(),
+        log.messages
+    );
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct RepOut {
+    duration_s: f64,
+    mean_error_m: f64,
+    max_error_m: f64,
+    force_parallel_mean_n: f64,
+    force_parallel_min_n: f64,
+    force_parallel_max_n: f64,
+    robot_force_mean_n: f64,
+    robot_force_max_n: f64,
+    saturated_s: f64,
+}
+
+#[derive(Serialize)]
+struct SessionOut {
+    file: String,
+    mode: &'static str,
+    repetitions: Vec<RepOut>,
+}
+
+fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
+    SessionOut {
+        file: file.to_string(),
+        mode: m.mode.as_str(),
+        repetitions: m
+            .repetitions
+            .iter()
+            .map(|r| RepOut {
+                duration_s: r.duration_s,
+                mean_error_m: r.mean_error_m,
+                max_error_m: r.max_error_m,
+                force_parallel_mean_n: r.force_parallel_mean_n,
+                force_parallel_min_n: r.force_parallel_min_n,
+                force_parallel_max_n: r.force_parallel_max_n,
+                robot_force_mean_n: r.robot_force_mean_n,
+                robot_force_max_n: r.robot_force_max_n,
+                saturated_s: r.saturated_s,
+            })
+            .collect(),
+    }
+}
+
+fn print_repetitions(m: &SessionMetrics) {
+    println!("rep  duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
+    for r in &m.repetitions {
+        println!(
+            "{:>3}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
+            r.repetition,
+            r.duration_s,
+            r.mean_error_m * 1e3,
+            r.max_error_m * 1e3,
+            r.force_parallel_mean_n,
+            r.force_parallel_min_n,
+            r.force_parallel_max_n,
+            r.robot_force_mean_n,
+            r.robot_force_max_n,
+            r.saturated_s
+        );
+    }
+}
+
+#[derive(Serialize)]
+struct CohortOut<'a> {
+    subject: &'a str,
+    subjects: usize,
+    seed: u64,
+    modes: &'a [ModeSummary],
+}
+
+fn simulate_cohort(
+    args: &SimulateArgs,
+    cfg: &ExerciseConfig,
+    subject: &SubjectParams,
+    n: usize,
+) -> CliResult<()> {
+    if n == 0 {
+        return Err(CliError::input("--cohort: must be at least 1"));
+    }
+    let modes: Vec<Mode> = match args.mode {
+        Some(m) => vec![m.into()],
+        None => vec![Mode::Easy, Mode::Medium, Mode::Hard],
+    };
+    if let Some(dir) = &args.out {
+        ensure_dir(dir)?;
+    }
+    let log = LogOptions::default().every(args.log_every.unwrap_or(5));
+    let start = std::time::Instant::now();
+    let summary = cohort::run(n, subject, &modes, cfg, args.seed, args.out.as_deref(), log)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    if args.json {
+        let out = CohortOut {
+            subject: &subject.name,
+            subjects: n,
+            seed: args.seed,
+            modes: &summary,
+        };
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("serialisable")
+        );
+        return Ok(());
+    }
+    println!(
+        "cohort: {n} simulated {} subjects × {} mode(s) × {} repetitions, seed {} ({:.2} s)",
+        subject.name,
+        modes.len(),
+        cfg.repetitions,
+        args.seed,
+        start.elapsed().as_secs_f64()
+    );
+    print_cohort(&subject.name, &summary);
+    if let Some(dir) = &args.out {
+        println!("wrote {} MCAP logs to {}", n * modes.len(), dir.display());
+    }
+    Ok(())
+}
+
+fn print_cohort(group: &str, summary: &[ModeSummary]) {
+    println!("mode    trajectory error (m)   F∥ mean (N)      F∥ min (N)       F∥ max (N)       rep. duration (s)");
+    for s in summary {
+        let pm = |(m, sd): (f64, f64), d: usize| format!("{m:.d$} ± {sd:.d$}");
+        println!(
+            "{:<7} {:<22} {:<16} {:<16} {:<16} {}",
+            s.mode.as_str(),
+            pm(s.error_m, 4),
+            pm(s.force_mean_n, 2),
+            pm(s.force_min_n, 2),
+            pm(s.force_max_n, 2),
+            pm(s.duration_s, 2)
+        );
+        if let Some(((e, es), [f, fmin, fmax])) = published(group, s.mode) {
+            println!(
+                "  published (seed 004 Tables 2–4): {e:.3} ± {es:.3}      {:.2} ± {:.2}    {:.2} ± {:.2}   {:.2} ± {:.2}",
+                f.0, f.1, fmin.0, fmin.1, fmax.0, fmax.1
+            );
+        }
+    }
+}
+
+/// Options of `report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// MCAP session logs.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ReportOut {
+    sessions: Vec<SessionOut>,
+}
+
+/// Runs `report`.
+pub fn report(args: &ReportArgs) -> CliResult<()> {
+    let mut all = Vec::new();
+    for f in &args.files {
+        let bytes = std::fs::read(f)
+            .map_err(|e| CliError::input(format!("{}: cannot read file: {e}", f.display())))?;
+        let log = read_session(&bytes, &f.display().to_string())
+            .map_err(|e| CliError::input(e.to_string()))?;
+        all.push((f.display().to_string(), session_metrics(&log)));
+    }
+    if args.json {
+        let out = ReportOut {
+            sessions: all.iter().map(|(f, m)| session_json(f, m)).collect(),
+        };
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("serialisable")
+        );
+        return Ok(());
+    }
+    for (f, m) in &all {
+        println!("{f}: {} mode", m.mode.as_str());
+        print_repetitions(m);
+    }
+    println!("per mode (each file counts as one subject):");
+    let mut summaries = Vec::new();
+    for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
+        let of: Vec<&SessionMetrics> = all
+            .iter()
+            .map(|(_, m)| m)
+            .filter(|m| m.mode == mode)
+            .collect();
+        if !of.is_empty() {
+            summaries.push(mode_summary(mode, &of));
+        }
+    }
+    print_cohort("", &summaries);
+    Ok(())
+}
+
+/// Options of `import-rtde`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The RTDE CSV log (columns timestamp, actual_TCP_pose_0..5, actual_TCP_force_0..5).
+    file: PathBuf,
+    /// Start point P_i X,Y,Z (m).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    start: String,
+    /// Target point P_f X,Y,Z (m).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    target: String,
+    /// Mode the session was run in.
+    #[arg(long, value_enum, default_value_t = ModeArg::Easy)]
+    mode: ModeArg,
+    /// Start threshold F_t (N).
+    #[arg(long, default_value_t = 5.0)]
+    threshold: f64,
+    /// The MCAP file to write.
+    #[arg(long, value_name = "FILE.mcap")]
+    out: PathBuf,
+}
+
+/// Runs `import-rtde`.
+pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| CliError::input(format!("{}: cannot read file: {e}", args.file.display())))?;
+    let rows = rtde::parse_csv(&text, &args.file.display().to_string())
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let cfg = ExerciseConfig {
+        start: values::exactly::<3>("--start", &args.start)?,
+        target: values::exactly::<3>("--target", &args.target)?,
+        mode: args.mode.into(),
+        ..ExerciseConfig::default()
+    };
+    cfg.validate()
+        .map_err(|e| CliError::input(format!("--start/--target: {e}")))?;
+    if !(args.threshold.is_finite() && args.threshold > 0.0) {
+        return Err(CliError::input("--threshold: must be a positive number"));
+    }
+    let completed = write_atomically(&args.out, |file| {
+        let mut sink = McapSink::new(std::io::BufWriter::new(file), LogOptions::default())?;
+        let n = rtde::replay(&rows, &cfg, args.threshold, &mut sink)?;
+        sink.finish()?.flush().map_err(|e| exercise::Error::Io {
+            path: args.out.display().to_string(),
+            source: e,
+        })?;
+        Ok(n)
+    })
+    .map_err(|e| CliError::input(e.to_string()))?;
+    println!(
+        "imported {} rows ({:.1} s) from {}: {completed} completed repetition(s); wrote {}",
+        rows.len(),
+        rows[rows.len() - 1].t,
+        args.file.display(),
+        args.out.display()
+    );
+    Ok(())
+}
