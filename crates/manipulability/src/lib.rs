@@ -21,7 +21,10 @@ mod measures;
 
 pub use ellipsoid::{Convention, Ellipsoid, EllipsoidKind, EllipsoidPair, SINGULAR_RTOL};
 pub use index::alignment_index;
-pub use measures::{force_capacity, inverse_condition_number, yoshikawa, yoshikawa_translational};
+pub use measures::{
+    force_capacity, force_capacity_general, inverse_condition_number, yoshikawa, yoshikawa_general,
+    yoshikawa_translational,
+};
 
 pub use nalgebra;
 

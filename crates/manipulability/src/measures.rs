@@ -65,3 +65,33 @@ pub fn force_capacity(j: &Matrix6xX, d: &Vector3, tau_max: &[f64]) -> f64 {
     }
     best
 }
+
+/// Yoshikawa's index of any m × n Jacobian, `sqrt(det(J Jᵀ))` (0 when n < m).
+///
+/// For a planar two-link arm (2 × 2 Jacobian) this is `l1·l2·|sin q2|`.
+pub fn yoshikawa_general(j: &nalgebra::DMatrix<f64>) -> f64 {
+    if j.ncols() < j.nrows() {
+        return 0.0;
+    }
+    (j * j.transpose()).determinant().max(0.0).sqrt()
+}
+
+/// [`force_capacity`] for any Jacobian whose rows are the task directions (`d` has one entry
+/// per row): `min_i τ_max,i / |(Jᵀ d)_i|`.
+pub fn force_capacity_general(
+    j: &nalgebra::DMatrix<f64>,
+    d: &nalgebra::DVector<f64>,
+    tau_max: &[f64],
+) -> f64 {
+    let n = d.norm();
+    if n.is_nan() || n <= 0.0 || tau_max.len() != j.ncols() || d.len() != j.nrows() {
+        return 0.0;
+    }
+    let load = j.transpose() * (d / n);
+    tau_max
+        .iter()
+        .zip(load.iter())
+        .filter(|(_, l)| l.abs() > 0.0)
+        .map(|(t, l)| t / l.abs())
+        .fold(f64::INFINITY, f64::min)
+}

@@ -15,8 +15,10 @@ pub mod fminunc;
 pub mod grid;
 pub mod layout;
 pub mod nelder_mead;
+pub mod placement;
 pub mod scenario;
 pub mod station;
 pub mod toolbox_cost;
+pub mod workspace;
 
 pub use error::{Error, Result};

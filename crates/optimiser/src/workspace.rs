@@ -1,0 +1,448 @@
+//! Manipulability maps of a robot's workspace for a fixed end-effector orientation (seed 001
+//! §2, SPEC §8): IK at every point of a 3-D grid, the index there, slices of the map.
+
+use crate::station::reach_bound;
+use crate::{Error, Result};
+use kinematics::ik::{self, ur::UrSolver, IkOptions};
+use kinematics::{wrap_angle, Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
+use manipulability::{
+    force_capacity, inverse_condition_number, yoshikawa, yoshikawa_translational,
+};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Which index a map holds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MapIndex {
+    /// `sqrt(det(J Jᵀ))` of the full 6 × n Jacobian (seed 001 eq. 1).
+    Yoshikawa,
+    /// `sqrt(det(Jp Jpᵀ))` of the translational block.
+    Translational,
+    /// `σ_min/σ_max` of J.
+    InverseCondition,
+    /// The largest force along the given direction before a joint reaches its torque limit (N).
+    ForceCapacity([f64; 3]),
+}
+
+impl MapIndex {
+    /// The index at configuration `q` (its Jacobian `jac` is computed here).
+    pub fn value(&self, chain: &Chain, q: &[f64], jac: &mut Matrix6xX) -> Result<f64> {
+        chain.jacobian_into(q, jac)?;
+        Ok(match self {
+            MapIndex::Yoshikawa => yoshikawa(jac),
+            MapIndex::Translational => yoshikawa_translational(&jac.fixed_rows::<3>(0)),
+            MapIndex::InverseCondition => inverse_condition_number(jac),
+            MapIndex::ForceCapacity(d) => {
+                let tau: Vec<f64> = chain
+                    .joints()
+                    .iter()
+                    .map(|j| j.max_effort.unwrap_or(f64::INFINITY))
+                    .collect();
+                let f = force_capacity(jac, &Vector3::from(*d), &tau);
+                if f.is_finite() {
+                    f
+                } else {
+                    f64::MAX
+                }
+            }
+        })
+    }
+}
+
+/// How a redundant arm's configuration is chosen at a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Redundancy {
+    /// Whatever the IK reaches from its (warm) seed — what seed 001 mapped.
+    #[default]
+    Seed,
+    /// Then climb the index in the null space, holding the pose, within the limits: the best
+    /// the arm can do at that point.
+    Maximise,
+}
+
+/// What to map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MapSpec {
+    /// x range (m, robot base frame).
+    pub x: (f64, f64),
+    /// y range (m).
+    pub y: (f64, f64),
+    /// z range (m).
+    pub z: (f64, f64),
+    /// Grid step (m).
+    pub step: f64,
+    /// The fixed end-effector orientation.
+    pub rotation: Rotation3,
+    /// The index.
+    pub index: MapIndex,
+    /// Redundancy resolution.
+    pub redundancy: Redundancy,
+}
+
+/// One grid point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapPoint {
+    /// Position (m).
+    pub position: [f64; 3],
+    /// The index, `None` where the pose is unreachable.
+    pub index: Option<f64>,
+    /// The configuration found (rad), `None` where unreachable.
+    pub q: Option<Vec<f64>>,
+}
+
+/// A map: points in x-major, then y, then z order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorkspaceMap {
+    /// x values.
+    pub xs: Vec<f64>,
+    /// y values.
+    pub ys: Vec<f64>,
+    /// z values.
+    pub zs: Vec<f64>,
+    /// `xs.len()·ys.len()·zs.len()` points, index `(ix·ny + iy)·nz + iz`.
+    pub points: Vec<MapPoint>,
+}
+
+/// An axis of the map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// Slices at constant x.
+    X,
+    /// Slices at constant y.
+    Y,
+    /// Slices at constant z.
+    Z,
+}
+
+impl WorkspaceMap {
+    /// The point at grid indices `(ix, iy, iz)`.
+    pub fn at(&self, ix: usize, iy: usize, iz: usize) -> &MapPoint {
+        &self.points[(ix * self.ys.len() + iy) * self.zs.len() + iz]
+    }
+
+    /// Reachable points.
+    pub fn reachable(&self) -> usize {
+        self.points.iter().filter(|p| p.index.is_some()).count()
+    }
+
+    /// The largest index and its point.
+    pub fn best(&self) -> Option<&MapPoint> {
+        self.points
+            .iter()
+            .filter(|p| p.index.is_some())
+            .max_by(|a, b| a.index.unwrap_or(0.0).total_cmp(&b.index.unwrap_or(0.0)))
+    }
+
+    /// Values of `axis`.
+    pub fn axis_values(&self, axis: Axis) -> &[f64] {
+        match axis {
+            Axis::X => &self.xs,
+            Axis::Y => &self.ys,
+            Axis::Z => &self.zs,
+        }
+    }
+
+    /// The points of slice `k` along `axis`.
+    pub fn slice(&self, axis: Axis, k: usize) -> Vec<&MapPoint> {
+        let (nx, ny, nz) = (self.xs.len(), self.ys.len(), self.zs.len());
+        let mut out = Vec::new();
+        for ix in 0..nx {
+            for iy in 0..ny {
+                for iz in 0..nz {
+                    let keep = match axis {
+                        Axis::X => ix == k,
+                        Axis::Y => iy == k,
+                        Axis::Z => iz == k,
+                    };
+                    if keep {
+                        out.push(self.at(ix, iy, iz));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The slice along `axis` holding the most points whose index is at least
+    /// `fraction` of the map's largest (seed 001's sub-zones). Returns `(k, value, count)`.
+    pub fn best_slice(&self, axis: Axis, fraction: f64) -> Option<(usize, f64, usize)> {
+        let top = self.best()?.index?;
+        let values = self.axis_values(axis);
+        (0..values.len())
+            .map(|k| {
+                let n = self
+                    .slice(axis, k)
+                    .iter()
+                    .filter(|p| p.index.is_some_and(|m| m >= fraction * top))
+                    .count();
+                (k, values[k], n)
+            })
+            .max_by(|a, b| a.2.cmp(&b.2).then(b.0.cmp(&a.0)))
+    }
+}
+
+/// An IK solver for fixed-orientation targets: closed form (nearest branch to a warm start)
+/// where the robot has one, otherwise the bounded numerical solver warm-started.
+pub struct PointSolver<'a> {
+    chain: &'a Chain,
+    closed_form: Option<UrSolver>,
+    reach: f64,
+    options: IkOptions,
+    default_seed: Vec<f64>,
+}
+
+impl<'a> PointSolver<'a> {
+    /// Prepares a solver for `chain`.
+    pub fn new(chain: &'a Chain) -> Self {
+        let mut seed = vec![0.0; chain.dof()];
+        for (v, j) in seed.iter_mut().zip(chain.joints()) {
+            if let Some(l) = j.limits {
+                *v = 0.5 * (l.lower.max(-std::f64::consts::PI) + l.upper.min(std::f64::consts::PI));
+            }
+        }
+        Self {
+            chain,
+            closed_form: UrSolver::new(chain).ok(),
+            reach: reach_bound(chain),
+            options: IkOptions::default()
+                .with_tolerances(1e-6, 1e-6)
+                .with_max_iterations(60)
+                .with_restarts(1),
+            default_seed: seed,
+        }
+    }
+
+    /// The seed used when there is no warm start.
+    pub fn default_seed(&self) -> &[f64] {
+        &self.default_seed
+    }
+
+    /// A configuration reaching `target` (within the limits), near `warm` when given.
+    pub fn solve(&self, target: &Pose, warm: Option<&[f64]>) -> Option<Vec<f64>> {
+        let base = self.chain.base().translation.vector;
+        if (target.translation.vector - base).norm() > self.reach {
+            return None;
+        }
+        if let Some(cf) = &self.closed_form {
+            let seed = warm.unwrap_or(&self.default_seed);
+            return cf
+                .solve(target)
+                .solutions
+                .iter()
+                .filter(|s| self.chain.within_limits(&s.q, 1e-9))
+                .min_by(|a, b| dist2(&a.q, seed).total_cmp(&dist2(&b.q, seed)))
+                .map(|s| s.q.to_vec());
+        }
+        // A warm start converges in a few iterations when the neighbour's branch continues;
+        // otherwise one cold attempt from the default seed (and one deterministic restart).
+        if let Some(w) = warm {
+            let quick = self.options.with_max_iterations(25).with_restarts(0);
+            if let Ok(s) = ik::solve(self.chain, target, w, &quick) {
+                if s.converged {
+                    return Some(s.q);
+                }
+            }
+        }
+        let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
+        s.converged.then_some(s.q)
+    }
+}
+
+fn dist2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(x - y).powi(2))
+        .sum()
+}
+
+/// Builds the map (rayon over lines of constant x and z; warm starts along y).
+///
+/// # Behavior
+/// Each line is swept in +y with every point's IK warm-started from the previous reachable
+/// point, so the sweep stays on one branch; lines are independent and collected in order, so
+/// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
+pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
+    if !(spec.step.is_finite() && spec.step > 0.0) {
+        return Err(Error::InvalidInput {
+            field: "step".into(),
+            reason: format!("{} must be a positive number", spec.step),
+        });
+    }
+    let axis = |(lo, hi): (f64, f64)| -> Result<Vec<f64>> {
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(Error::InvalidInput {
+                field: "box".into(),
+                reason: format!("range [{lo}, {hi}] must be finite with min <= max"),
+            });
+        }
+        let n = ((hi - lo) / spec.step + 1e-9).floor() as usize;
+        Ok((0..=n).map(|i| lo + i as f64 * spec.step).collect())
+    };
+    let (xs, ys, zs) = (axis(spec.x)?, axis(spec.y)?, axis(spec.z)?);
+    if xs.len() * ys.len() * zs.len() > 5_000_000 {
+        return Err(Error::InvalidInput {
+            field: "step".into(),
+            reason: "more than 5,000,000 points".into(),
+        });
+    }
+    let solver = PointSolver::new(chain);
+    let lines: Vec<(usize, usize)> = (0..xs.len())
+        .flat_map(|ix| (0..zs.len()).map(move |iz| (ix, iz)))
+        .collect();
+    let swept: Vec<Vec<MapPoint>> = lines
+        .par_iter()
+        .map(|&(ix, iz)| {
+            let mut jac = Matrix6xX::zeros(chain.dof());
+            let mut warm: Option<Vec<f64>> = None;
+            ys.iter()
+                .map(|&y| {
+                    let p = Vector3::new(xs[ix], y, zs[iz]);
+                    let target = Pose::from_parts(Translation3::from(p), spec.rotation);
+                    let q = solver.solve(&target, warm.as_deref());
+                    let (index, q) = match q {
+                        Some(q) => {
+                            let q = match spec.redundancy {
+                                Redundancy::Seed => q,
+                                Redundancy::Maximise => maximise(chain, &target, &q, &spec.index)?,
+                            };
+                            let m = spec.index.value(chain, &q, &mut jac)?;
+                            warm = Some(q.clone());
+                            (Some(m), Some(q))
+                        }
+                        None => (None, None),
+                    };
+                    Ok(MapPoint {
+                        position: [p.x, p.y, p.z],
+                        index,
+                        q,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    // Reorder from (ix, iz)-lines of y into x, y, z order.
+    let (ny, nz) = (ys.len(), zs.len());
+    let mut points = vec![None; xs.len() * ny * nz];
+    for (line, &(ix, iz)) in swept.into_iter().zip(&lines) {
+        for (iy, p) in line.into_iter().enumerate() {
+            points[(ix * ny + iy) * nz + iz] = Some(p);
+        }
+    }
+    Ok(WorkspaceMap {
+        xs,
+        ys,
+        zs,
+        points: points
+            .into_iter()
+            .map(|p| p.expect("every point filled"))
+            .collect(),
+    })
+}
+
+/// Climbs `index` in the null space of the Jacobian from `q`, holding the pose `target` and the
+/// joint limits; never returns a configuration with a lower index than `q`.
+///
+/// # Behavior
+/// Projected gradient ascent: the index's gradient (central differences) projected by
+/// `I − J⁺J`, a step of at most 0.1 rad, then the pose restored by the numerical IK from the
+/// moved configuration; a step is kept only if the pose holds (1e-6) and the index rises.
+/// For a non-redundant arm the null space is empty and `q` comes back unchanged.
+pub fn maximise(chain: &Chain, target: &Pose, q: &[f64], index: &MapIndex) -> Result<Vec<f64>> {
+    let n = chain.dof();
+    if n <= 6 {
+        return Ok(q.to_vec());
+    }
+    let mut jac = Matrix6xX::zeros(n);
+    let mut best = q.to_vec();
+    let mut m_best = index.value(chain, &best, &mut jac)?;
+    let opts = IkOptions::default()
+        .with_tolerances(1e-7, 1e-7)
+        .with_max_iterations(30)
+        .with_restarts(0);
+    for _ in 0..40 {
+        let mut grad = vec![0.0; n];
+        let h = 1e-6;
+        for i in 0..n {
+            let (mut a, mut b) = (best.clone(), best.clone());
+            a[i] += h;
+            b[i] -= h;
+            grad[i] =
+                (index.value(chain, &a, &mut jac)? - index.value(chain, &b, &mut jac)?) / (2.0 * h);
+        }
+        chain.jacobian_into(&best, &mut jac)?;
+        let j = kinematics::nalgebra::DMatrix::from_column_slice(6, n, jac.as_slice());
+        let jjt = &j * j.transpose() + kinematics::nalgebra::DMatrix::identity(6, 6) * 1e-9;
+        let Some(inv) = jjt.try_inverse() else { break };
+        let g = kinematics::nalgebra::DVector::from_vec(grad);
+        let step = &g - j.transpose() * (inv * (&j * &g));
+        let norm = step.norm();
+        if norm < 1e-12 {
+            break;
+        }
+        let mut alpha = 0.1 / norm.max(1.0);
+        let mut improved = false;
+        for _ in 0..6 {
+            let mut trial: Vec<f64> = best
+                .iter()
+                .zip(step.iter())
+                .map(|(v, s)| v + alpha * s)
+                .collect();
+            chain.clamp_to_limits(&mut trial);
+            let s = ik::solve(chain, target, &trial, &opts)?;
+            if s.converged {
+                let m = index.value(chain, &s.q, &mut jac)?;
+                if m > m_best + 1e-12 {
+                    best = s.q;
+                    m_best = m;
+                    improved = true;
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(best)
+}
+
+/// The index at every sample of a path with a fixed orientation, the IK warm-started from
+/// sample to sample so the path stays on one branch; `None` if any sample is unreachable.
+///
+/// Returns `(index, q)` per sample.
+pub fn path_indices(
+    solver: &PointSolver<'_>,
+    rotation: &Rotation3,
+    index: &MapIndex,
+    points: &[Vector3],
+) -> Result<Option<Vec<(f64, Vec<f64>)>>> {
+    let chain = solver.chain;
+    let mut jac = Matrix6xX::zeros(chain.dof());
+    let mut warm: Option<Vec<f64>> = None;
+    let mut out = Vec::with_capacity(points.len());
+    for p in points {
+        let target = Pose::from_parts(Translation3::from(*p), *rotation);
+        let Some(q) = solver.solve(&target, warm.as_deref()) else {
+            return Ok(None);
+        };
+        let m = index.value(chain, &q, &mut jac)?;
+        warm = Some(q.clone());
+        out.push((m, q));
+    }
+    Ok(Some(out))
+}
+
+/// The smallest force capacity along the path's tangents (N), for configurations `qs`.
+pub fn path_force_capacity(chain: &Chain, qs: &[Vec<f64>], tangents: &[Vector3]) -> Result<f64> {
+    let mut jac = Matrix6xX::zeros(chain.dof());
+    let mut worst = f64::INFINITY;
+    for (q, t) in qs.iter().zip(tangents) {
+        let f = MapIndex::ForceCapacity([t.x, t.y, t.z]).value(chain, q, &mut jac)?;
+        worst = worst.min(f);
+    }
+    Ok(worst)
+}
