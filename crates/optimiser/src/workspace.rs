@@ -410,6 +410,9 @@ pub fn maximise(chain: &Chain, target: &Pose, q: &[f64], index: &MapIndex) -> Re
     Ok(best)
 }
 
+/// One sample of a path: its index and configuration.
+pub type PathSample = (f64, Vec<f64>);
+
 /// The index at every sample of a path with a fixed orientation, the IK warm-started from
 /// sample to sample so the path stays on one branch; `None` if any sample is unreachable.
 ///
@@ -419,7 +422,7 @@ pub fn path_indices(
     rotation: &Rotation3,
     index: &MapIndex,
     points: &[Vector3],
-) -> Result<Option<Vec<(f64, Vec<f64>)>>> {
+) -> Result<Option<Vec<PathSample>>> {
     let chain = solver.chain;
     let mut jac = Matrix6xX::zeros(chain.dof());
     let mut warm: Option<Vec<f64>> = None;
