@@ -41,6 +41,10 @@ enum Command {
     Index(commands::index::IndexArgs),
     /// Optimise the robot base position: grid over candidate planes, then Nelder-Mead.
     Optimise(commands::optimise::OptimiseArgs),
+    /// Manipulability map of a robot's workspace for a fixed end-effector orientation.
+    Map(commands::workspace_cmd::MapArgs),
+    /// Best placement of an exercise trajectory in a slice of the workspace (m_opt).
+    Place(commands::workspace_cmd::PlaceArgs),
     /// Simulate an exercise session (or a cohort) and write MCAP logs.
     Simulate(commands::exercise_cmd::SimulateArgs),
     /// Clinical metrics of MCAP session logs, per repetition and per mode.
@@ -57,6 +61,8 @@ fn main() -> ExitCode {
         Command::Ik(args) => commands::ik::run(args),
         Command::Index(args) => commands::index::run(args),
         Command::Optimise(args) => commands::optimise::run(args),
+        Command::Map(args) => commands::workspace_cmd::map(args),
+        Command::Place(args) => commands::workspace_cmd::place(args),
         Command::Simulate(args) => commands::exercise_cmd::simulate(args),
         Command::Report(args) => commands::exercise_cmd::report(args),
         Command::ImportRtde(args) => commands::exercise_cmd::import_rtde(args),

@@ -178,3 +178,138 @@ fn colour_map(v: f64) -> RGBColor {
     }
     RGBColor(253, 231, 37)
 }
+
+/// A generic heat map of values on a regular grid (x-outer order; `None` = unreachable, grey),
+/// with optional polylines drawn over it.
+pub struct GridPicture<'a> {
+    /// Title line.
+    pub title: String,
+    /// Grid x values.
+    pub xs: &'a [f64],
+    /// Grid y values.
+    pub ys: &'a [f64],
+    /// `xs.len()·ys.len()` values, index `ix·ys.len() + iy`.
+    pub values: &'a [Option<f64>],
+    /// Axis labels.
+    pub x_label: &'a str,
+    /// Axis labels.
+    pub y_label: &'a str,
+    /// Colour-bar caption.
+    pub value_label: &'a str,
+    /// Polylines `(points, legend)`, drawn over the map (the axes grow to include them).
+    pub lines: Vec<(Vec<(f64, f64)>, String)>,
+    /// Markers `(point, legend)`.
+    pub markers: Vec<((f64, f64), String)>,
+}
+
+/// Renders a [`GridPicture`] to SVG; colours span the values' range.
+pub fn grid_heat_map_svg(p: &GridPicture<'_>) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (860, 620)).into_drawing_area();
+        draw_grid(&root, p).map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+fn draw_grid<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &GridPicture<'_>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (main, bar) = root.split_horizontally(760);
+    let sx = if p.xs.len() > 1 {
+        p.xs[1] - p.xs[0]
+    } else {
+        0.05
+    };
+    let sy = if p.ys.len() > 1 {
+        p.ys[1] - p.ys[0]
+    } else {
+        0.05
+    };
+    let (mut x0, mut x1) = (p.xs[0] - sx / 2.0, p.xs[p.xs.len() - 1] + sx / 2.0);
+    let (mut y0, mut y1) = (p.ys[0] - sy / 2.0, p.ys[p.ys.len() - 1] + sy / 2.0);
+    for &(x, y) in p.lines.iter().flat_map(|(pts, _)| pts.iter()) {
+        x0 = x0.min(x - sx);
+        x1 = x1.max(x + sx);
+        y0 = y0.min(y - sy);
+        y1 = y1.max(y + sy);
+    }
+    let vmax = p
+        .values
+        .iter()
+        .flatten()
+        .copied()
+        .fold(0.0f64, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(&p.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(p.x_label)
+        .y_desc(p.y_label)
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    chart.draw_series(p.values.iter().enumerate().map(|(i, v)| {
+        let (ix, iy) = (i / p.ys.len(), i % p.ys.len());
+        let (x, y) = (p.xs[ix], p.ys[iy]);
+        let c = v.map_or(RGBColor(215, 215, 215), |v| colour_map(v / vmax));
+        Rectangle::new(
+            [(x - sx / 2.0, y - sy / 2.0), (x + sx / 2.0, y + sy / 2.0)],
+            c.filled(),
+        )
+    }))?;
+    for (k, (pts, label)) in p.lines.iter().enumerate() {
+        let colour = if k == 0 { RED } else { WHITE };
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), colour.stroke_width(3)))?
+            .label(label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(3))
+            });
+    }
+    for (pt, label) in &p.markers {
+        chart
+            .draw_series(std::iter::once(Cross::new(*pt, 8, BLACK.stroke_width(3))))?
+            .label(label.clone())
+            .legend(|(x, y)| Cross::new((x + 7, y), 5, BLACK.stroke_width(3)));
+    }
+    if !p.lines.is_empty() || !p.markers.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font(("sans-serif", 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    let mut cb = ChartBuilder::on(&bar)
+        .caption(p.value_label, ("sans-serif", 14))
+        .margin_top(10)
+        .margin_bottom(52)
+        .margin_right(40)
+        .y_label_area_size(0)
+        .right_y_label_area_size(44)
+        .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        .y_label_style(("sans-serif", 13))
+        .draw()?;
+    cb.draw_series((0..100).map(|i| {
+        let v = i as f64 / 100.0;
+        Rectangle::new(
+            [(0.0, v * vmax), (1.0, (v + 0.01) * vmax)],
+            colour_map(v + 0.005).filled(),
+        )
+    }))?;
+    Ok(())
+}

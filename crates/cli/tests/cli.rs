@@ -642,3 +642,58 @@ fn exercise_bad_input_is_a_clear_error() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn map_json_and_out_files() {
+    let dir = tmp("map");
+    let v = json(&[
+        "map",
+        "--robot",
+        "ur5e",
+        "--box",
+        "-0.6,0.6,-0.6,0.6,0.2,0.3",
+        "--step",
+        "0.1",
+        "--rotation",
+        "1,0,0,0,-1,0,0,0,-1",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["points"], 13 * 13 * 2);
+    assert!(v["reachable"].as_u64().unwrap() > 50);
+    assert!(v["best"]["index"].as_f64().unwrap() > 0.0);
+    let csv = std::fs::read_to_string(dir.join("map.csv")).unwrap();
+    assert!(csv.starts_with("x,y,z,index,reachable,q1,q2,q3,q4,q5,q6\n"));
+    assert_eq!(csv.lines().count(), 1 + 13 * 13 * 2);
+    assert!(dir.join("best-slice.svg").is_file());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn place_reports_m_opt_and_a_worse_contrast() {
+    let v = json(&[
+        "place",
+        "--robot",
+        "panda",
+        "--arc",
+        "0.3,0,90",
+        "--slice",
+        "z=0.3",
+        "--search",
+        "-0.6,0.6,-0.6,0.6,0.1,45",
+        "--json",
+    ]);
+    let (best, worst) = (&v["best"], &v["worst"]);
+    assert!(v["m_opt"].as_f64().unwrap() > 0.0);
+    assert!(best["m_min"].as_f64().unwrap() >= worst["m_min"].as_f64().unwrap());
+    assert!(best["force_capacity_n"].as_f64().unwrap() > 0.0);
+    fails_with(&["place", "--robot", "panda", "--arc", "0,0,90"], "--arc");
+    fails_with(
+        &[
+            "place", "--robot", "panda", "--arc", "0.3,0,90", "--slice", "w=3",
+        ],
+        "--slice",
+    );
+    fails_with(&["map", "--robot", "panda", "--step", "0"], "--step");
+}

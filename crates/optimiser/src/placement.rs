@@ -150,6 +150,8 @@ pub struct PlacementResult {
     pub feasible: usize,
     /// Grid placements tried.
     pub tried: usize,
+    /// The best grid placement's β (degrees), the β of `best_beta_map`.
+    pub best_beta_deg: f64,
     /// `m_min` over the `(a, b)` grid for the best β (row-major in `a`, `None` = infeasible).
     pub best_beta_map: Vec<Option<f64>>,
     /// `a` values of that map.
@@ -235,6 +237,7 @@ where
     let kb = ib / (av.len() * bv.len());
     let best_beta_map = scores[kb * av.len() * bv.len()..(kb + 1) * av.len() * bv.len()].to_vec();
     Some(PlacementResult {
+        best_beta_deg: all[ib].beta_deg,
         best,
         worst: ScoredPlacement {
             placement: all[iw],

@@ -6,3 +6,4 @@ pub mod ik;
 pub mod index;
 pub mod optimise;
 pub mod robots;
+pub mod workspace_cmd;

@@ -1,0 +1,580 @@
+//! `rehab-layout map` and `place`: manipulability maps of a robot's workspace and the best
+//! placement of an exercise trajectory in them (seed 001, SPEC §8).
+
+use crate::error::{CliError, CliResult};
+use crate::files::{ensure_dir, write_atomic};
+use crate::plot::{grid_heat_map_svg, GridPicture};
+use crate::robot::load_preset;
+use crate::values;
+use clap::{Args, ValueEnum};
+use kinematics::{pose_from_rows, urdf, Chain, Rotation3, Vector3};
+use optimiser::placement::{search, PlacementSearch, SlicePlane, Trajectory};
+use optimiser::station::reach_bound;
+use optimiser::workspace::{
+    build_map, path_force_capacity, path_indices, Axis, MapIndex, MapSpec, PointSolver, Redundancy,
+};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Index of a map.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum IndexArg {
+    /// sqrt(det(J Jᵀ)), full 6 × n Jacobian.
+    Yoshikawa,
+    /// sqrt(det(Jp Jpᵀ)), translational block.
+    Translational,
+    /// σ_min/σ_max of J.
+    InverseCondition,
+    /// Largest force along --direction before a joint's torque limit (N).
+    ForceCapacity,
+}
+
+/// Redundancy resolution.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum RedundancyArg {
+    /// Whatever the IK reaches from its warm start.
+    Seed,
+    /// Climb the index in the null space (redundant arms).
+    Maximise,
+}
+
+/// Robot selection and the fixed orientation, shared by `map` and `place`.
+#[derive(Debug, Args)]
+pub struct ArmArgs {
+    /// Robot preset.
+    #[arg(long, default_value = "panda")]
+    robot: String,
+    /// Load the robot from a URDF file instead (with --base-link and --tip-link).
+    #[arg(long, value_name = "FILE")]
+    urdf: Option<PathBuf>,
+    /// Root link in the URDF.
+    #[arg(long, requires = "urdf")]
+    base_link: Option<String>,
+    /// Tip link in the URDF.
+    #[arg(long, requires = "urdf")]
+    tip_link: Option<String>,
+    /// Fixed end-effector rotation, row by row (default: seed 001's [[0,0,1],[0,1,0],[-1,0,0]]).
+    #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
+    rotation: Option<String>,
+    /// Index to map.
+    #[arg(long, value_enum, default_value_t = IndexArg::Yoshikawa)]
+    index: IndexArg,
+    /// Direction of the force for --index force-capacity.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true,
+        default_value = "0,0,-1"
+    )]
+    direction: String,
+    /// Redundancy resolution.
+    #[arg(long, value_enum, default_value_t = RedundancyArg::Seed)]
+    redundancy: RedundancyArg,
+    /// Worker threads (results do not depend on it).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+impl ArmArgs {
+    fn chain(&self) -> CliResult<Chain> {
+        match &self.urdf {
+            Some(path) => {
+                let (Some(b), Some(t)) = (&self.base_link, &self.tip_link) else {
+                    return Err(CliError::input("--urdf needs --base-link and --tip-link"));
+                };
+                Ok(urdf::load_file(path, b, t)?)
+            }
+            None => load_preset(&self.robot),
+        }
+    }
+
+    fn rotation(&self) -> CliResult<Rotation3> {
+        let r = match &self.rotation {
+            Some(t) => values::exactly::<9>("--rotation", t)?,
+            None => [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0],
+        };
+        pose_from_rows(
+            [0.0; 3],
+            [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]],
+        )
+        .map(|p| p.rotation)
+        .ok_or_else(|| CliError::input("--rotation: not a rotation matrix"))
+    }
+
+    fn index(&self) -> CliResult<MapIndex> {
+        Ok(match self.index {
+            IndexArg::Yoshikawa => MapIndex::Yoshikawa,
+            IndexArg::Translational => MapIndex::Translational,
+            IndexArg::InverseCondition => MapIndex::InverseCondition,
+            IndexArg::ForceCapacity => {
+                let d = values::exactly::<3>("--direction", &self.direction)?;
+                if Vector3::from(d).norm() == 0.0 {
+                    return Err(CliError::input("--direction: must not be zero"));
+                }
+                MapIndex::ForceCapacity(d)
+            }
+        })
+    }
+
+    fn pool(&self) -> CliResult<rayon::ThreadPool> {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = self.threads {
+            if n == 0 {
+                return Err(CliError::input("--threads: must be at least 1"));
+            }
+            b = b.num_threads(n);
+        }
+        b.build()
+            .map_err(|e| CliError::input(format!("--threads: {e}")))
+    }
+}
+
+fn default_box(chain: &Chain) -> [f64; 6] {
+    let r = (reach_bound(chain) * 0.75).min(1.5);
+    let b = chain.base().translation.vector;
+    [b.x - r, b.x + r, b.y - r, b.y + r, b.z - 0.5 * r, b.z + r]
+}
+
+fn index_name(i: IndexArg) -> &'static str {
+    match i {
+        IndexArg::Yoshikawa => "yoshikawa",
+        IndexArg::Translational => "translational",
+        IndexArg::InverseCondition => "inverse-condition",
+        IndexArg::ForceCapacity => "force-capacity",
+    }
+}
+
+/// Options of `map`.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    #[command(flatten)]
+    arm: ArmArgs,
+    /// Box of positions XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX (m; default: around the robot's reach).
+    #[arg(
+        long = "box",
+        value_name = "XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX",
+        allow_hyphen_values = true
+    )]
+    bounds: Option<String>,
+    /// Grid step (m).
+    #[arg(long, default_value_t = 0.05)]
+    step: f64,
+    /// Write map.csv and a picture of the best slice into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct MapOut {
+    robot: String,
+    index: &'static str,
+    points: usize,
+    reachable: usize,
+    best: Option<BestOut>,
+    best_slice: Option<SliceOut>,
+    elapsed_s: f64,
+}
+
+#[derive(Serialize)]
+struct BestOut {
+    position: [f64; 3],
+    index: f64,
+}
+
+#[derive(Serialize)]
+struct SliceOut {
+    axis: &'static str,
+    value: f64,
+    high_points: usize,
+}
+
+/// Runs `map`.
+pub fn map(args: &MapArgs) -> CliResult<()> {
+    let chain = args.arm.chain()?;
+    let b = match &args.bounds {
+        Some(t) => values::exactly::<6>("--box", t)?,
+        None => default_box(&chain),
+    };
+    if !(args.step.is_finite() && args.step > 0.0) {
+        return Err(CliError::input("--step: must be a positive number"));
+    }
+    let spec = MapSpec {
+        x: (b[0], b[1]),
+        y: (b[2], b[3]),
+        z: (b[4], b[5]),
+        step: args.step,
+        rotation: args.arm.rotation()?,
+        index: args.arm.index()?,
+        redundancy: match args.arm.redundancy {
+            RedundancyArg::Seed => Redundancy::Seed,
+            RedundancyArg::Maximise => Redundancy::Maximise,
+        },
+    };
+    let start = std::time::Instant::now();
+    let pool = args.arm.pool()?;
+    let map = pool
+        .install(|| build_map(&chain, &spec))
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let best_slice = map.best_slice(Axis::Z, 0.5);
+    let out = MapOut {
+        robot: chain.name().to_string(),
+        index: index_name(args.arm.index),
+        points: map.points.len(),
+        reachable: map.reachable(),
+        best: map.best().map(|p| BestOut {
+            position: p.position,
+            index: p.index.unwrap_or(0.0),
+        }),
+        best_slice: best_slice.map(|(_, v, n)| SliceOut {
+            axis: "z",
+            value: v,
+            high_points: n,
+        }),
+        elapsed_s: elapsed,
+    };
+    if let Some(dir) = &args.out {
+        ensure_dir(dir)?;
+        let mut csv = String::from("x,y,z,index,reachable");
+        for i in 1..=chain.dof() {
+            csv.push_str(&format!(",q{i}"));
+        }
+        csv.push('\n');
+        for p in &map.points {
+            csv.push_str(&format!(
+                "{},{},{},",
+                p.position[0], p.position[1], p.position[2]
+            ));
+            match (&p.index, &p.q) {
+                (Some(m), Some(q)) => {
+                    csv.push_str(&format!("{m},true"));
+                    for v in q {
+                        csv.push_str(&format!(",{}", v.to_degrees()));
+                    }
+                }
+                _ => {
+                    csv.push_str(",false");
+                    for _ in 0..chain.dof() {
+                        csv.push(',');
+                    }
+                }
+            }
+            csv.push('\n');
+        }
+        write_atomic(&dir.join("map.csv"), csv.as_bytes())?;
+        if let Some((k, z, _)) = best_slice {
+            let values: Vec<Option<f64>> = (0..map.xs.len())
+                .flat_map(|ix| (0..map.ys.len()).map(move |iy| (ix, iy)))
+                .map(|(ix, iy)| map.at(ix, iy, k).index)
+                .collect();
+            let svg = grid_heat_map_svg(&GridPicture {
+                title: format!(
+                    "{}: {} index on the best slice z = {z:.3} m (grey: unreachable)",
+                    out.robot, out.index
+                ),
+                xs: &map.xs,
+                ys: &map.ys,
+                values: &values,
+                x_label: "x (m)",
+                y_label: "y (m)",
+                value_label: out.index,
+                lines: Vec::new(),
+                markers: Vec::new(),
+            })
+            .map_err(|e| CliError::input(format!("drawing the slice: {e}")))?;
+            write_atomic(&dir.join("best-slice.svg"), svg.as_bytes())?;
+        }
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("serialisable")
+        );
+        return Ok(());
+    }
+    println!(
+        "{} map of {}: {} points at {} m steps, {} reachable ({:.2} s on {} threads)",
+        out.index,
+        out.robot,
+        out.points,
+        args.step,
+        out.reachable,
+        elapsed,
+        pool.current_num_threads()
+    );
+    if let Some(b) = &out.best {
+        println!(
+            "best: {:.5} at ({:.3}, {:.3}, {:.3}) m",
+            b.index, b.position[0], b.position[1], b.position[2]
+        );
+    }
+    if let Some(s) = &out.best_slice {
+        println!(
+            "best slice: z = {:.3} m, {} points at ≥ 50 % of the best",
+            s.value, s.high_points
+        );
+    }
+    if let Some(dir) = &args.out {
+        println!("wrote {}", dir.display());
+    }
+    Ok(())
+}
+
+/// Options of `place`.
+#[derive(Debug, Args)]
+pub struct PlaceArgs {
+    #[command(flatten)]
+    arm: ArmArgs,
+    /// The abduction arc RADIUS,START_DEG,END_DEG (radius = the patient's arm length, m).
+    #[arg(
+        long,
+        value_name = "R,START,END",
+        allow_hyphen_values = true,
+        conflicts_with = "waypoints"
+    )]
+    arc: Option<String>,
+    /// Waypoints in the slice's plane from a CSV file (two columns u,v in metres).
+    #[arg(long, value_name = "FILE.csv")]
+    waypoints: Option<PathBuf>,
+    /// Samples along the arc.
+    #[arg(long, default_value_t = 19)]
+    samples: usize,
+    /// The slice: z=VALUE, x=VALUE, y=VALUE, or auto (the best z slice of a 5 cm map).
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
+    slice: String,
+    /// Placement search: AMIN,AMAX,BMIN,BMAX,STEP,BETA_STEP_DEG (default: around the reach, 0.05 m, 15°).
+    #[arg(long, value_name = "...", allow_hyphen_values = true)]
+    search: Option<String>,
+    /// Write the m_min map of the best β with the best trajectory as SVG into this folder.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct PlacementOut {
+    a: f64,
+    b: f64,
+    beta_deg: f64,
+    m_min: f64,
+    force_capacity_n: f64,
+}
+
+#[derive(Serialize)]
+struct PlaceOut {
+    robot: String,
+    index: &'static str,
+    slice: SlicePlane,
+    m_opt: f64,
+    best: PlacementOut,
+    worst: PlacementOut,
+    feasible: usize,
+    tried: usize,
+    elapsed_s: f64,
+}
+
+/// Runs `place`.
+pub fn place(args: &PlaceArgs) -> CliResult<()> {
+    let chain = args.arm.chain()?;
+    let rotation = args.arm.rotation()?;
+    let index = args.arm.index()?;
+    let traj = match (&args.arc, &args.waypoints) {
+        (Some(t), None) => {
+            let [r, s, e] = values::exactly::<3>("--arc", t)?;
+            Trajectory::arc(r, s, e, args.samples).ok_or_else(|| {
+                CliError::input("--arc: radius must be positive, start ≠ end, --samples ≥ 2")
+            })?
+        }
+        (None, Some(path)) => {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                CliError::input(format!("{}: cannot read file: {e}", path.display()))
+            })?;
+            let mut pts = Vec::new();
+            for (i, line) in text.lines().enumerate() {
+                let l = line.trim();
+                if l.is_empty() || l.starts_with('#') || l.starts_with(|c: char| c.is_alphabetic())
+                {
+                    continue;
+                }
+                let v = values::numbers(&format!("{}:{}", path.display(), i + 1), l)?;
+                if v.len() != 2 {
+                    return Err(CliError::input(format!(
+                        "{}:{}: expected 2 columns u,v, got {}",
+                        path.display(),
+                        i + 1,
+                        v.len()
+                    )));
+                }
+                pts.push([v[0], v[1]]);
+            }
+            Trajectory::waypoints(pts).ok_or_else(|| {
+                CliError::input(format!(
+                    "{}: at least two waypoints are needed",
+                    path.display()
+                ))
+            })?
+        }
+        _ => {
+            return Err(CliError::input(
+                "give --arc R,START,END or --waypoints FILE.csv",
+            ))
+        }
+    };
+    let pool = args.arm.pool()?;
+    let start = std::time::Instant::now();
+    let plane = if args.slice == "auto" {
+        let b = default_box(&chain);
+        let spec = MapSpec {
+            x: (b[0], b[1]),
+            y: (b[2], b[3]),
+            z: (b[4], b[5]),
+            step: 0.05,
+            rotation,
+            index,
+            redundancy: Redundancy::Seed,
+        };
+        let map = pool
+            .install(|| build_map(&chain, &spec))
+            .map_err(|e| CliError::input(e.to_string()))?;
+        let (_, z, _) = map
+            .best_slice(Axis::Z, 0.5)
+            .ok_or_else(|| CliError::input("--slice auto: no reachable point in the map"))?;
+        SlicePlane {
+            axis: Axis::Z,
+            value: z,
+        }
+    } else {
+        let (axis, value) = args.slice.split_once('=').ok_or_else(|| {
+            CliError::input("--slice: expected z=VALUE, x=VALUE, y=VALUE or auto")
+        })?;
+        let axis = match axis.trim() {
+            "x" => Axis::X,
+            "y" => Axis::Y,
+            "z" => Axis::Z,
+            other => return Err(CliError::input(format!("--slice: unknown axis '{other}'"))),
+        };
+        let v = values::exactly::<1>("--slice", value)?[0];
+        SlicePlane { axis, value: v }
+    };
+    let s = match &args.search {
+        Some(t) => {
+            let v = values::exactly::<6>("--search", t)?;
+            if !(v[4] > 0.0 && v[5] > 0.0) {
+                return Err(CliError::input("--search: steps must be positive"));
+            }
+            PlacementSearch {
+                a: (v[0], v[1]),
+                b: (v[2], v[3]),
+                step: v[4],
+                beta_step_deg: v[5],
+                refine: true,
+            }
+        }
+        None => {
+            let r = (reach_bound(&chain) * 0.75).min(1.5);
+            PlacementSearch {
+                a: (-r, r),
+                b: (-r, r),
+                step: 0.05,
+                beta_step_deg: 15.0,
+                refine: true,
+            }
+        }
+    };
+    let solver = PointSolver::new(&chain);
+    let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
+        let samples = path_indices(&solver, &rotation, &index, pts).ok()??;
+        samples.iter().map(|(m, _)| *m).reduce(f64::min)
+    };
+    let result = pool
+        .install(|| search(&traj, &plane, &s, score))
+        .ok_or_else(|| {
+            CliError::input("no feasible placement: every placement has an unreachable sample")
+        })?;
+    let describe = |sp: &optimiser::placement::ScoredPlacement| -> CliResult<PlacementOut> {
+        let (pts, tans) = sp.placement.apply(&traj, &plane);
+        let qs: Vec<Vec<f64>> = path_indices(&solver, &rotation, &index, &pts)
+            .map_err(|e| CliError::input(e.to_string()))?
+            .map(|v| v.into_iter().map(|(_, q)| q).collect())
+            .unwrap_or_default();
+        let f =
+            path_force_capacity(&chain, &qs, &tans).map_err(|e| CliError::input(e.to_string()))?;
+        Ok(PlacementOut {
+            a: sp.placement.a,
+            b: sp.placement.b,
+            beta_deg: sp.placement.beta_deg,
+            m_min: sp.m_min,
+            force_capacity_n: f,
+        })
+    };
+    let out = PlaceOut {
+        robot: chain.name().to_string(),
+        index: index_name(args.arm.index),
+        slice: plane,
+        m_opt: result.best.m_min,
+        best: describe(&result.best)?,
+        worst: describe(&result.worst)?,
+        feasible: result.feasible,
+        tried: result.tried,
+        elapsed_s: start.elapsed().as_secs_f64(),
+    };
+    if let Some(dir) = &args.out {
+        ensure_dir(dir)?;
+        let (pts, _) = result.best.placement.apply(&traj, &plane);
+        let uv: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| match plane.axis {
+                Axis::Z => (p.x, p.y),
+                Axis::X => (p.y, p.z),
+                Axis::Y => (p.x, p.z),
+            })
+            .collect();
+        let svg = grid_heat_map_svg(&GridPicture {
+            title: format!(
+                "{}: m_min by placement (a, b) at the grid's best β = {:.0}° (grey: infeasible)",
+                out.robot, result.best_beta_deg
+            ),
+            xs: &result.a_values,
+            ys: &result.b_values,
+            values: &result.best_beta_map,
+            x_label: "a (m)",
+            y_label: "b (m)",
+            value_label: "m_min",
+            lines: vec![(uv, format!("best trajectory, m_opt = {:.4}", out.m_opt))],
+            markers: vec![(
+                (result.best.placement.a, result.best.placement.b),
+                format!(
+                    "its placement (a, b) = ({:.3}, {:.3}) m",
+                    result.best.placement.a, result.best.placement.b
+                ),
+            )],
+        })
+        .map_err(|e| CliError::input(format!("drawing: {e}")))?;
+        write_atomic(&dir.join("placement.svg"), svg.as_bytes())?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out).expect("serialisable")
+        );
+        return Ok(());
+    }
+    println!(
+        "{} placement on {} in the slice {:?} = {:.3} m: {} of {} placements feasible ({:.2} s)",
+        out.index, out.robot, plane.axis, plane.value, out.feasible, out.tried, out.elapsed_s
+    );
+    println!(
+        "m_opt = {:.5}: best placement a = {:.3} m, b = {:.3} m, β = {:.1}°; force capacity along it {:.1} N",
+        out.m_opt, out.best.a, out.best.b, out.best.beta_deg, out.best.force_capacity_n
+    );
+    println!(
+        "worst feasible: m_min = {:.5} at a = {:.3}, b = {:.3}, β = {:.1}°; force capacity {:.1} N",
+        out.worst.m_min, out.worst.a, out.worst.b, out.worst.beta_deg, out.worst.force_capacity_n
+    );
+    Ok(())
+}
