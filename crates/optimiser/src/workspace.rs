@@ -189,7 +189,8 @@ impl WorkspaceMap {
 pub struct PointSolver<'a> {
     chain: &'a Chain,
     closed_form: Option<UrSolver>,
-    reach: f64,
+    /// Spheres `(centre, radius)` outside which the tool cannot be (see [`reach_spheres`]).
+    spheres: Vec<(Vector3, f64)>,
     options: IkOptions,
     default_seed: Vec<f64>,
 }
@@ -206,7 +207,7 @@ impl<'a> PointSolver<'a> {
         Self {
             chain,
             closed_form: UrSolver::new(chain).ok(),
-            reach: reach_bound(chain),
+            spheres: reach_spheres(chain),
             options: IkOptions::default()
                 .with_tolerances(1e-6, 1e-6)
                 .with_max_iterations(60)
@@ -222,8 +223,8 @@ impl<'a> PointSolver<'a> {
 
     /// A configuration reaching `target` (within the limits), near `warm` when given.
     pub fn solve(&self, target: &Pose, warm: Option<&[f64]>) -> Option<Vec<f64>> {
-        let base = self.chain.base().translation.vector;
-        if (target.translation.vector - base).norm() > self.reach {
+        let p = target.translation.vector;
+        if self.spheres.iter().any(|(c, r)| (p - c).norm() > *r) {
             return None;
         }
         if let Some(cf) = &self.closed_form {
@@ -249,6 +250,50 @@ impl<'a> PointSolver<'a> {
         let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
         s.converged.then_some(s.q)
     }
+}
+
+/// Spheres that bound the tool's position: around the base (radius [`reach_bound`]) and around
+/// each of the first joints' origins that no earlier joint moves (joint 2 of a Panda or a UR
+/// arm sits on joint 1's axis), with the sum of the offsets after it as radius.
+///
+/// A point outside any sphere is unreachable whatever the configuration; the map skips its IK.
+pub fn reach_spheres(chain: &Chain) -> Vec<(Vector3, f64)> {
+    let mut out = vec![(chain.base().translation.vector, reach_bound(chain))];
+    let n = chain.dof();
+    let tail = chain.flange().translation.vector.norm() + chain.tool().translation.vector.norm();
+    if chain
+        .joints()
+        .iter()
+        .any(|j| j.kind == kinematics::JointKind::Prismatic)
+    {
+        return out;
+    }
+    let configs: Vec<Vec<f64>> = (0..6)
+        .map(|k| {
+            (0..n)
+                .map(|i| ((k * 31 + i * 7) as f64 * 0.61).sin() * 2.5)
+                .collect()
+        })
+        .collect();
+    let frames: Vec<Vec<Pose>> = configs
+        .iter()
+        .filter_map(|q| chain.link_frames(q).ok())
+        .collect();
+    for k in 1..n.min(4) {
+        let c = frames[0][k + 1].translation.vector;
+        if frames
+            .iter()
+            .all(|f| (f[k + 1].translation.vector - c).norm() < 1e-12)
+        {
+            let r: f64 = chain.joints()[k + 1..]
+                .iter()
+                .map(|j| j.origin.translation.vector.norm())
+                .sum::<f64>()
+                + tail;
+            out.push((c, r + 1e-9));
+        }
+    }
+    out
 }
 
 fn dist2(a: &[f64], b: &[f64]) -> f64 {
