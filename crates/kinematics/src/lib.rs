@@ -2,7 +2,7 @@
 //!
 //! * [`Chain`] — plain data: joints in folded form, base, flange and tool; built from a
 //!   [`DhTable`] (standard or modified DH, [`dh`]), from a URDF file ([`urdf`]) or from a
-//!   [preset](preset) shipped in `data/robots/`.
+//!   [preset] shipped in `data/robots/`.
 //! * Forward kinematics ([`Chain::fk`], [`Chain::link_frames`]) and the world-frame geometric
 //!   Jacobian ([`Chain::jacobian`]), pure functions of `(&Chain, q)`.
 //! * Inverse kinematics: bounded damped least squares for any chain ([`ik::solve`]) and the

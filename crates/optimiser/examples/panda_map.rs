@@ -2,22 +2,12 @@
 //! (seed 001: R = [[0,0,1],[0,1,0],[−1,0,0]]), and its best z slice.
 //!
 //! `cargo run --release -p optimiser --example panda_map`
-use kinematics::{preset, Matrix3, Rotation3};
-use optimiser::workspace::{build_map, Axis, MapIndex, MapSpec, Redundancy};
+use kinematics::preset;
+use optimiser::workspace::{build_map, Axis, MapSpec};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let panda = preset::load("panda")?;
-    let spec = MapSpec {
-        x: (-0.9, 0.9),
-        y: (-0.9, 0.9),
-        z: (-0.4, 1.2),
-        step: 0.05,
-        rotation: Rotation3::from_matrix_unchecked(Matrix3::new(
-            0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0,
-        )),
-        index: MapIndex::Yoshikawa,
-        redundancy: Redundancy::Seed,
-    };
+    let spec = MapSpec::panda_5cm();
     let t0 = std::time::Instant::now();
     let map = build_map(&panda, &spec)?;
     let best = map.best().unwrap();

@@ -81,6 +81,29 @@ pub struct MapSpec {
     pub redundancy: Redundancy,
 }
 
+/// Seed 001's flange orientation, `R = [[0,0,1],[0,1,0],[−1,0,0]]` (flange axis along +x).
+pub fn seed001_rotation() -> Rotation3 {
+    Rotation3::from_matrix_unchecked(kinematics::Matrix3::new(
+        0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0,
+    ))
+}
+
+impl MapSpec {
+    /// The Panda's reachable box at 5 cm with seed 001's orientation, Yoshikawa, `seed`
+    /// (the benchmark case).
+    pub fn panda_5cm() -> Self {
+        Self {
+            x: (-0.9, 0.9),
+            y: (-0.9, 0.9),
+            z: (-0.4, 1.2),
+            step: 0.05,
+            rotation: seed001_rotation(),
+            index: MapIndex::Yoshikawa,
+            redundancy: Redundancy::Seed,
+        }
+    }
+}
+
 /// One grid point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MapPoint {

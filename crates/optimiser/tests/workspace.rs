@@ -5,7 +5,7 @@ use optimiser::placement::{search, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::workspace::{build_map, maximise, Axis, MapIndex, MapSpec, PointSolver, Redundancy};
 
 fn paper_rotation() -> Rotation3 {
-    Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0))
+    optimiser::workspace::seed001_rotation()
 }
 
 /// `data/robots/panda.urdf`, written from Franka's published DH table, equals the preset.

@@ -53,7 +53,7 @@ pub struct ArmArgs {
     /// Tip link in the URDF.
     #[arg(long, requires = "urdf")]
     tip_link: Option<String>,
-    /// Fixed end-effector rotation, row by row (default: seed 001's [[0,0,1],[0,1,0],[-1,0,0]]).
+    /// Fixed end-effector rotation, row by row (default: seed 001's rows (0,0,1), (0,1,0), (-1,0,0)).
     #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
     rotation: Option<String>,
     /// Index to map.
