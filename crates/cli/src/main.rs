@@ -19,7 +19,12 @@ use std::process::ExitCode;
 /// Lengths are in metres and angles in degrees; the world frame is the patient frame
 /// (origin at the shoulder centre, +y forward, +z up).
 #[derive(Debug, Parser)]
-#[command(name = "rehab-layout", version, about, long_about = None)]
+#[command(
+    name = "rehab-layout",
+    version,
+    about = "Design cobot stations for upper-limb rehabilitation.",
+    after_help = "Units: metres and degrees at the command line and in data files (radians only inside the library crates). World frame = patient frame: origin at the shoulder centre, +y forward, +z up. Bad input exits with code 2."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

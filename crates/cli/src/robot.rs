@@ -51,7 +51,7 @@ pub struct RobotArgs {
 /// Options that describe the patient.
 #[derive(Debug, Args)]
 pub struct PatientArgs {
-    /// Patient height in metres, 1.0–2.3 (segment lengths scale with it, SPEC §2).
+    /// Patient height in metres, 1.0–2.3 (segment lengths scale with it: arm 0.161 h, forearm 0.146 h, hand 0.106 h).
     #[arg(long, default_value_t = 1.70, allow_hyphen_values = true)]
     pub height: f64,
     /// Measured segment lengths in metres: arm,forearm,hand (overrides --height).

@@ -27,7 +27,9 @@ pub fn run(json: bool) -> CliResult<()> {
         name: "human".into(),
         dof: 7,
         dh: "standard",
-        source: "thesis upper_limb_7Dof, segment lengths scaled from --height (SPEC §2)".into(),
+        source:
+            "thesis upper_limb_7Dof (7 DOF), segment lengths scaled from --height (thesis Table 5)"
+                .into(),
     });
     if json {
         println!(
