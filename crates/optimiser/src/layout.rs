@@ -138,73 +138,73 @@ pub fn optimise(
     problem: &LayoutProblem<'_>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<PlaneResult>> {
-    let maps = problem
+    // Planes run in parallel, and each plane's refinements start as soon as its own grid is
+    // done, so the refinements of one plane overlap the grid of the other (rayon's nested
+    // work stealing). Every result is collected in order: the thread count changes nothing.
+    problem
         .planes
-        .iter()
-        .map(|p| {
-            grid::map_plane(
-                problem.station,
-                p,
-                &problem.grid,
-                &problem.exclusions,
-                progress,
-            )
-        })
-        .collect::<Result<Vec<_>>>()?;
-    // Every (plane, objective, start) refinement is independent: run them in parallel.
-    let mut jobs: Vec<(usize, usize, Cell)> = Vec::new();
-    for (pi, map) in maps.iter().enumerate() {
+        .par_iter()
+        .map(|plane| optimise_plane(problem, plane, progress))
+        .collect()
+}
+
+fn optimise_plane(
+    problem: &LayoutProblem<'_>,
+    plane: &Plane,
+    progress: &(dyn Fn() + Sync),
+) -> Result<PlaneResult> {
+    let map = grid::map_plane(
+        problem.station,
+        plane,
+        &problem.grid,
+        &problem.exclusions,
+        progress,
+    )?;
+    let mut jobs: Vec<(usize, Cell)> = Vec::new();
+    if let Some(r) = &problem.refine {
         for (oi, o) in problem.objectives.iter().enumerate() {
-            if let Some(r) = &problem.refine {
-                for c in map.best_k(o.objective, r.starts.max(1)) {
-                    jobs.push((pi, oi, *c));
-                }
+            for c in map.best_k(o.objective, r.starts.max(1)) {
+                jobs.push((oi, *c));
             }
         }
     }
-    let refined: Vec<(usize, usize, Optimum)> = jobs
+    let refined: Vec<(usize, Optimum)> = jobs
         .par_iter()
-        .map(|(pi, oi, cell)| {
+        .map(|(oi, cell)| {
             let r = problem.refine.as_ref().expect("jobs only with refinement");
             let o = refine(problem, problem.objectives[*oi].objective, cell, r)?;
             progress();
-            Ok((*pi, *oi, o))
+            Ok((*oi, o))
         })
         .collect::<Result<Vec<_>>>()?;
-    Ok(maps
-        .into_iter()
+    let objectives = problem
+        .objectives
+        .iter()
         .enumerate()
-        .map(|(pi, map)| {
-            let objectives = problem
-                .objectives
+        .map(|(oi, o)| {
+            let c = map.best(o.objective);
+            let best_refined = refined
                 .iter()
-                .enumerate()
-                .map(|(oi, o)| {
-                    let c = map.best(o.objective);
-                    let best_refined = refined
-                        .iter()
-                        .filter(|(p, q, _)| *p == pi && *q == oi)
-                        .map(|(_, _, r)| *r)
-                        .fold(None, |acc: Option<Optimum>, r| match acc {
-                            Some(a) if a.value >= r.value => Some(a),
-                            _ => Some(r),
-                        });
-                    ObjectiveResult {
-                        name: o.name.clone(),
-                        grid: Optimum {
-                            base: c.base,
-                            value: o.objective.of(c.scores.velocity, c.scores.force),
-                            scores: c.scores,
-                            evaluations: None,
-                            iterations: None,
-                        },
-                        refined: best_refined,
-                    }
-                })
-                .collect();
-            PlaneResult { map, objectives }
+                .filter(|(q, _)| *q == oi)
+                .map(|(_, r)| *r)
+                .fold(None, |acc: Option<Optimum>, r| match acc {
+                    Some(a) if a.value >= r.value => Some(a),
+                    _ => Some(r),
+                });
+            ObjectiveResult {
+                name: o.name.clone(),
+                grid: Optimum {
+                    base: c.base,
+                    value: o.objective.of(c.scores.velocity, c.scores.force),
+                    scores: c.scores,
+                    evaluations: None,
+                    iterations: None,
+                },
+                refined: best_refined,
+            }
         })
-        .collect())
+        .collect();
+    Ok(PlaneResult { map, objectives })
 }
 
 /// The number of progress ticks [`optimise`] will make (cells plus refinements).

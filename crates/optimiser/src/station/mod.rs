@@ -180,10 +180,14 @@ impl Station {
         let chain = arm.chain()?;
         let seed = human_ik::Q0_DEG.map(f64::to_radians);
         let targets = cloud::hand_targets(&arm.lengths, arm.side);
-        let first: Vec<human_ik::HumanIkSolution> = targets
-            .iter()
-            .map(|t| human_ik::solve(&chain, &t.pose, &seed))
-            .collect::<kinematics::Result<_>>()?;
+        // The 18 solves are independent: in parallel, collected in order.
+        let first: Vec<human_ik::HumanIkSolution> = {
+            use rayon::prelude::*;
+            targets
+                .par_iter()
+                .map(|t| human_ik::solve(&chain, &t.pose, &seed))
+                .collect::<kinematics::Result<_>>()?
+        };
         let mut solved = Vec::with_capacity(targets.len());
         for (k, t) in targets.iter().enumerate() {
             let mut best = first[k].clone();
