@@ -355,19 +355,15 @@ impl Station {
                 });
                 continue;
             }
-            let (q, branch) = self.robot_ik(&target, hp)?;
-            let tool = self.robot.jacobian_into(&q, &mut jac)?;
+            let RobotAnswer { q, branch, indices } = self.robot_ik(&target, hp, &mut jac)?;
+            // The branch policies have scored their pick already; the seeded solve has not.
+            let (tool, (v, f)) = match indices {
+                Some(vf) => (self.robot.fk(&q)?, vf),
+                None => self.indices_at(hp, &q, &mut jac)?,
+            };
             let gap = (tool.translation.vector - target.translation.vector).norm();
             let closed = gap < self.options.closure_tolerance;
-            let (v, f) = if closed {
-                let pair = EllipsoidPair::from_jacobian(&jac, self.options.convention);
-                (
-                    alignment_index(&hp.velocity, &pair.velocity.normalised()),
-                    alignment_index(&hp.force, &pair.force.normalised()),
-                )
-            } else {
-                (0.0, 0.0)
-            };
+            let (v, f) = if closed { (v, f) } else { (0.0, 0.0) };
             sum_v += v;
             sum_f += f;
             let branch = match (branch, label, &self.solver) {
@@ -395,50 +391,85 @@ impl Station {
         })
     }
 
-    /// Robot configuration at one (base-relative) target, and its branch when the policy knows it.
-    fn robot_ik(&self, target: &Pose, hp: &HumanPose) -> Result<(Vec<f64>, Option<Branch>)> {
+    /// The robot's tool pose at `q` and the pose's two alignment indices there.
+    fn indices_at(
+        &self,
+        hp: &HumanPose,
+        q: &[f64],
+        jac: &mut Matrix6xX,
+    ) -> Result<(Pose, (f64, f64))> {
+        let tool = self.robot.jacobian_into(q, jac)?;
+        let pair = EllipsoidPair::from_jacobian(jac, self.options.convention);
+        Ok((
+            tool,
+            (
+                alignment_index(&hp.velocity, &pair.velocity.normalised()),
+                alignment_index(&hp.force, &pair.force.normalised()),
+            ),
+        ))
+    }
+
+    /// Robot configuration at one (base-relative) target, its branch when the policy knows it,
+    /// and its indices when the policy computed them.
+    fn robot_ik(&self, target: &Pose, hp: &HumanPose, jac: &mut Matrix6xX) -> Result<RobotAnswer> {
         let seed = &self.options.robot_seed;
         if self.options.ik_policy == IkPolicy::Seeded {
-            return Ok((
-                robot_ik::seeded(&self.robot, self.robot_reach, target, seed),
-                None,
-            ));
+            return Ok(RobotAnswer {
+                q: robot_ik::seeded(&self.robot, self.robot_reach, target, seed),
+                branch: None,
+                indices: None,
+            });
         }
         let solver = self.solver.as_ref().expect("checked in assemble");
         let sols = solver.solve(target).solutions;
         let pick = match self.options.ik_policy {
-            IkPolicy::Nearest => sols.iter().min_by(|a, b| {
-                robot_ik::joint_distance2(&a.q, seed)
-                    .total_cmp(&robot_ik::joint_distance2(&b.q, seed))
-            }),
+            IkPolicy::Nearest => sols
+                .iter()
+                .min_by(|a, b| {
+                    robot_ik::joint_distance2(&a.q, seed)
+                        .total_cmp(&robot_ik::joint_distance2(&b.q, seed))
+                })
+                .map(|s| (s, None)),
             IkPolicy::Best | IkPolicy::Limits => {
-                let mut jac = Matrix6xX::zeros(6);
-                let mut best: Option<(&kinematics::ik::ur::UrSolution, f64)> = None;
+                let mut best: Option<(&kinematics::ik::ur::UrSolution, (f64, f64), f64)> = None;
                 for s in &sols {
                     if self.options.ik_policy == IkPolicy::Limits
                         && !self.robot.within_limits(&s.q, 1e-9)
                     {
                         continue;
                     }
-                    self.robot.jacobian_into(&s.q, &mut jac)?;
-                    let pair = EllipsoidPair::from_jacobian(&jac, self.options.convention);
-                    let v = alignment_index(&hp.velocity, &pair.velocity.normalised());
-                    let f = alignment_index(&hp.force, &pair.force.normalised());
+                    let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
                     let score = self.options.objective.of(v, f);
-                    if best.is_none_or(|(_, b)| score > b) {
-                        best = Some((s, score));
+                    if best.is_none_or(|(_, _, b)| score > b) {
+                        best = Some((s, (v, f), score));
                     }
                 }
-                best.map(|(s, _)| s)
+                best.map(|(s, vf, _)| (s, Some(vf)))
             }
             IkPolicy::Seeded => unreachable!("handled above"),
         };
         Ok(match pick {
-            Some(s) => (s.q.to_vec(), Some(s.branch)),
+            Some((s, indices)) => RobotAnswer {
+                q: s.q.to_vec(),
+                branch: Some(s.branch),
+                indices,
+            },
             // No branch: keep the seed; the closure check scores the pose 0.
-            None => (seed.to_vec(), None),
+            None => RobotAnswer {
+                q: seed.to_vec(),
+                branch: None,
+                indices: None,
+            },
         })
     }
+}
+
+/// What the robot's IK policy answered at one pose.
+struct RobotAnswer {
+    q: Vec<f64>,
+    branch: Option<Branch>,
+    /// Velocity and force indices, when the policy already computed them.
+    indices: Option<(f64, f64)>,
 }
 
 /// An upper bound on the distance from the base origin to the tool: the sum of every fixed
