@@ -116,6 +116,22 @@ impl ArmArgs {
         })
     }
 
+    /// The map of box `b` (XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX) at `step` with these options.
+    fn map_spec(&self, b: [f64; 6], step: f64) -> CliResult<MapSpec> {
+        Ok(MapSpec {
+            x: (b[0], b[1]),
+            y: (b[2], b[3]),
+            z: (b[4], b[5]),
+            step,
+            rotation: self.rotation()?,
+            index: self.index()?,
+            redundancy: match self.redundancy {
+                RedundancyArg::Seed => Redundancy::Seed,
+                RedundancyArg::Maximise => Redundancy::Maximise,
+            },
+        })
+    }
+
     fn pool(&self) -> CliResult<rayon::ThreadPool> {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = self.threads {
@@ -201,18 +217,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
     if !(args.step.is_finite() && args.step > 0.0) {
         return Err(CliError::input("--step: must be a positive number"));
     }
-    let spec = MapSpec {
-        x: (b[0], b[1]),
-        y: (b[2], b[3]),
-        z: (b[4], b[5]),
-        step: args.step,
-        rotation: args.arm.rotation()?,
-        index: args.arm.index()?,
-        redundancy: match args.arm.redundancy {
-            RedundancyArg::Seed => Redundancy::Seed,
-            RedundancyArg::Maximise => Redundancy::Maximise,
-        },
-    };
+    let spec = args.arm.map_spec(b, args.step)?;
     let start = std::time::Instant::now();
     let pool = args.arm.pool()?;
     let map = pool
@@ -429,15 +434,7 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
     let start = std::time::Instant::now();
     let plane = if args.slice == "auto" {
         let b = default_box(&chain);
-        let spec = MapSpec {
-            x: (b[0], b[1]),
-            y: (b[2], b[3]),
-            z: (b[4], b[5]),
-            step: 0.05,
-            rotation,
-            index,
-            redundancy: Redundancy::Seed,
-        };
+        let spec = args.arm.map_spec(b, 0.05)?;
         let map = pool
             .install(|| build_map(&chain, &spec))
             .map_err(|e| CliError::input(e.to_string()))?;
