@@ -175,10 +175,10 @@ fn plane_out(p: &PlaneResult) -> PlaneOut {
 
 fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
     println!(
-        "scenario {}: patient {:.2} m ({:?} arm), robot {}, policy {}, convention {}",
+        "scenario {}: patient {:.2} m ({} arm), robot {}, policy {}, convention {}",
         scenario.name,
         scenario.patient.height,
-        scenario.patient.side,
+        format!("{:?}", scenario.patient.side).to_lowercase(),
         scenario.robot.preset,
         scenario.station.ik_policy.as_str(),
         scenario.station.convention.as_str()
