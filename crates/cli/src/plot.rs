@@ -1,4 +1,5 @@
-//! Heat maps of I_av over a plane (the thesis's Figs. 45–48), as SVG.
+//! Heat maps of I_av over a plane (the thesis's Figs. 45–48, its Matlab `plot_index`), as SVG,
+//! and generic grid heat maps for workspace maps and placements.
 
 use optimiser::grid::{ExclusionBox, PlaneMap};
 use optimiser::layout::Optimum;
