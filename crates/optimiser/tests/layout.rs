@@ -41,10 +41,10 @@ fn results_do_not_depend_on_the_thread_count() {
 /// plane II velocity at (0, 1.1, −0.2737): 0.7038; force at the same cell: 0.7857.
 ///
 /// Expected (SPEC §7): the same cell or a neighbour, I_av within a few hundredths.
-/// Reached with this crate's human IK: the same cell for three of the four, values 0.003–0.008
+/// Reached with this crate's human IK: the same cell for three of the four, values 0.003–0.007
 /// below the thesis (docs/reproduction.md explains the arm postures behind it); the plane-II
-/// force optimum moves two cells in x to (−0.2, 1.0), where it scores 0.7829 — within 0.003 of
-/// the thesis's value, on a plateau where the thesis's own cell scores 0.7786 here.
+/// force optimum moves two cells in x to (−0.2, 1.0), where it scores 0.7841 — within 0.002 of
+/// the thesis's value, on a plateau where the thesis's own cell scores 0.7839 here.
 /// Tolerances: one cell (0.1 m) for the three, two cells for plane-II force; 0.01 in value.
 #[test]
 fn grid_optima_match_thesis_table_13() {
@@ -81,9 +81,9 @@ fn grid_optima_match_thesis_table_13() {
 /// (0.001, 1.1471, −0.1036) 0.8127.
 ///
 /// SPEC §7: the refined optima sit on cliffs of the 1 cm closure rule, so ±0.01 in I_av and a
-/// few cm are the best to expect. Reached: plane I within 0.008 in value and 1.3 cm; plane II
-/// velocity within 0.006 and 1.6 cm in y, 1.5 cm in z; plane II force starts from the other
-/// grid cell (see Table 13) and climbs to a higher optimum (0.836 at z ≈ −0.02 m, 20 cm to the
+/// few cm are the best to expect. Reached: plane I within 0.007 in value and 1 cm; plane II
+/// velocity within 0.004 and 1.3 cm in y, 1.4 cm in z; plane II force starts from the other
+/// grid cell (see Table 13) and climbs to a higher optimum (0.837 at z ≈ −0.03 m, 20 cm to the
 /// patient's left of the thesis's). Tolerances: 0.01 in value and 5 cm for the three; for
 /// plane II force only "at least the thesis's value − 0.01".
 #[test]

@@ -105,9 +105,9 @@ fn human_ik_reaches_what_the_thesis_reaches() {
 /// The thesis's grid maxima (Table 13) evaluated with the `seeded` policy, with this crate's
 /// human IK and with Table 12's postures.
 ///
-/// Tolerance 0.01 on I_av: with its own IK the station lands 0.003–0.009 below the thesis at
-/// these bases, because the redundant arm's posture at D, G, I and I' differs from the one
-/// `fmincon` chose (4–23° on some joints, same hand pose); with Table 12's postures the gap is
+/// Tolerance 0.01 on I_av: with its own IK the station lands 0.002–0.007 below the thesis at
+/// these bases, because the redundant arm's posture at G and I' differs from the one
+/// `fmincon` chose (15–23° on some joints, same hand pose); with Table 12's postures the gap is
 /// 0.001–0.008, the 1° rounding of the table (SPEC §7). See docs/reproduction.md.
 #[test]
 fn thesis_grid_maxima_are_reproduced_within_0_01() {

@@ -27,7 +27,9 @@ pub struct HumanIkSolution {
 }
 
 /// Minimises the `ikcon` cost `Σ(((T⁻¹·FK(q)) − I)·diag(1,1,1,3/reach))²` within the joint
-/// limits, from `seed`.
+/// limits, from `seed`: first [`solve_quasi_newton`] (the family of the thesis's `fmincon`),
+/// kept when it reaches the target to [`REACHED`]; otherwise the Levenberg–Marquardt descent
+/// of [`solve_with`] below.
 ///
 /// # Behavior
 /// Bounded Levenberg–Marquardt on the 12 non-trivial entries of the residual matrix, with
@@ -41,7 +43,72 @@ pub struct HumanIkSolution {
 /// solution manifold it can settle on another posture than this solver; the station reports
 /// both postures' differences in `docs/reproduction.md`.
 pub fn solve(chain: &Chain, target: &Pose, seed: &[f64]) -> kinematics::Result<HumanIkSolution> {
+    let qn = solve_quasi_newton(chain, target, seed)?;
+    if qn.position_error <= REACHED && qn.orientation_error <= REACHED {
+        return Ok(qn);
+    }
     solve_with(chain, target, seed, &HumanIkOptions::default())
+}
+
+/// A posture counts as reaching its target within this (m and rad).
+pub const REACHED: f64 = 1e-6;
+
+/// A bounded quasi-Newton descent of the `ikcon` cost (the family `fmincon` belongs to): the
+/// `fminunc`-like BFGS of [`crate::fminunc`] on `C(clamp(q))`, the gradient of a coordinate
+/// held at a bound zeroed when it points outwards.
+pub fn solve_quasi_newton(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+) -> kinematics::Result<HumanIkSolution> {
+    chain.check_q(seed)?;
+    let cost = crate::toolbox_cost::PoseCost::new(*target, reach(chain));
+    let n = chain.dof();
+    let mut jac = Matrix6xX::zeros(n);
+    let mut failed = None;
+    let mut q = vec![0.0; n];
+    let f = |x: &[f64], g: &mut [f64]| {
+        q.copy_from_slice(x);
+        chain.clamp_to_limits(&mut q);
+        match cost.value_and_gradient(chain, &q, &mut jac, g) {
+            Ok(c) => {
+                for i in 0..n {
+                    let limits = chain.joints()[i].limits;
+                    let at_low = limits.is_some_and(|l| x[i] <= l.lower);
+                    let at_high = limits.is_some_and(|l| x[i] >= l.upper);
+                    if (at_low && g[i] > 0.0) || (at_high && g[i] < 0.0) {
+                        g[i] = 0.0;
+                    }
+                }
+                c
+            }
+            Err(e) => {
+                failed.get_or_insert(e);
+                f64::INFINITY
+            }
+        }
+    };
+    let options = crate::fminunc::FminuncOptions {
+        max_iterations: 500,
+        max_evaluations_per_variable: 500,
+        optimality_tolerance: 1e-10,
+        step_tolerance: 1e-12,
+    };
+    let r = crate::fminunc::minimise(f, seed, &options);
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    let mut q = r.x;
+    chain.clamp_to_limits(&mut q);
+    let pose = chain.fk(&q)?;
+    let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
+    Ok(HumanIkSolution {
+        cost: crate::toolbox_cost::PoseCost::new(*target, reach(chain)).at_pose(&pose),
+        q,
+        position_error,
+        orientation_error,
+        iterations: r.iterations,
+    })
 }
 
 /// Settings of the bounded Levenberg–Marquardt descent.

@@ -334,53 +334,24 @@ impl Station {
             });
         }
         let shift = Translation3::from(-base);
-        let mut jac = Matrix6xX::zeros(self.robot.dof());
-        let mut poses = Vec::with_capacity(self.poses.len());
-        let (mut sum_v, mut sum_f) = (0.0, 0.0);
-        for hp in &self.poses {
-            // The target in a frame at the base position (the robot chain sits at the origin).
-            let target = shift * hp.robot_target;
-            // Beyond the chain's total link length (plus the closure tolerance) no configuration
-            // can close the chain: skip the solve, the pose scores 0 either way.
-            if target.translation.vector.norm() > self.reach_bound + self.options.closure_tolerance
-            {
-                poses.push(PoseScore {
-                    label: hp.label,
-                    closed: false,
-                    gap_m: target.translation.vector.norm() - self.reach_bound,
-                    velocity: 0.0,
-                    force: 0.0,
-                    robot_q: self.options.robot_seed.to_vec(),
-                    branch: None,
-                });
-                continue;
-            }
-            let RobotAnswer { q, branch, indices } = self.robot_ik(&target, hp, &mut jac)?;
-            // The branch policies have scored their pick already; the seeded solve has not.
-            let (tool, (v, f)) = match indices {
-                Some(vf) => (self.robot.fk(&q)?, vf),
-                None => self.indices_at(hp, &q, &mut jac)?,
-            };
-            let gap = (tool.translation.vector - target.translation.vector).norm();
-            let closed = gap < self.options.closure_tolerance;
-            let (v, f) = if closed { (v, f) } else { (0.0, 0.0) };
-            sum_v += v;
-            sum_f += f;
-            let branch = match (branch, label, &self.solver) {
-                (Some(b), _, _) => Some(b),
-                (None, true, Some(s)) if closed => robot_ik::label(s, &target, &q, 1e-3),
-                _ => None,
-            };
-            poses.push(PoseScore {
-                label: hp.label,
-                closed,
-                gap_m: gap,
-                velocity: v,
-                force: f,
-                robot_q: q,
-                branch,
-            });
-        }
+        // The 18 poses are independent. The seeded solves (about 8 µs each) run in parallel,
+        // which keeps both cores busy when a single Nelder–Mead run is left; the closed-form
+        // policies are too quick for that to pay. Collected in cloud order and summed in that
+        // order either way, so the result is the same for any number of threads.
+        use rayon::prelude::*;
+        let poses: Vec<PoseScore> = if self.options.ik_policy == IkPolicy::Seeded {
+            self.poses
+                .par_iter()
+                .map(|hp| self.pose_score(hp, &shift, label))
+                .collect::<Result<_>>()?
+        } else {
+            self.poses
+                .iter()
+                .map(|hp| self.pose_score(hp, &shift, label))
+                .collect::<Result<_>>()?
+        };
+        let sum_v: f64 = poses.iter().map(|p| p.velocity).sum();
+        let sum_f: f64 = poses.iter().map(|p| p.force).sum();
         let n = self.poses.len() as f64;
         Ok(Evaluation {
             scores: Scores {
@@ -388,6 +359,49 @@ impl Station {
                 force: sum_f / n,
             },
             poses,
+        })
+    }
+
+    /// The robot's result at one hand pose, for the base at `-shift`.
+    fn pose_score(&self, hp: &HumanPose, shift: &Translation3, label: bool) -> Result<PoseScore> {
+        // The target in a frame at the base position (the robot chain sits at the origin).
+        let target = shift * hp.robot_target;
+        // Beyond the chain's total link length (plus the closure tolerance) no configuration
+        // can close the chain: skip the solve, the pose scores 0 either way.
+        if target.translation.vector.norm() > self.reach_bound + self.options.closure_tolerance {
+            return Ok(PoseScore {
+                label: hp.label,
+                closed: false,
+                gap_m: target.translation.vector.norm() - self.reach_bound,
+                velocity: 0.0,
+                force: 0.0,
+                robot_q: self.options.robot_seed.to_vec(),
+                branch: None,
+            });
+        }
+        let mut jac = Matrix6xX::zeros(self.robot.dof());
+        let RobotAnswer { q, branch, indices } = self.robot_ik(&target, hp, &mut jac)?;
+        // The branch policies have scored their pick already; the seeded solve has not.
+        let (tool, (v, f)) = match indices {
+            Some(vf) => (self.robot.fk(&q)?, vf),
+            None => self.indices_at(hp, &q, &mut jac)?,
+        };
+        let gap = (tool.translation.vector - target.translation.vector).norm();
+        let closed = gap < self.options.closure_tolerance;
+        let (velocity, force) = if closed { (v, f) } else { (0.0, 0.0) };
+        let branch = match (branch, label, &self.solver) {
+            (Some(b), _, _) => Some(b),
+            (None, true, Some(s)) if closed => robot_ik::label(s, &target, &q, 1e-3),
+            _ => None,
+        };
+        Ok(PoseScore {
+            label: hp.label,
+            closed,
+            gap_m: gap,
+            velocity,
+            force,
+            robot_q: q,
+            branch,
         })
     }
 
