@@ -132,3 +132,54 @@ fn identity_base_and_tool_are_the_defaults_of_from_dh() {
     assert_eq!(*chain.base(), Pose::identity());
     assert_eq!(*chain.tool(), Pose::identity());
 }
+
+/// `fk` runs on cached `base·origin₁` and `flange·tool` products, `link_frames` from the base:
+/// both must agree for every kind of joint — z-axis revolute (DH), arbitrary-axis revolute
+/// (URDF) and prismatic — and with a base and flange set.
+#[test]
+fn fk_fast_path_agrees_with_link_frames_for_every_joint_kind() {
+    use kinematics::{DhRow, DhTable, Joint, JointKind, UnitVector3};
+    let table = DhTable {
+        convention: DhConvention::Standard,
+        rows: vec![
+            DhRow::revolute(0.2, 0.1, 0.5, 0.3),
+            DhRow::prismatic(0.4, 0.1, 0.05, -0.7, 0.02),
+            DhRow::revolute(0.0, 0.3, 1.2, 0.0),
+        ],
+        flange: Pose::translation(0.0, 0.0, 0.1),
+    };
+    let dh = Chain::from_dh("mixed", table)
+        .unwrap()
+        .with_base(Pose::translation(0.1, -0.2, 0.3));
+    let joint = |axis: [f64; 3], kind: JointKind, x: f64| Joint {
+        name: "j".into(),
+        kind,
+        origin: Pose::translation(x, 0.05, 0.1),
+        axis: UnitVector3::new_normalize(kinematics::Vector3::from(axis)),
+        offset: 0.1,
+        limits: None,
+        max_effort: None,
+    };
+    let urdf_like = Chain::from_joints(
+        "axes",
+        vec![
+            joint([0.0, 1.0, 0.0], JointKind::Revolute, 0.1),
+            joint([1.0, 1.0, 0.0], JointKind::Revolute, 0.2),
+            joint([0.0, 0.3, 0.9], JointKind::Prismatic, 0.0),
+            joint([0.0, 0.0, -1.0], JointKind::Revolute, 0.3),
+        ],
+        Pose::translation(0.0, 0.0, 0.05),
+    )
+    .unwrap();
+    let mut r = rng(14);
+    for chain in [dh, urdf_like] {
+        for _ in 0..200 {
+            let q = random_q(&chain, &mut r);
+            let (dp, dr) = pose_gap(
+                &chain.fk(&q).unwrap(),
+                chain.link_frames(&q).unwrap().last().unwrap(),
+            );
+            assert!(dp < 1e-14 && dr < 1e-14, "{}: {dp} {dr}", chain.name());
+        }
+    }
+}
