@@ -194,8 +194,7 @@ pub fn simulate(
             }
             Phase::Return => {
                 let tau = ((t_next - phase_start) / config.return_duration_s).min(1.0);
-                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-                let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / config.return_duration_s;
+                let (s, ds) = crate::subject::min_jerk(tau, config.return_duration_s);
                 let span = line.start - return_from;
                 x = return_from + span * s;
                 v = span * ds;

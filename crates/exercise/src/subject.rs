@@ -136,6 +136,15 @@ impl SubjectParams {
     }
 }
 
+/// The minimum-jerk profile (Flash & Hogan) at normalised time `tau` ∈ [0, 1] of a movement
+/// lasting `duration` s: the fraction of the path covered, `s = τ³(10 − 15τ + 6τ²)`, and its
+/// time derivative `ds/dt = 30τ²(1 − τ)²/duration`.
+pub fn min_jerk(tau: f64, duration: f64) -> (f64, f64) {
+    let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+    let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / duration;
+    (s, ds)
+}
+
 /// A standard normal draw (Box–Muller).
 pub(crate) fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
@@ -250,8 +259,7 @@ impl Subject {
                     push: Vector3::zeros(),
                 });
                 let tau = ((t - r.t0) / r.duration).clamp(0.0, 1.0);
-                let s = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-                let ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / r.duration;
+                let (s, ds) = min_jerk(tau, r.duration);
                 let span = self.line.target - r.from;
                 let xd = r.from + span * s;
                 let vd = span * ds;
