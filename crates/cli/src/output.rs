@@ -39,3 +39,11 @@ fn clean(v: f64) -> f64 {
         v
     }
 }
+
+/// Prints `value` as pretty JSON on stdout (every command's `--json`).
+pub fn print_json<T: serde::Serialize>(value: &T) {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("output types serialise")
+    );
+}

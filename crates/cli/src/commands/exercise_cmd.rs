@@ -135,11 +135,7 @@ pub fn simulate(args: &SimulateArgs) -> CliResult<()> {
         .map_err(|e| CliError::input(e.to_string()))?;
     let m = session_metrics(&log);
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&session_json(&out.display().to_string(), &m))
-                .expect("serialisable")
-        );
+        crate::output::print_json(&session_json(&out.display().to_string(), &m));
         return Ok(());
     }
     println!(
@@ -259,10 +255,7 @@ fn simulate_cohort(
             seed: args.seed,
             modes: &summary,
         };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     println!(
@@ -332,10 +325,7 @@ pub fn report(args: &ReportArgs) -> CliResult<()> {
         let out = ReportOut {
             sessions: all.iter().map(|(f, m)| session_json(f, m)).collect(),
         };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     for (f, m) in &all {

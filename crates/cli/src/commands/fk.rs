@@ -58,10 +58,7 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
         },
     };
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     println!("robot      {} ({} DOF)", sel.label, chain.dof());

@@ -143,10 +143,7 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
             .collect(),
     };
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     println!(

@@ -139,10 +139,7 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
         write_outputs(dir, &summary, &results, &problem)?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary).expect("serialisable")
-        );
+        crate::output::print_json(&summary);
         return Ok(());
     }
     print_summary(

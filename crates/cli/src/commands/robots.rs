@@ -32,10 +32,7 @@ pub fn run(json: bool) -> CliResult<()> {
                 .into(),
     });
     if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&rows).expect("serialisable")
-        );
+        crate::output::print_json(&rows);
     } else {
         println!("{:<12} {:>3}  {:<8}  source", "name", "dof", "dh");
         for r in rows {

@@ -294,10 +294,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
         }
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     println!(
@@ -555,10 +552,7 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
         write_atomic(&dir.join("placement.svg"), svg.as_bytes())?;
     }
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).expect("serialisable")
-        );
+        crate::output::print_json(&out);
         return Ok(());
     }
     println!(
