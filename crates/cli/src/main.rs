@@ -1,14 +1,33 @@
 //! `rehab-layout`: design cobot stations for upper-limb rehabilitation.
 //!
 //! Units at the command line: metres and degrees. Bad input prints one line on stderr and
-//! exits with code 2.
+//! exits with code 2 (see `error` for every exit code).
+
+/// `println!` that never panics: see [`output::write_stdout`].
+macro_rules! println {
+    () => {
+        $crate::output::write_stdout(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::output::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `eprintln!` that never panics: see [`output::write_stderr`].
+macro_rules! eprintln {
+    ($($arg:tt)*) => {
+        $crate::output::write_stderr(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
 
 mod commands;
 mod error;
 mod files;
+mod finite;
 mod output;
 mod plot;
 mod robot;
+mod threads;
 mod values;
 
 use clap::{Parser, Subcommand};
@@ -59,7 +78,21 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    files::install_signal_cleanup();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to standard output (a failure there is reported); usage
+            // errors to standard error with clap's usual text and exit code 2.
+            if e.use_stderr() {
+                eprintln!("{}", e.render().to_string().trim_end());
+                return ExitCode::from(error::EXIT_INPUT);
+            }
+            println!("{}", e.render().to_string().trim_end());
+            output::flush_stdout();
+            return ExitCode::SUCCESS;
+        }
+    };
     let result = match &cli.command {
         Command::Robots { json } => commands::robots::run(*json),
         Command::Fk(args) => commands::fk::run(args),
@@ -73,10 +106,15 @@ fn main() -> ExitCode {
         Command::ImportRtde(args) => commands::exercise_cmd::import_rtde(args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            output::flush_stdout();
+            ExitCode::SUCCESS
+        }
         Err(e) => {
+            files::abandon_all();
+            output::flush_stdout();
             eprintln!("error: {e}");
-            ExitCode::from(e.code as u8)
+            ExitCode::from(e.code)
         }
     }
 }

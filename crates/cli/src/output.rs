@@ -1,6 +1,48 @@
-//! Small formatting helpers shared by the commands.
+//! Standard output that never panics, and small formatting helpers shared by the commands.
+//!
+//! The crate's `println!`/`print!`/`eprintln!` (defined in `main.rs`) go through
+//! [`write_stdout`] and [`write_stderr`]: a reader that went away (a broken pipe, `| head`) ends
+//! the run quietly with exit code 141, the code a shell reports for SIGPIPE; any other failure
+//! to write standard output (a full disk) is an error naming the stream, exit code 1. Either
+//! way, temporary files of the run are removed first.
 
+use crate::error::{CliError, CliResult, EXIT_FAILURE};
 use kinematics::nalgebra::{Dim, Matrix, RawStorage};
+use std::io::Write;
+
+/// Exit code after a broken pipe on standard output (128 + SIGPIPE, as a shell reports it).
+pub const EXIT_BROKEN_PIPE: u8 = 141;
+
+/// Writes formatted text to standard output, or ends the run as described in the module docs.
+pub fn write_stdout(args: std::fmt::Arguments<'_>) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args) {
+        stdout_failed(&e);
+    }
+}
+
+/// Writes formatted text to standard error; a closed or full standard error is ignored (there
+/// is nowhere left to report it).
+pub fn write_stderr(args: std::fmt::Arguments<'_>) {
+    let _ = std::io::stderr().lock().write_fmt(args);
+}
+
+/// Flushes standard output at the end of a run.
+pub fn flush_stdout() {
+    if let Err(e) = std::io::stdout().lock().flush() {
+        stdout_failed(&e);
+    }
+}
+
+/// Ends the process after a failed write to standard output.
+fn stdout_failed(e: &std::io::Error) -> ! {
+    crate::files::abandon_all();
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(EXIT_BROKEN_PIPE.into());
+    }
+    write_stderr(format_args!("error: standard output: {e}\n"));
+    std::process::exit(EXIT_FAILURE.into());
+}
 
 /// A matrix as a list of rows (for JSON).
 pub fn matrix_rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
@@ -40,10 +82,33 @@ fn clean(v: f64) -> f64 {
     }
 }
 
-/// Prints `value` as pretty JSON on stdout (every command's `--json`).
-pub fn print_json<T: serde::Serialize>(value: &T) {
-    println!(
-        "{}",
-        serde_json::to_string_pretty(value).expect("output types serialise")
-    );
+/// `value` as pretty JSON, refused if any number in it is NaN or infinite (JSON cannot say
+/// so, and a silent `null` would be a wrong answer); `what` names the output in the error.
+pub fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> {
+    crate::finite::check(value).map_err(|path| {
+        CliError::failure(format!(
+            "{what}: the result has a non-finite number ({path}); nothing written"
+        ))
+    })?;
+    serde_json::to_string_pretty(value)
+        .map_err(|e| CliError::failure(format!("{what}: cannot serialise the result: {e}")))
+}
+
+/// Prints `value` as pretty JSON on stdout (every command's `--json`), checked as [`to_json`].
+pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult<()> {
+    let text = to_json(value, "--json")?;
+    println!("{text}");
+    Ok(())
+}
+
+/// A number for a CSV cell, refused when NaN or infinite; `what` names the file and column.
+pub fn csv_number(v: f64, what: impl FnOnce() -> String) -> CliResult<String> {
+    if v.is_finite() {
+        Ok(v.to_string())
+    } else {
+        Err(CliError::failure(format!(
+            "{}: non-finite value {v}; nothing written",
+            what()
+        )))
+    }
 }

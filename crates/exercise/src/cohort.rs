@@ -1,14 +1,13 @@
 //! A simulated cohort: `N` subjects drawn around a preset, each doing the session in every
 //! requested mode, in parallel (rayon), summarised like seed 004 Tables 2–4.
 
-use crate::log::{write_atomically, LogOptions, McapSink};
+use crate::log::{LogOptions, McapSink};
 use crate::report::{mode_summary, MetricsSink, ModeSummary, SessionMetrics, Tee};
 use crate::session::simulate;
 use crate::subject::SubjectParams;
-use crate::{ExerciseConfig, Mode, Result};
+use crate::{Error, ExerciseConfig, Mode, Result};
 use rand::SeedableRng;
 use rayon::prelude::*;
-use std::io::Write;
 use std::path::Path;
 
 /// The seed of subject `index` in a cohort seeded `seed` (also the seed of its parameters).
@@ -16,7 +15,26 @@ pub fn subject_seed(seed: u64, index: usize) -> u64 {
     seed.wrapping_mul(1_000_003).wrapping_add(index as u64)
 }
 
-/// Simulates the cohort; with `out`, writes `subject-NNNN-MODE.mcap` logs there (atomically).
+/// Most subjects in one cohort.
+pub const MAX_SUBJECTS: usize = 100_000;
+/// Most control steps a cohort may take in the worst case (subjects × modes × the session's
+/// [`ExerciseConfig::worst_case_steps`]).
+pub const MAX_COHORT_STEPS: f64 = 5e10;
+
+/// The name of subject `index`'s log in mode `mode` (`subject-0001-easy.mcap`, 1-based).
+pub fn log_name(index: usize, mode: Mode) -> String {
+    format!("subject-{:04}-{}.mcap", index + 1, mode.as_str())
+}
+
+/// Simulates the cohort; with `out`, writes [`log_name`] logs into that folder.
+///
+/// The logs are created new (`create_new`): an existing file of the same name is an error and
+/// is left as it was. For an all-or-nothing folder, pass a fresh staging folder and rename it
+/// when this returns (the `rehab-layout` CLI does).
+///
+/// # Errors
+/// [`Error::InvalidConfig`] for `n` = 0 or above [`MAX_SUBJECTS`], no mode, or a cohort whose
+/// worst case exceeds [`MAX_COHORT_STEPS`]; any session's error.
 ///
 /// # Behavior
 /// Subject `i` gets parameters [`SubjectParams::individual`] drawn with
@@ -31,6 +49,31 @@ pub fn run(
     out: Option<&Path>,
     log: LogOptions,
 ) -> Result<Vec<ModeSummary>> {
+    let bad = |field: &str, reason: String| {
+        Err(Error::InvalidConfig {
+            field: field.into(),
+            reason,
+        })
+    };
+    if n == 0 || n > MAX_SUBJECTS {
+        return bad(
+            "cohort",
+            format!("{n} subjects is outside 1–{MAX_SUBJECTS}"),
+        );
+    }
+    if modes.is_empty() {
+        return bad("modes", "at least one mode is needed".into());
+    }
+    base.validate()?;
+    let worst = n as f64 * modes.len() as f64 * base.worst_case_steps();
+    if worst > MAX_COHORT_STEPS {
+        return bad(
+            "cohort",
+            format!(
+                "{n} subjects may take {worst:.3e} control steps, more than {MAX_COHORT_STEPS:.0e}"
+            ),
+        );
+    }
     let sessions: Vec<Vec<SessionMetrics>> = (0..n)
         .into_par_iter()
         .map(|i| {
@@ -49,21 +92,29 @@ pub fn run(
                     let mut metrics = MetricsSink::default();
                     match out {
                         Some(dir) => {
-                            let path =
-                                dir.join(format!("subject-{:04}-{}.mcap", i + 1, mode.as_str()));
-                            write_atomically(&path, |file| {
-                                let mut mcap = McapSink::new(std::io::BufWriter::new(file), log)?;
-                                simulate(
-                                    &cfg,
-                                    &person,
-                                    session_seed,
-                                    &mut Tee(&mut mcap, &mut metrics),
-                                )?;
-                                mcap.finish()?.flush().map_err(|e| crate::Error::Io {
-                                    path: path.display().to_string(),
-                                    source: e,
-                                })
-                            })?;
+                            let path = dir.join(log_name(i, mode));
+                            let io = |e: std::io::Error| Error::Io {
+                                path: path.display().to_string(),
+                                source: e,
+                            };
+                            let file = std::fs::OpenOptions::new()
+                                .write(true)
+                                .create_new(true)
+                                .open(&path)
+                                .map_err(io)?;
+                            let mut mcap = McapSink::new(std::io::BufWriter::new(file), log)?;
+                            simulate(
+                                &cfg,
+                                &person,
+                                session_seed,
+                                &mut Tee(&mut mcap, &mut metrics),
+                            )
+                            .and_then(|_| mcap.finish())
+                            .map_err(|e| e.at(&path))?
+                            .into_inner()
+                            .map_err(|e| io(e.into_error()))?
+                            .sync_all()
+                            .map_err(io)?;
                         }
                         None => {
                             simulate(&cfg, &person, session_seed, &mut metrics)?;

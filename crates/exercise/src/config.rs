@@ -93,8 +93,10 @@ pub struct ExerciseConfig {
     /// Number of repetitions `n`.
     pub repetitions: u32,
     /// Start point `P_i` (m, robot frame).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
     pub start: [f64; 3],
     /// Target point `P_f` (m).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
     pub target: [f64; 3],
     /// Parallel gain `c` (published: 0.5).
     pub gain: f64,
@@ -154,13 +156,7 @@ impl ExerciseConfig {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
         let c: ExerciseConfig = toml::from_str(text).map_err(|e| Error::InvalidConfig {
             field: origin.to_string(),
-            reason: e
-                .to_string()
-                .split('\n')
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .collect::<Vec<_>>()
-                .join("; "),
+            reason: kinematics::input::toml_error(&e, text),
         })?;
         c.validate().map_err(|e| match e {
             Error::InvalidConfig { field, reason } => Error::InvalidConfig {
@@ -208,6 +204,112 @@ impl ExerciseConfig {
                 return bad(name, format!("{v} must be a positive number"));
             }
         }
+        if self.repetitions > MAX_REPETITIONS {
+            return bad(
+                "repetitions",
+                format!("{} is more than {MAX_REPETITIONS}", self.repetitions),
+            );
+        }
+        if !(MIN_RATE_HZ..=MAX_RATE_HZ).contains(&self.rate_hz) {
+            return bad(
+                "rate_hz",
+                format!(
+                    "{} Hz is outside {MIN_RATE_HZ}–{MAX_RATE_HZ} Hz",
+                    self.rate_hz
+                ),
+            );
+        }
+        for (name, v) in [
+            ("return_duration_s", self.return_duration_s),
+            ("max_guided_s", self.max_guided_s),
+        ] {
+            if v > MAX_PHASE_S {
+                return bad(name, format!("{v} s is more than {MAX_PHASE_S} s"));
+            }
+        }
+        let distance = (self.target() - self.start()).norm();
+        if self.arrival_tolerance_m >= 0.5 * distance {
+            return bad(
+                "arrival_tolerance_m",
+                format!(
+                    "{} m must be less than half the distance P_i–P_f ({distance:.4} m)",
+                    self.arrival_tolerance_m
+                ),
+            );
+        }
+        let steps = self.worst_case_steps();
+        if steps > MAX_SESSION_STEPS as f64 {
+            return bad(
+                "repetitions",
+                format!(
+                    "a session of {} repetitions at {} Hz may take {steps:.3e} control steps, more than {MAX_SESSION_STEPS:.0e}",
+                    self.repetitions, self.rate_hz
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The most control steps a session can take: each repetition holds and is guided for at
+    /// most `max_guided_s` each, then returns in `return_duration_s`.
+    pub fn worst_case_steps(&self) -> f64 {
+        f64::from(self.repetitions)
+            * (2.0 * self.max_guided_s + self.return_duration_s)
+            * self.rate_hz
+    }
+
+    /// Checks that the discrete admittance loop is stable with this subject on the handle.
+    ///
+    /// # Behavior
+    /// The plant `M·a + B·v = F` is integrated semi-implicitly at `dt = 1/rate_hz`. With the
+    /// stiffest and most damped the loop can be — the cone's `k_max` plus the subject's
+    /// impedance amplified by the assist, `k = k_max + (1 + c)·k_s` and
+    /// `b = B + (1 + c)·b_s` — the update matrix of `x'' = −(k·x + b·v)/M` has
+    /// `det = 1 − dt·b/M` and `trace = 2 − dt²·k/M − dt·b/M`; both eigenvalues lie inside the
+    /// unit circle iff `dt·b/M < 2` and `dt²·k/M + 2·dt·b/M < 4` (Jury's criterion). A 10 %
+    /// margin is required on the second: `dt²·k/M + 2·dt·b/M ≤ 3.6`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidConfig`] naming `mass_kg`, `damping_n_s_per_m`, `k_max_n_per_m` and
+    /// `rate_hz`, with the value of the criterion; also when the subject can never push past
+    /// its start threshold (the session would never start).
+    pub fn check_stability(&self, subject: &crate::subject::SubjectParams) -> Result<()> {
+        let dt = 1.0 / self.rate_hz;
+        let amplify = 1.0 + self.gain.abs();
+        let k = self.k_max_n_per_m + amplify * subject.stiffness_n_per_m.max(0.0);
+        let b = self.damping_n_s_per_m + amplify * subject.damping_n_s_per_m.max(0.0);
+        let m = self.mass_kg;
+        let criterion = dt * dt * k / m + 2.0 * dt * b / m;
+        if criterion.is_nan() || criterion > STABILITY_LIMIT {
+            return Err(Error::InvalidConfig {
+                field: "mass_kg / damping_n_s_per_m / k_max_n_per_m / rate_hz".into(),
+                reason: format!(
+                    "the admittance loop would be unstable: dt²·k/M + 2·dt·b/M = {criterion:.3} exceeds {STABILITY_LIMIT} (M = {m} kg, B + subject = {b:.1} N·s/m, k_max + subject = {k:.0} N/m, dt = {dt:.2e} s); raise mass_kg or rate_hz, or lower the damping or k_max"
+                ),
+            });
+        }
+        if !(subject.strength_n > subject.threshold_n && subject.ramp_n_per_s > 0.0) {
+            return Err(Error::InvalidConfig {
+                field: "subject".into(),
+                reason: format!(
+                    "strength {} N never exceeds the start threshold {} N: the exercise would never start",
+                    subject.strength_n, subject.threshold_n
+                ),
+            });
+        }
         Ok(())
     }
 }
+
+/// Most repetitions in one session.
+pub const MAX_REPETITIONS: u32 = 1000;
+/// Lowest control rate (Hz).
+pub const MIN_RATE_HZ: f64 = 50.0;
+/// Highest control rate (Hz).
+pub const MAX_RATE_HZ: f64 = 10_000.0;
+/// Longest `max_guided_s` and `return_duration_s` (s).
+pub const MAX_PHASE_S: f64 = 3600.0;
+/// Most control steps one session may take in the worst case ([`ExerciseConfig::worst_case_steps`]).
+pub const MAX_SESSION_STEPS: u64 = 100_000_000;
+/// Bound on `dt²·k/M + 2·dt·b/M` (4 is the edge of stability; 10 % margin).
+pub const STABILITY_LIMIT: f64 = 3.6;

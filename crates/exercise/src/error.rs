@@ -2,6 +2,7 @@
 
 /// What can go wrong configuring, simulating, logging or reading a session.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A configuration value is out of range; names the field.
     #[error("{field}: {reason}")]
@@ -28,9 +29,31 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A simulated or replayed state became NaN or infinite (an unstable configuration).
+    #[error("{what} became non-finite at t = {t} s: the admittance loop is unstable; lower rate_hz's step, raise mass_kg or lower damping_n_s_per_m and k_max_n_per_m")]
+    NonFinite {
+        /// Simulation time (s).
+        t: f64,
+        /// What was not finite.
+        what: String,
+    },
     /// The MCAP layer failed.
     #[error("MCAP: {0}")]
     Mcap(#[from] mcap::McapError),
+}
+
+impl Error {
+    /// The error of writing the file at `path`: an MCAP-layer failure becomes [`Error::Io`]
+    /// naming the file and the operating system's reason; other errors are kept.
+    pub fn at(self, path: &std::path::Path) -> Error {
+        match self {
+            Error::Mcap(mcap::McapError::Io(source)) => Error::Io {
+                path: path.display().to_string(),
+                source,
+            },
+            other => other,
+        }
+    }
 }
 
 /// Result alias of the crate.

@@ -13,14 +13,13 @@
 //! Every message is stamped with simulation time (log and publish time, and the `timestamp`
 //! field). Nothing depends on the wall clock, so the same session gives the same bytes.
 
-use crate::session::{Sample, SampleSink, SessionOutcome};
+use crate::session::{Sample, SampleSink};
 use crate::subject::SubjectParams;
 use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
 use mcap::records::MessageHeader;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
-use std::path::Path;
 
 /// Topic of the handle pose.
 pub const TOPIC_POSE: &str = "/handle/pose";
@@ -41,14 +40,23 @@ const STATE_SCHEMA: &str = r#"{"title":"rehab.ExerciseState","type":"object","pr
 const EVENT_SCHEMA: &str = r#"{"title":"rehab.ExerciseEvent","type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"from":{"type":"string"},"to":{"type":"string"},"repetition":{"type":"integer"}}}"#;
 const CONFIG_SCHEMA: &str = r#"{"title":"rehab.ExerciseConfig","type":"object","properties":{"timestamp":{"type":"object"},"config":{"type":"object"},"subject":{"type":"object"},"seed":{"type":"integer"}}}"#;
 
-/// Options of the writer (builder style).
+/// Options of the writer (builder style, validated).
+///
+/// # Examples
+/// ```
+/// use exercise::log::LogOptions;
+/// let every_fifth = LogOptions::default().every(5).unwrap();
+/// assert_eq!(every_fifth.decimation(), 5);
+/// assert!(LogOptions::default().every(0).is_err());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LogOptions {
-    /// Log every `n`-th control step (1 = every step, 500 Hz at the default rate).
-    pub every: u32,
-    /// zstd level.
-    pub zstd_level: u32,
+    every: u32,
+    zstd_level: u32,
 }
+
+/// The largest zstd level the writer accepts.
+pub const MAX_ZSTD_LEVEL: u32 = 19;
 
 impl Default for LogOptions {
     fn default() -> Self {
@@ -60,10 +68,33 @@ impl Default for LogOptions {
 }
 
 impl LogOptions {
-    /// Log every `n`-th step.
-    pub fn every(mut self, n: u32) -> Self {
-        self.every = n.max(1);
-        self
+    /// Log every `n`-th control step (1 = every step, 500 Hz at the default rate); `n ≥ 1`.
+    pub fn every(mut self, n: u32) -> Result<Self> {
+        if n == 0 {
+            return Err(Error::InvalidConfig {
+                field: "log every".into(),
+                reason: "must be at least 1 (every control step)".into(),
+            });
+        }
+        self.every = n;
+        Ok(self)
+    }
+
+    /// zstd compression level, 1–[`MAX_ZSTD_LEVEL`] (default 3).
+    pub fn zstd_level(mut self, level: u32) -> Result<Self> {
+        if !(1..=MAX_ZSTD_LEVEL).contains(&level) {
+            return Err(Error::InvalidConfig {
+                field: "zstd level".into(),
+                reason: format!("{level} is outside 1–{MAX_ZSTD_LEVEL}"),
+            });
+        }
+        self.zstd_level = level;
+        Ok(self)
+    }
+
+    /// Every how many control steps a sample is logged.
+    pub fn decimation(&self) -> u32 {
+        self.every
     }
 }
 
@@ -162,6 +193,17 @@ fn vector(buf: &mut Vec<u8>, t: f64, v: &Vector3) {
     );
 }
 
+fn sample_is_finite(s: &Sample) -> bool {
+    let l = &s.law;
+    s.t.is_finite()
+        && s.position.iter().all(|v| v.is_finite())
+        && s.f_patient.iter().all(|v| v.is_finite())
+        && s.f_robot.iter().all(|v| v.is_finite())
+        && [l.dist, l.d, l.k, l.f_parallel, l.f_perp]
+            .iter()
+            .all(|v| v.is_finite())
+}
+
 impl<W: Write + Seek> SampleSink for McapSink<W> {
     fn begin(&mut self, config: &ExerciseConfig, subject: &SubjectParams, seed: u64) -> Result<()> {
         self.mode = config.mode.as_str();
@@ -169,14 +211,23 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
         self.buf.push(b'{');
         stamp(&mut self.buf, 0.0);
         let body = serde_json::json!({ "config": config, "subject": subject, "seed": seed });
-        let text = serde_json::to_string(&body).expect("serialisable");
+        let text = serde_json::to_string(&body).map_err(|e| Error::InvalidConfig {
+            field: "config".into(),
+            reason: format!("cannot be logged: {e}"),
+        })?;
         self.buf.push(b',');
         self.buf.extend_from_slice(&text.as_bytes()[1..]);
         self.put(5, 0.0)
     }
 
     fn sample(&mut self, s: &Sample) -> Result<()> {
-        let log = self.step % self.options.every as u64 == 0 || s.phase == Phase::Done;
+        if !sample_is_finite(s) {
+            return Err(Error::NonFinite {
+                t: s.t,
+                what: "a sample (position, force or the law's output)".into(),
+            });
+        }
+        let log = self.step % u64::from(self.options.every) == 0 || s.phase == Phase::Done;
         self.step += 1;
         if !log {
             return Ok(());
@@ -230,52 +281,6 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
             repetition
         );
         self.put(4, t)
-    }
-}
-
-/// Simulates a session into an MCAP file, atomically: the log is written to a temporary file
-/// in the same folder and renamed only when complete, so an interrupted run leaves no half
-/// file under the final name.
-pub fn simulate_to_file(
-    path: &Path,
-    config: &ExerciseConfig,
-    subject: &SubjectParams,
-    seed: u64,
-    options: LogOptions,
-) -> Result<SessionOutcome> {
-    write_atomically(path, |file| {
-        let mut sink = McapSink::new(std::io::BufWriter::new(file), options)?;
-        let outcome = crate::session::simulate(config, subject, seed, &mut sink)?;
-        let mut w = sink.finish()?;
-        w.flush().map_err(|e| io_err(path, e))?;
-        Ok(outcome)
-    })
-}
-
-/// Runs `fill` on a temporary file beside `path`, then renames it to `path`.
-pub fn write_atomically<T>(
-    path: &Path,
-    fill: impl FnOnce(&mut std::fs::File) -> Result<T>,
-) -> Result<T> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".rehab-layout-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(|e| io_err(path, e))?;
-    let value = fill(tmp.as_file_mut())?;
-    tmp.as_file().sync_all().map_err(|e| io_err(path, e))?;
-    tmp.persist(path).map_err(|e| io_err(path, e.error))?;
-    Ok(value)
-}
-
-fn io_err(path: &Path, source: std::io::Error) -> Error {
-    Error::Io {
-        path: path.display().to_string(),
-        source,
     }
 }
 

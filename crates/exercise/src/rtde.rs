@@ -32,6 +32,9 @@ pub const REQUIRED_COLUMNS: [&str; 13] = [
     "actual_TCP_force_5",
 ];
 
+/// The most data rows an import takes (about 6 hours at 500 Hz).
+pub const MAX_ROWS: usize = 10_000_000;
+
 /// One recorded row: time (s), tip position (m), force on the tool (N).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RtdeRow {
@@ -49,6 +52,7 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
         origin: origin.to_string(),
         reason,
     };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
@@ -114,8 +118,14 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
         for k in [4, 5, 6, 10, 11, 12] {
             get(k)?;
         }
-        if rows.len() > 1 && rows[rows.len() - 1].t < rows[rows.len() - 2].t {
-            return Err(bad(format!("line {}: timestamp goes backwards", i + 1)));
+        if rows.len() > 1 && rows[rows.len() - 1].t <= rows[rows.len() - 2].t {
+            return Err(bad(format!(
+                "line {}: timestamp {t} is not after the previous row's (timestamps must increase)",
+                i + 1
+            )));
+        }
+        if rows.len() > MAX_ROWS {
+            return Err(bad(format!("more than {MAX_ROWS} data rows")));
         }
     }
     if rows.len() < 2 {
@@ -127,6 +137,10 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
 /// Replays recorded rows as a session into `sink` (phases recovered, the law's force computed).
 ///
 /// `threshold_n` is the start threshold `F_t`. Returns the number of completed repetitions.
+///
+/// # Errors
+/// [`Error::BadInput`] for fewer than two rows, times that do not increase or non-finite
+/// values; [`Error::InvalidConfig`] for a bad configuration or threshold.
 pub fn replay(
     rows: &[RtdeRow],
     config: &ExerciseConfig,
@@ -134,6 +148,30 @@ pub fn replay(
     sink: &mut dyn SampleSink,
 ) -> Result<u32> {
     config.validate()?;
+    if !(threshold_n.is_finite() && threshold_n > 0.0) {
+        return Err(Error::InvalidConfig {
+            field: "threshold".into(),
+            reason: format!("{threshold_n} must be a positive number"),
+        });
+    }
+    let bad = |reason: String| Error::BadInput {
+        origin: "RTDE rows".into(),
+        reason,
+    };
+    if rows.len() < 2 {
+        return Err(bad(format!("{} rows; at least two are needed", rows.len())));
+    }
+    for (k, r) in rows.iter().enumerate() {
+        let finite = r.t.is_finite()
+            && r.position.iter().all(|v| v.is_finite())
+            && r.force.iter().all(|v| v.is_finite());
+        if !finite {
+            return Err(bad(format!("row {k}: non-finite value")));
+        }
+        if k > 0 && r.t <= rows[k - 1].t {
+            return Err(bad(format!("row {k}: time does not increase")));
+        }
+    }
     let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
         field: "target".into(),
         reason: "P_f equals P_i".into(),

@@ -123,6 +123,7 @@ pub fn simulate(
     sink: &mut dyn SampleSink,
 ) -> Result<SessionOutcome> {
     config.validate()?;
+    config.check_stability(subject)?;
     let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
         field: "target".into(),
         reason: "P_f equals P_i".into(),
@@ -168,6 +169,15 @@ pub fn simulate(
         let t_next = step as f64 * dt;
         match phase {
             Phase::Hold => {
+                if t_next - phase_start > config.max_guided_s {
+                    return Err(Error::InvalidConfig {
+                        field: "max_guided_s".into(),
+                        reason: format!(
+                            "the subject did not push past the start threshold within {} s (repetition {rep})",
+                            config.max_guided_s
+                        ),
+                    });
+                }
                 if fp.norm() > subject.threshold_n {
                     sink.event(t_next, Phase::Hold, Phase::Guided, rep)?;
                     phase = Phase::Guided;
@@ -179,6 +189,12 @@ pub fn simulate(
                 let a = (fp + f_robot - v * config.damping_n_s_per_m) / config.mass_kg;
                 v += a * dt;
                 x += v * dt;
+                if !(x.iter().all(|c| c.is_finite()) && v.iter().all(|c| c.is_finite())) {
+                    return Err(Error::NonFinite {
+                        t: t_next,
+                        what: "the handle's state".into(),
+                    });
+                }
                 let arrived = (x - line.target).norm() < config.arrival_tolerance_m;
                 let timed_out = t_next - phase_start >= config.max_guided_s;
                 if arrived || timed_out {

@@ -1,7 +1,7 @@
 //! Sessions, logs and reports.
 
 use exercise::law::Line;
-use exercise::log::{read_session, simulate_to_file, LogOptions, McapSink};
+use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::report::session_metrics;
 use exercise::rtde;
 use exercise::session::{simulate, Collect};
@@ -110,7 +110,11 @@ fn report_from_the_log_equals_the_simulation_in_memory() {
 #[test]
 fn decimated_logs_give_the_same_durations() {
     let cfg = ExerciseConfig::default();
-    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default().every(5)).unwrap();
+    let mut sink = McapSink::new(
+        Cursor::new(Vec::new()),
+        LogOptions::default().every(5).unwrap(),
+    )
+    .unwrap();
     simulate(&cfg, &SubjectParams::control(), 2, &mut sink).unwrap();
     let bytes = sink.finish().unwrap().into_inner();
     let full = session_metrics(
@@ -157,40 +161,76 @@ fn bad_logs_are_rejected_with_a_reason() {
 }
 
 #[test]
-fn log_file_is_written_atomically() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.mcap");
-    simulate_to_file(
-        &path,
-        &ExerciseConfig::default(),
-        &SubjectParams::control(),
-        1,
-        LogOptions::default(),
-    )
-    .unwrap();
-    let bytes = std::fs::read(&path).unwrap();
-    assert!(read_session(&bytes, "s.mcap").is_ok());
-    let names: Vec<String> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert_eq!(names, vec!["s.mcap".to_string()]);
-    // A failing run (invalid configuration) leaves nothing under the final name.
-    let bad = ExerciseConfig {
-        mass_kg: -1.0,
+fn unstable_admittance_is_rejected_before_the_first_sample() {
+    // M = 0.05 kg at 500 Hz with the default damping: dt·b/M alone is 3.6, past the Jury bound.
+    let light = ExerciseConfig {
+        mass_kg: 0.05,
         ..Default::default()
     };
-    let p2 = dir.path().join("bad.mcap");
-    assert!(simulate_to_file(
-        &p2,
-        &bad,
+    let mut sink = Collect::default();
+    let e = simulate(&light, &SubjectParams::control(), 5, &mut sink).unwrap_err();
+    assert!(e.to_string().contains("mass_kg"), "{e}");
+    assert!(sink.samples.is_empty(), "nothing simulated");
+}
+
+#[test]
+fn stability_bound_matches_a_brute_force_simulation_of_the_linear_loop() {
+    // Independent check of the Jury criterion used by `check_stability`: iterate the
+    // semi-implicit Euler update of x'' = -(k x + b v)/M and see whether it decays.
+    let decays = |k: f64, b: f64, m: f64, dt: f64| {
+        let (mut x, mut v) = (1.0f64, 0.0f64);
+        for _ in 0..200_000 {
+            v += dt * (-(k * x) - b * v) / m;
+            x += dt * v;
+        }
+        x.abs() < 1e-3
+    };
+    let dt = 1.0 / 500.0;
+    for &(k, b, m) in &[
+        (20_000.0, 60.0, 4.0),
+        (20_000.0, 90.0, 0.2),
+        (20_000.0, 90.0, 0.08),
+        (1e6, 10.0, 1.0),
+    ] {
+        let criterion = dt * dt * k / m + 2.0 * dt * b / m;
+        // Well inside the bound the loop decays; well outside it diverges.
+        if criterion < 3.0 {
+            assert!(decays(k, b, m, dt), "k {k} b {b} m {m}: {criterion}");
+        }
+        if criterion > 4.2 {
+            assert!(!decays(k, b, m, dt), "k {k} b {b} m {m}: {criterion}");
+        }
+    }
+}
+
+#[test]
+fn log_options_reject_a_zero_decimation() {
+    assert!(LogOptions::default().every(0).is_err());
+    assert!(LogOptions::default().zstd_level(0).is_err());
+    assert_eq!(LogOptions::default().every(3).unwrap().decimation(), 3);
+}
+
+#[test]
+fn mcap_sink_refuses_a_non_finite_sample() {
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    let mut c = Collect::default();
+    simulate(
+        &ExerciseConfig {
+            repetitions: 1,
+            ..Default::default()
+        },
         &SubjectParams::control(),
         1,
-        LogOptions::default()
+        &mut c,
     )
-    .is_err());
-    assert!(!p2.exists());
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    .unwrap();
+    let mut s = c.samples[10];
+    s.position.x = f64::NAN;
+    use exercise::session::SampleSink;
+    sink.begin(&ExerciseConfig::default(), &SubjectParams::control(), 1)
+        .unwrap();
+    let e = sink.sample(&s).unwrap_err();
+    assert!(e.to_string().contains("non-finite"), "{e}");
 }
 
 #[test]

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 /// Each variant names what was being read (file, preset or field) and why it
 /// was rejected, so that a command-line front end can print it as one line.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A file could not be read from disk.
     #[error("{path}: cannot read file: {source}")]
@@ -16,6 +17,15 @@ pub enum Error {
         /// The operating-system error.
         #[source]
         source: std::io::Error,
+    },
+    /// A file is not something that can be read as input (not a regular file, too large, not
+    /// UTF-8).
+    #[error("{path}: {reason}")]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
     },
     /// A URDF document could not be parsed, or does not describe the requested chain.
     #[error("{origin}: {reason}")]

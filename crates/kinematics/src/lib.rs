@@ -31,6 +31,7 @@ pub mod dh;
 mod error;
 pub mod human;
 pub mod ik;
+pub mod input;
 mod joint;
 pub mod preset;
 pub mod urdf;

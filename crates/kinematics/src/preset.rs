@@ -76,7 +76,7 @@ impl Preset {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
         let file: PresetFile = toml::from_str(text).map_err(|e| Error::Preset {
             origin: origin.to_string(),
-            reason: crate::urdf::one_line(&e.to_string()),
+            reason: crate::input::toml_error(&e, text),
         })?;
         file.into_preset(origin)
     }
@@ -84,10 +84,7 @@ impl Preset {
     /// Reads a preset file from disk.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES)?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 }
@@ -96,9 +93,9 @@ impl Preset {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct FixedTransform {
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input::exact_array")]
     xyz: [f64; 3],
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::input::exact_array")]
     rpy_deg: [f64; 3],
 }
 

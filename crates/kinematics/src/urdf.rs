@@ -28,11 +28,53 @@ use std::path::Path;
 /// [`Error::Urdf`] naming the file and the problem otherwise.
 pub fn load_file(path: impl AsRef<Path>, root_link: &str, tip_link: &str) -> Result<Chain> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES)?;
     parse(&text, &path.display().to_string(), root_link, tip_link)
+}
+
+/// The deepest element nesting a URDF may have (real files have 4–6 levels).
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// An upper bound of the element nesting depth of `xml`, found without parsing it (so that a
+/// hostile file cannot exhaust the parsers' stacks): `<name` opens, `</` and `/>` close;
+/// comments, CDATA, declarations and processing instructions are skipped.
+fn nesting_depth(xml: &str) -> usize {
+    let b = xml.as_bytes();
+    let (mut depth, mut deepest, mut i) = (0usize, 0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            let end = skip_to(i + 1, b">");
+            let self_closing = end >= 2 && b[end - 2] == b'/';
+            if !self_closing {
+                depth += 1;
+                deepest = deepest.max(depth);
+            }
+            i = end;
+        }
+    }
+    deepest
 }
 
 /// Parses a URDF document held in memory; `origin` names it in error messages.
@@ -41,6 +83,12 @@ pub fn parse(xml: &str, origin: &str, root_link: &str, tip_link: &str) -> Result
         origin: origin.to_string(),
         reason,
     };
+    let depth = nesting_depth(xml);
+    if depth > MAX_XML_DEPTH {
+        return Err(err(format!(
+            "elements nested {depth} deep; a URDF needs a few levels, at most {MAX_XML_DEPTH} are read"
+        )));
+    }
     if let Err(e) = roxmltree::Document::parse(xml) {
         return Err(err(format!("malformed XML: {e}")));
     }

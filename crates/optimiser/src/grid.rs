@@ -27,21 +27,32 @@ pub struct GridSpec {
     pub step: f64,
 }
 
+/// Most cells of one plane's grid.
+pub const MAX_CELLS_PER_PLANE: usize = 5_000_000;
+
 impl GridSpec {
-    /// The x values.
-    pub fn xs(&self) -> Vec<f64> {
-        axis(self.x, self.step)
+    /// The x values; an error for a bad range or step, or more than [`MAX_CELLS_PER_PLANE`].
+    pub fn xs(&self) -> Result<Vec<f64>> {
+        crate::steps::axis("grid.x", self.x.0, self.x.1, self.step, MAX_CELLS_PER_PLANE)
     }
 
-    /// The y values.
-    pub fn ys(&self) -> Vec<f64> {
-        axis(self.y, self.step)
+    /// The y values (see [`GridSpec::xs`]).
+    pub fn ys(&self) -> Result<Vec<f64>> {
+        crate::steps::axis("grid.y", self.y.0, self.y.1, self.step, MAX_CELLS_PER_PLANE)
     }
-}
 
-fn axis((lo, hi): (f64, f64), step: f64) -> Vec<f64> {
-    let n = ((hi - lo) / step + 1e-9).floor() as usize;
-    (0..=n).map(|i| lo + i as f64 * step).collect()
+    /// The number of cells, checked against [`MAX_CELLS_PER_PLANE`] before anything is built.
+    pub fn cells(&self) -> Result<usize> {
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(crate::Error::InvalidInput {
+                field: "grid.step".into(),
+                reason: format!("{:?} must be a positive number", self.step),
+            });
+        }
+        let nx = crate::steps::count("grid.x", self.x.0, self.x.1, self.step, MAX_CELLS_PER_PLANE)?;
+        let ny = crate::steps::count("grid.y", self.y.0, self.y.1, self.step, MAX_CELLS_PER_PLANE)?;
+        crate::steps::product("grid.step", &[nx, ny], MAX_CELLS_PER_PLANE)
+    }
 }
 
 /// A region where the robot base may not stand (the thesis's rectangle beside the patient):
@@ -142,7 +153,8 @@ pub fn map_plane(
     exclusions: &[ExclusionBox],
     progress: &(dyn Fn() + Sync),
 ) -> Result<PlaneMap> {
-    let (xs, ys) = (grid.xs(), grid.ys());
+    grid.cells()?;
+    let (xs, ys) = (grid.xs()?, grid.ys()?);
     let bases: Vec<Vector3> = xs
         .iter()
         .flat_map(|&x| ys.iter().map(move |&y| Vector3::new(x, y, plane.z)))

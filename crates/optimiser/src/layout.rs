@@ -63,6 +63,59 @@ pub struct RefineOptions {
     pub bounds: Option<Bounds>,
 }
 
+/// Most refinement starts per plane and objective.
+pub const MAX_STARTS: usize = 100;
+/// Most Nelder–Mead iterations or evaluations of one refinement.
+pub const MAX_REFINE_EVALUATIONS: usize = 1_000_000;
+
+impl RefineOptions {
+    /// Checks every setting; the error names the field (`refine.starts`, `refine.bounds.x`, …).
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, reason: String| {
+            Err(crate::Error::InvalidInput {
+                field: format!("refine.{field}"),
+                reason,
+            })
+        };
+        if !(1..=MAX_STARTS).contains(&self.starts) {
+            return bad(
+                "starts",
+                format!("{} is outside 1–{MAX_STARTS}", self.starts),
+            );
+        }
+        let nm = &self.nelder_mead;
+        for (name, v) in [
+            ("x_tolerance", nm.x_tolerance),
+            ("f_tolerance", nm.f_tolerance),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, format!("{v} must be a positive finite number"));
+            }
+        }
+        for (name, v) in [
+            ("max_iterations", nm.max_iterations),
+            ("max_evaluations", nm.max_evaluations),
+        ] {
+            if let Some(v) = v {
+                if !(1..=MAX_REFINE_EVALUATIONS).contains(&v) {
+                    return bad(name, format!("{v} is outside 1–{MAX_REFINE_EVALUATIONS}"));
+                }
+            }
+        }
+        if let Some(b) = &self.bounds {
+            for (axis, (lo, hi)) in [("x", b.x), ("y", b.y), ("z", b.z)] {
+                if lo.is_nan() || hi.is_nan() || lo > hi {
+                    return bad(
+                        &format!("bounds.{axis}"),
+                        format!("[{lo}, {hi}] must be numbers with min <= max"),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for RefineOptions {
     fn default() -> Self {
         Self {
@@ -88,6 +141,51 @@ pub struct LayoutProblem<'a> {
     pub objectives: Vec<NamedObjective>,
     /// Local refinement, if any.
     pub refine: Option<RefineOptions>,
+}
+
+impl LayoutProblem<'_> {
+    /// Checks the problem before any work: planes (at least one, finite heights, distinct
+    /// names), the grid's size, at least one objective, and the refinement settings.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, reason: String| {
+            Err(crate::Error::InvalidInput {
+                field: field.to_string(),
+                reason,
+            })
+        };
+        if self.planes.is_empty() {
+            return bad("planes", "at least one plane is needed".into());
+        }
+        for (i, p) in self.planes.iter().enumerate() {
+            if !p.z.is_finite() {
+                return bad(&format!("plane[{i}].z"), format!("{} is not finite", p.z));
+            }
+            if self.planes[..i].iter().any(|q| q.name == p.name) {
+                return bad(
+                    &format!("plane[{i}].name"),
+                    format!("'{}' is used twice", p.name),
+                );
+            }
+        }
+        self.grid.cells()?;
+        if self.objectives.is_empty() {
+            return bad("objectives", "at least one objective is needed".into());
+        }
+        for (i, o) in self.objectives.iter().enumerate() {
+            if let Objective::Weighted(w) = o.objective {
+                if !(0.0..=1.0).contains(&w) {
+                    return bad(
+                        &format!("objectives[{i}].weight"),
+                        format!("{w} is outside [0, 1]"),
+                    );
+                }
+            }
+        }
+        if let Some(r) = &self.refine {
+            r.validate()?;
+        }
+        Ok(())
+    }
 }
 
 /// An optimum: the base, its objective value and both indices there.
@@ -138,6 +236,7 @@ pub fn optimise(
     problem: &LayoutProblem<'_>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<PlaneResult>> {
+    problem.validate()?;
     // Planes run in parallel, and each plane's refinements start as soon as its own grid is
     // done, so the refinements of one plane overlap the grid of the other (rayon's nested
     // work stealing). Every result is collected in order: the thread count changes nothing.
@@ -209,7 +308,11 @@ fn optimise_plane(
 
 /// The number of progress ticks [`optimise`] will make (cells plus refinements).
 pub fn progress_total(problem: &LayoutProblem<'_>) -> usize {
-    let cells = problem.grid.xs().len() * problem.grid.ys().len() * problem.planes.len();
+    let cells = problem
+        .grid
+        .cells()
+        .unwrap_or(0)
+        .saturating_mul(problem.planes.len());
     let refinements = problem.refine.map_or(0, |r| {
         r.starts.max(1) * problem.objectives.len() * problem.planes.len()
     });

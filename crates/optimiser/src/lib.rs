@@ -18,6 +18,7 @@ pub mod nelder_mead;
 pub mod placement;
 pub mod scenario;
 pub mod station;
+pub mod steps;
 pub mod toolbox_cost;
 pub mod workspace;
 

@@ -5,8 +5,16 @@
 
 use crate::nelder_mead::{self, NelderMeadOptions};
 use crate::workspace::Axis;
+use crate::{Error, Result};
 use kinematics::Vector3;
 use serde::Serialize;
+
+/// Most samples of one trajectory.
+pub const MAX_SAMPLES: usize = 10_000;
+/// Most placements one search scores (β values × a values × b values).
+pub const MAX_PLACEMENTS: usize = 2_000_000;
+/// Most IK solves one search makes (placements × samples).
+pub const MAX_SEARCH_POINTS: f64 = 1e8;
 
 /// A trajectory in its own plane coordinates `(u, v)`, with unit tangents.
 #[derive(Debug, Clone, PartialEq)]
@@ -18,14 +26,38 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// The shoulder-abduction arc of seed 001: centre at the origin, `radius` (the arm's
-    /// length), from `start_deg` to `end_deg`, `samples ≥ 2` points.
-    pub fn arc(radius: f64, start_deg: f64, end_deg: f64, samples: usize) -> Option<Self> {
-        if !(radius.is_finite() && radius > 0.0 && start_deg.is_finite() && end_deg.is_finite())
-            || samples < 2
-            || start_deg == end_deg
-        {
-            return None;
+    /// The shoulder-abduction arc: centre at the origin, `radius` (the arm's length), from
+    /// `start_deg` to `end_deg` (degrees: the arc is described as a clinician states it),
+    /// `samples` points, 2–[`MAX_SAMPLES`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `arc` or `samples` for a radius that is not positive,
+    /// equal or non-finite angles, or a sample count out of range.
+    ///
+    /// # Examples
+    /// ```
+    /// let arc = optimiser::placement::Trajectory::arc(0.6, 0.0, 90.0, 19).unwrap();
+    /// assert_eq!(arc.points.len(), 19);
+    /// assert!(optimiser::placement::Trajectory::arc(0.6, 0.0, 0.0, 19).is_err());
+    /// ```
+    pub fn arc(radius: f64, start_deg: f64, end_deg: f64, samples: usize) -> Result<Self> {
+        let bad = |field: &str, reason: String| {
+            Err(Error::InvalidInput {
+                field: field.into(),
+                reason,
+            })
+        };
+        if !(radius.is_finite() && radius > 0.0) {
+            return bad("arc", format!("radius {radius} must be a positive number"));
+        }
+        if !(start_deg.is_finite() && end_deg.is_finite() && start_deg != end_deg) {
+            return bad(
+                "arc",
+                format!("start {start_deg}° and end {end_deg}° must be finite and differ"),
+            );
+        }
+        if !(2..=MAX_SAMPLES).contains(&samples) {
+            return bad("samples", format!("{samples} is outside 2–{MAX_SAMPLES}"));
         }
         let sign = (end_deg - start_deg).signum();
         let (mut points, mut tangents) = (Vec::new(), Vec::new());
@@ -35,13 +67,83 @@ impl Trajectory {
             points.push([radius * a.cos(), radius * a.sin()]);
             tangents.push([-sign * a.sin(), sign * a.cos()]);
         }
-        Some(Self { points, tangents })
+        Ok(Self { points, tangents })
+    }
+
+    /// Waypoints from CSV text: two columns `u,v` (m) per row; blank lines and lines starting
+    /// with `#` are skipped, and the first other line may be a header (`u,v`). `origin` names
+    /// the file in errors, with the line.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for a row that does not hold exactly two finite numbers, more
+    /// than [`MAX_SAMPLES`] rows, or fewer than two.
+    pub fn from_csv(text: &str, origin: &str) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut points = Vec::new();
+        let mut first = true;
+        for (i, line) in text.lines().enumerate() {
+            let l = line.trim();
+            if l.is_empty() || l.starts_with('#') {
+                continue;
+            }
+            let bad = |reason: String| Error::InvalidInput {
+                field: format!("{origin}:{}", i + 1),
+                reason,
+            };
+            let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+            let header = first
+                && cells.iter().any(|c| c.parse::<f64>().is_err())
+                && cells
+                    .iter()
+                    .all(|c| c.chars().next().is_some_and(char::is_alphabetic));
+            first = false;
+            if header {
+                continue;
+            }
+            if cells.len() != 2 {
+                return Err(bad(format!("expected 2 columns u,v, got {}", cells.len())));
+            }
+            let mut uv = [0.0; 2];
+            for (k, c) in cells.iter().enumerate() {
+                let v: f64 = c
+                    .parse()
+                    .map_err(|_| bad(format!("column {} ('{c}') is not a number", k + 1)))?;
+                if !v.is_finite() {
+                    return Err(bad(format!("column {} ('{c}') is not finite", k + 1)));
+                }
+                uv[k] = v;
+            }
+            if points.len() >= MAX_SAMPLES {
+                return Err(bad(format!("more than {MAX_SAMPLES} waypoints")));
+            }
+            points.push(uv);
+        }
+        Self::waypoints(points).map_err(|e| match e {
+            Error::InvalidInput { reason, .. } => Error::InvalidInput {
+                field: origin.to_string(),
+                reason,
+            },
+            other => other,
+        })
     }
 
     /// A polyline through waypoints (plane coordinates), tangents by central differences.
-    pub fn waypoints(points: Vec<[f64; 2]>) -> Option<Self> {
-        if points.len() < 2 || points.iter().flatten().any(|v| !v.is_finite()) {
-            return None;
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for fewer than two or more than [`MAX_SAMPLES`] points, or a
+    /// non-finite coordinate.
+    pub fn waypoints(points: Vec<[f64; 2]>) -> Result<Self> {
+        if points.len() < 2 || points.len() > MAX_SAMPLES {
+            return Err(Error::InvalidInput {
+                field: "waypoints".into(),
+                reason: format!("{} points; 2–{MAX_SAMPLES} are needed", points.len()),
+            });
+        }
+        if points.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput {
+                field: "waypoints".into(),
+                reason: "a coordinate is not finite".into(),
+            });
         }
         let n = points.len();
         let tangents = (0..n)
@@ -56,7 +158,7 @@ impl Trajectory {
                 }
             })
             .collect();
-        Some(Self { points, tangents })
+        Ok(Self { points, tangents })
     }
 }
 
@@ -162,22 +264,52 @@ pub struct PlacementResult {
 
 /// Searches placements. `score(points, tangents)` returns `m_min` of a placed trajectory
 /// (`None` when a sample is unreachable); it is called once per placement, in parallel.
+/// The refinement stays inside the `a`/`b` box of the search.
+///
+/// # Returns
+/// `Ok(None)` when no placement is feasible.
+///
+/// # Errors
+/// [`Error::InvalidInput`] for a reversed or non-finite box, a step that is not positive, a β
+/// step outside (0°, 360°], or more than [`MAX_PLACEMENTS`] placements or
+/// [`MAX_SEARCH_POINTS`] IK solves — checked before anything is scored.
 pub fn search<F>(
     traj: &Trajectory,
     plane: &SlicePlane,
     spec: &PlacementSearch,
     score: F,
-) -> Option<PlacementResult>
+) -> Result<Option<PlacementResult>>
 where
     F: Fn(&[Vector3], &[Vector3]) -> Option<f64> + Sync,
 {
     use rayon::prelude::*;
-    let axis = |(lo, hi): (f64, f64)| -> Vec<f64> {
-        let n = ((hi - lo) / spec.step + 1e-9).floor().max(0.0) as usize;
-        (0..=n).map(|i| lo + i as f64 * spec.step).collect()
-    };
-    let (av, bv) = (axis(spec.a), axis(spec.b));
+    let b = spec.beta_step_deg;
+    if !(b.is_finite() && b > 0.0 && b <= 360.0) {
+        return Err(Error::InvalidInput {
+            field: "search beta step".into(),
+            reason: format!("{b}° must be in (0°, 360°]"),
+        });
+    }
     let nb = (360.0 / spec.beta_step_deg).round().max(1.0) as usize;
+    let count = |field: &str, (lo, hi): (f64, f64)| {
+        crate::steps::count(field, lo, hi, spec.step, MAX_PLACEMENTS)
+    };
+    let (na, nbv) = (count("search a", spec.a)?, count("search b", spec.b)?);
+    let placements = crate::steps::product("search", &[nb, na, nbv], MAX_PLACEMENTS)?;
+    let solves = placements as f64 * traj.points.len() as f64;
+    if solves > MAX_SEARCH_POINTS {
+        return Err(Error::InvalidInput {
+            field: "search".into(),
+            reason: format!(
+                "{placements} placements × {} samples = {solves:.3e} IK solves, more than {MAX_SEARCH_POINTS:.0e}",
+                traj.points.len()
+            ),
+        });
+    }
+    let axis = |field: &str, (lo, hi): (f64, f64)| {
+        crate::steps::axis(field, lo, hi, spec.step, MAX_PLACEMENTS)
+    };
+    let (av, bv) = (axis("search a", spec.a)?, axis("search b", spec.b)?);
     let betas: Vec<f64> = (0..nb).map(|k| k as f64 * spec.beta_step_deg).collect();
     let mut all: Vec<Placement> = Vec::with_capacity(betas.len() * av.len() * bv.len());
     for &beta_deg in &betas {
@@ -197,18 +329,28 @@ where
         .enumerate()
         .filter_map(|(i, s)| s.map(|v| (i, v)))
         .collect();
-    let (ib, mb) = *feasible
+    let Some(&(ib, mb)) = feasible
         .iter()
-        .max_by(|x, y| x.1.total_cmp(&y.1).then(y.0.cmp(&x.0)))?;
-    let (iw, mw) = *feasible
+        .max_by(|x, y| x.1.total_cmp(&y.1).then(y.0.cmp(&x.0)))
+    else {
+        return Ok(None);
+    };
+    let Some(&(iw, mw)) = feasible
         .iter()
-        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))?;
+        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)))
+    else {
+        return Ok(None);
+    };
     let mut best = ScoredPlacement {
         placement: all[ib],
         m_min: mb,
     };
     if spec.refine {
         let cost = |x: &[f64]| {
+            let inside = |v: f64, (lo, hi): (f64, f64)| v >= lo && v <= hi;
+            if !(inside(x[0], spec.a) && inside(x[1], spec.b)) {
+                return f64::INFINITY;
+            }
             let p = Placement {
                 a: x[0],
                 b: x[1],
@@ -236,7 +378,7 @@ where
     }
     let kb = ib / (av.len() * bv.len());
     let best_beta_map = scores[kb * av.len() * bv.len()..(kb + 1) * av.len() * bv.len()].to_vec();
-    Some(PlacementResult {
+    Ok(Some(PlacementResult {
         best_beta_deg: all[ib].beta_deg,
         best,
         worst: ScoredPlacement {
@@ -248,5 +390,5 @@ where
         best_beta_map,
         a_values: av,
         b_values: bv,
-    })
+    }))
 }

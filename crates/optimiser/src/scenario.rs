@@ -17,6 +17,10 @@ use std::path::{Path, PathBuf};
 /// The thesis scenario (h = 1.70 m, UR5e as modelled in the thesis, planes I and II).
 pub const DEFAULT_SCENARIO: &str = include_str!("../../../data/scenarios/thesis-h170.toml");
 
+/// The largest closure tolerance a scenario may set (m): a hand pose missed by more is not a
+/// pose of the exercise.
+pub const MAX_CLOSURE_TOLERANCE_M: f64 = 0.1;
+
 /// A parsed scenario. Every field has a default (the thesis's setting).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -50,6 +54,7 @@ pub struct PatientSpec {
     /// Height (m), 1.0–2.3; segment lengths scale with it.
     pub height: f64,
     /// Measured lengths `[arm, forearm, hand]` (m), overriding `height`.
+    #[serde(default, deserialize_with = "kinematics::input::exact_array_opt")]
     pub arm_lengths: Option<[f64; 3]>,
     /// `right` or `left`.
     pub side: Side,
@@ -82,8 +87,10 @@ pub struct StationSpec {
 #[serde(deny_unknown_fields, default)]
 pub struct GridSection {
     /// x range (m).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
     pub x: [f64; 2],
     /// y range (m).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
     pub y: [f64; 2],
     /// Spacing (m).
     pub step: f64,
@@ -105,15 +112,33 @@ pub struct PlaneSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxSpec {
-    /// x interval (m).
-    #[serde(default = "unbounded")]
+    /// x interval (m); `-inf`/`inf` in TOML (written as `null` in JSON) for no bound.
+    #[serde(
+        default = "unbounded",
+        serialize_with = "interval_json",
+        deserialize_with = "kinematics::input::exact_array"
+    )]
     pub x: [f64; 2],
-    /// y interval (m).
-    #[serde(default = "unbounded")]
+    /// y interval (m); `-inf`/`inf` in TOML (written as `null` in JSON) for no bound.
+    #[serde(
+        default = "unbounded",
+        serialize_with = "interval_json",
+        deserialize_with = "kinematics::input::exact_array"
+    )]
     pub y: [f64; 2],
-    /// z interval (m).
-    #[serde(default = "unbounded")]
+    /// z interval (m); `-inf`/`inf` in TOML (written as `null` in JSON) for no bound.
+    #[serde(
+        default = "unbounded",
+        serialize_with = "interval_json",
+        deserialize_with = "kinematics::input::exact_array"
+    )]
     pub z: [f64; 2],
+}
+
+/// An interval with infinite ends written as `null` (JSON has no infinity).
+fn interval_json<S: serde::Serializer>(r: &[f64; 2], s: S) -> std::result::Result<S::Ok, S::Error> {
+    let end = |v: f64| v.is_finite().then_some(v);
+    [end(r[0]), end(r[1])].serialize(s)
 }
 
 fn unbounded() -> [f64; 2] {
@@ -248,13 +273,7 @@ impl Scenario {
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Self> {
         let s: Scenario = toml::from_str(text).map_err(|e| Error::InvalidInput {
             field: origin.to_string(),
-            reason: e
-                .to_string()
-                .split('\n')
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .collect::<Vec<_>>()
-                .join("; "),
+            reason: kinematics::input::toml_error(&e, text),
         })?;
         s.validate(origin)?;
         Ok(s)
@@ -263,10 +282,7 @@ impl Scenario {
     /// Reads a scenario file; relative paths inside it are resolved against its folder.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::InvalidInput {
-            field: path.display().to_string(),
-            reason: format!("cannot read file: {e}"),
-        })?;
+        let text = kinematics::input::read_text(path, kinematics::input::MAX_TEXT_BYTES)?;
         let mut s = Self::from_toml_str(&text, &path.display().to_string())?;
         if let (Some(q), Some(dir)) = (&s.station.human_q, path.parent()) {
             if q.is_relative() {
@@ -293,22 +309,13 @@ impl Scenario {
             field: format!("{origin}: patient"),
             reason: e.to_string(),
         })?;
-        let g = &self.grid;
-        if !(g.step.is_finite() && g.step > 0.0) {
-            return bad("grid.step", format!("{} must be a positive number", g.step));
-        }
-        for (name, r) in [("grid.x", g.x), ("grid.y", g.y)] {
-            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
-                return bad(name, format!("{r:?} must be finite with min <= max"));
-            }
-        }
-        let cells = ((g.x[1] - g.x[0]) / g.step + 1.0) * ((g.y[1] - g.y[0]) / g.step + 1.0);
-        if cells > 5e6 {
-            return bad(
-                "grid.step",
-                format!("{cells:.0} cells per plane is more than 5,000,000"),
-            );
-        }
+        self.grid().cells().map_err(|e| match e {
+            Error::InvalidInput { field, reason } => Error::InvalidInput {
+                field: format!("{origin}: {field}"),
+                reason,
+            },
+            other => other,
+        })?;
         if self.planes.is_empty() {
             return bad("plane", "at least one [[plane]] is needed".into());
         }
@@ -367,20 +374,39 @@ impl Scenario {
             }
         }
         let c = self.station.closure_tolerance_m;
-        if !(c.is_finite() && c > 0.0) {
+        if !(c.is_finite() && c > 0.0 && c <= MAX_CLOSURE_TOLERANCE_M) {
             return bad(
                 "station.closure_tolerance_m",
-                format!("{c} must be a positive number"),
+                format!("{c} must be a number in (0, {MAX_CLOSURE_TOLERANCE_M}] m"),
             );
         }
+        self.refine_options().validate().map_err(|e| match e {
+            Error::InvalidInput { field, reason } => Error::InvalidInput {
+                field: format!("{origin}: {field}"),
+                reason,
+            },
+            other => other,
+        })
+    }
+
+    /// The refinement settings whether enabled or not (for validation).
+    fn refine_options(&self) -> RefineOptions {
         let r = &self.refine;
-        if !(r.x_tolerance > 0.0 && r.f_tolerance > 0.0)
-            || r.max_iterations == 0
-            || r.max_evaluations == 0
-        {
-            return bad("refine", "tolerances and caps must be positive".into());
+        RefineOptions {
+            nelder_mead: NelderMeadOptions {
+                x_tolerance: r.x_tolerance,
+                f_tolerance: r.f_tolerance,
+                max_iterations: Some(r.max_iterations),
+                max_evaluations: Some(r.max_evaluations),
+                ..NelderMeadOptions::default()
+            },
+            starts: r.starts,
+            bounds: r.bounds.as_ref().map(|b| Bounds {
+                x: (b.x[0], b.x[1]),
+                y: (b.y[0], b.y[1]),
+                z: (b.z[0], b.z[1]),
+            }),
         }
-        Ok(())
     }
 
     /// The patient's arm.
@@ -481,21 +507,6 @@ impl Scenario {
 
     /// Refinement settings, `None` when disabled.
     pub fn refine(&self) -> Option<RefineOptions> {
-        let r = &self.refine;
-        r.enabled.then(|| RefineOptions {
-            nelder_mead: NelderMeadOptions {
-                x_tolerance: r.x_tolerance,
-                f_tolerance: r.f_tolerance,
-                max_iterations: Some(r.max_iterations),
-                max_evaluations: Some(r.max_evaluations),
-                ..NelderMeadOptions::default()
-            },
-            starts: r.starts.max(1),
-            bounds: r.bounds.as_ref().map(|b| Bounds {
-                x: (b.x[0], b.x[1]),
-                y: (b.y[0], b.y[1]),
-                z: (b.z[0], b.z[1]),
-            }),
-        })
+        self.refine.enabled.then(|| self.refine_options())
     }
 }

@@ -2,7 +2,7 @@
 //! §2, SPEC §8): IK at every point of a 3-D grid, the index there, slices of the map.
 
 use crate::station::reach_bound;
-use crate::{Error, Result};
+use crate::Result;
 use kinematics::ik::{self, ur::UrSolver, IkOptions};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
 use manipulability::{
@@ -326,6 +326,9 @@ fn dist2(a: &[f64], b: &[f64]) -> f64 {
         .sum()
 }
 
+/// Most points of one workspace map.
+pub const MAX_MAP_POINTS: usize = 5_000_000;
+
 /// Builds the map (rayon over lines of constant x and z; warm starts along y).
 ///
 /// # Behavior
@@ -333,29 +336,23 @@ fn dist2(a: &[f64], b: &[f64]) -> f64 {
 /// point, so the sweep stays on one branch; lines are independent and collected in order, so
 /// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
-    if !(spec.step.is_finite() && spec.step > 0.0) {
-        return Err(Error::InvalidInput {
-            field: "step".into(),
-            reason: format!("{} must be a positive number", spec.step),
-        });
-    }
-    let axis = |(lo, hi): (f64, f64)| -> Result<Vec<f64>> {
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(Error::InvalidInput {
-                field: "box".into(),
-                reason: format!("range [{lo}, {hi}] must be finite with min <= max"),
-            });
-        }
-        let n = ((hi - lo) / spec.step + 1e-9).floor() as usize;
-        Ok((0..=n).map(|i| lo + i as f64 * spec.step).collect())
+    let count = |field: &str, (lo, hi): (f64, f64)| {
+        crate::steps::count(field, lo, hi, spec.step, MAX_MAP_POINTS)
     };
-    let (xs, ys, zs) = (axis(spec.x)?, axis(spec.y)?, axis(spec.z)?);
-    if xs.len() * ys.len() * zs.len() > 5_000_000 {
-        return Err(Error::InvalidInput {
-            field: "step".into(),
-            reason: "more than 5,000,000 points".into(),
-        });
-    }
+    let (nx, ny, nz) = (
+        count("box x", spec.x)?,
+        count("box y", spec.y)?,
+        count("box z", spec.z)?,
+    );
+    crate::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
+    let axis = |field: &str, (lo, hi): (f64, f64)| {
+        crate::steps::axis(field, lo, hi, spec.step, MAX_MAP_POINTS)
+    };
+    let (xs, ys, zs) = (
+        axis("box x", spec.x)?,
+        axis("box y", spec.y)?,
+        axis("box z", spec.z)?,
+    );
     let solver = PointSolver::new(chain);
     let lines: Vec<(usize, usize)> = (0..xs.len())
         .flat_map(|ix| (0..zs.len()).map(move |iz| (ix, iz)))

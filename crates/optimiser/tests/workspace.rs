@@ -55,7 +55,7 @@ fn placement_search_recovers_a_synthetic_optimum() {
             .map(|p| (-(p - c).norm_squared() / 0.1).exp())
             .reduce(f64::min)
     };
-    let r = search(&traj, &plane, &spec, bump).unwrap();
+    let r = search(&traj, &plane, &spec, bump).unwrap().unwrap();
     let b = r.best.placement;
     assert!(
         (b.a - c.x).abs() < 0.01 && (b.b - c.y).abs() < 0.01,

@@ -1,10 +1,10 @@
 //! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (seed 004, SPEC §9).
 
 use crate::error::{CliError, CliResult};
-use crate::files::ensure_dir;
+use crate::files::{check_output_file, write_atomic_with, OutputDir};
 use crate::values;
 use clap::{Args, ValueEnum};
-use exercise::log::{read_session, simulate_to_file, write_atomically, LogOptions, McapSink};
+use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::report::{mode_summary, published, session_metrics, ModeSummary, SessionMetrics};
 use exercise::subject::SubjectParams;
 use exercise::{cohort, rtde, ExerciseConfig, Mode};
@@ -69,6 +69,9 @@ pub struct SimulateArgs {
     /// Simulate N subjects in parallel; --out is then a folder (optional).
     #[arg(long, value_name = "N")]
     cohort: Option<usize>,
+    /// Worker threads for a cohort (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
     /// Log every K-th control step (default 1 for a session, 5 = 100 Hz for a cohort).
     #[arg(long, value_name = "K")]
     log_every: Option<u32>,
@@ -90,9 +93,7 @@ fn subject_of(s: SubjectArg) -> SubjectParams {
 fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
     let mut cfg = match &args.config {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError::input(format!("{}: cannot read file: {e}", path.display()))
-            })?;
+            let text = crate::files::read_text(path)?;
             ExerciseConfig::from_toml_str(&text, &path.display().to_string())
                 .map_err(|e| CliError::input(e.to_string()))?
         }
@@ -110,33 +111,74 @@ fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
     if let Some(t) = &args.target {
         cfg.target = values::exactly::<3>("--target", t)?;
     }
-    cfg.validate().map_err(|e| CliError::input(e.to_string()))?;
+    cfg.validate().map_err(|e| {
+        CliError::input(match &args.config {
+            Some(path) => format!("{}: {e}", path.display()),
+            None => e.to_string(),
+        })
+    })?;
     Ok(cfg)
+}
+
+/// The log options of `--log-every` (default `default_every`).
+fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions> {
+    LogOptions::default()
+        .every(args.log_every.unwrap_or(default_every))
+        .map_err(|e| CliError::input(format!("--log-every: {e}")))
+}
+
+/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink.
+fn write_log<T>(
+    path: &std::path::Path,
+    options: LogOptions,
+    fill: impl FnOnce(&mut McapSink<std::io::BufWriter<&mut std::fs::File>>) -> exercise::Result<T>,
+) -> CliResult<T> {
+    write_atomic_with(path, |file| {
+        let run = || -> exercise::Result<T> {
+            let mut sink = McapSink::new(std::io::BufWriter::new(&mut *file), options)?;
+            let value = fill(&mut sink)?;
+            sink.finish()?
+                .flush()
+                .map_err(|e| exercise::Error::Mcap(e.into()))?;
+            Ok(value)
+        };
+        run().map_err(|e| CliError::from(e.at(path)))
+    })
 }
 
 /// Runs `simulate`.
 pub fn simulate(args: &SimulateArgs) -> CliResult<()> {
     let cfg = config_of(args)?;
     let subject = subject_of(args.subject);
+    cfg.check_stability(&subject).map_err(|e| {
+        CliError::input(match &args.config {
+            Some(path) => format!("{}: {e}", path.display()),
+            None => e.to_string(),
+        })
+    })?;
     if let Some(n) = args.cohort {
         return simulate_cohort(args, &cfg, &subject, n);
+    }
+    if args.threads.is_some() {
+        return Err(CliError::input("--threads: only with --cohort"));
     }
     let Some(out) = &args.out else {
         return Err(CliError::input(
             "--out FILE.mcap is required (or --cohort N)",
         ));
     };
-    let options = LogOptions::default().every(args.log_every.unwrap_or(1));
-    let outcome = simulate_to_file(out, &cfg, &subject, args.seed, options)
-        .map_err(|e| CliError::input(e.to_string()))?;
-    let bytes =
-        std::fs::read(out).map_err(|e| CliError::input(format!("{}: {e}", out.display())))?;
+    let options = log_options(args, 1)?;
+    check_output_file(out)?;
+    let outcome = write_log(out, options, |sink| {
+        exercise::session::simulate(&cfg, &subject, args.seed, sink)
+    })?;
+    let bytes = std::fs::read(out)
+        .map_err(|e| CliError::failure(format!("{}: cannot read back: {e}", out.display())))?;
     let log = read_session(&bytes, &out.display().to_string())
-        .map_err(|e| CliError::input(e.to_string()))?;
+        .map_err(|e| CliError::failure(e.to_string()))?;
     let m = session_metrics(&log);
     if args.json {
-        crate::output::print_json(&session_json(&out.display().to_string(), &m));
-        return Ok(());
+        return crate::output::print_json(&session_json(&out.display().to_string(), &m));
     }
     println!(
         "session: {} subject, {} mode, {} repetitions, seed {}, P_i {:?} → P_f {:?} m; {} steps at {} Hz",
@@ -234,29 +276,54 @@ fn simulate_cohort(
     subject: &SubjectParams,
     n: usize,
 ) -> CliResult<()> {
-    if n == 0 {
-        return Err(CliError::input("--cohort: must be at least 1"));
+    if !(1..=cohort::MAX_SUBJECTS).contains(&n) {
+        return Err(CliError::input(format!(
+            "--cohort: {n} is outside 1–{}",
+            cohort::MAX_SUBJECTS
+        )));
     }
     let modes: Vec<Mode> = match args.mode {
         Some(m) => vec![m.into()],
         None => vec![Mode::Easy, Mode::Medium, Mode::Hard],
     };
-    if let Some(dir) = &args.out {
-        ensure_dir(dir)?;
-    }
-    let log = LogOptions::default().every(args.log_every.unwrap_or(5));
+    let log = log_options(args, 5)?;
+    let pool = crate::threads::pool(args.threads)?;
+    let staging = match &args.out {
+        Some(dir) => Some(OutputDir::create(dir)?),
+        None => None,
+    };
     let start = std::time::Instant::now();
-    let summary = cohort::run(n, subject, &modes, cfg, args.seed, args.out.as_deref(), log)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let summary = pool
+        .install(|| {
+            cohort::run(
+                n,
+                subject,
+                &modes,
+                cfg,
+                args.seed,
+                staging.as_ref().map(|d| d.staging()),
+                log,
+            )
+        })
+        .map_err(|e| match e {
+            exercise::Error::InvalidConfig { field, reason } if field == "cohort" => {
+                CliError::input(format!("--cohort: {reason}"))
+            }
+            other => other.into(),
+        })?;
+    let cohort_json = CohortOut {
+        subject: &subject.name,
+        subjects: n,
+        seed: args.seed,
+        modes: &summary,
+    };
+    // Refused before anything is published: a NaN in the summary is a wrong answer.
+    crate::output::to_json(&cohort_json, "cohort summary")?;
+    if let Some(dir) = staging {
+        dir.publish()?;
+    }
     if args.json {
-        let out = CohortOut {
-            subject: &subject.name,
-            subjects: n,
-            seed: args.seed,
-            modes: &summary,
-        };
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&cohort_json);
     }
     println!(
         "cohort: {n} simulated {} subjects × {} mode(s) × {} repetitions, seed {} ({:.2} s)",
@@ -315,8 +382,7 @@ struct ReportOut {
 pub fn report(args: &ReportArgs) -> CliResult<()> {
     let mut all = Vec::new();
     for f in &args.files {
-        let bytes = std::fs::read(f)
-            .map_err(|e| CliError::input(format!("{}: cannot read file: {e}", f.display())))?;
+        let bytes = crate::files::read_bytes(f)?;
         let log = read_session(&bytes, &f.display().to_string())
             .map_err(|e| CliError::input(e.to_string()))?;
         all.push((f.display().to_string(), session_metrics(&log)));
@@ -325,8 +391,7 @@ pub fn report(args: &ReportArgs) -> CliResult<()> {
         let out = ReportOut {
             sessions: all.iter().map(|(f, m)| session_json(f, m)).collect(),
         };
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     for (f, m) in &all {
         println!("{f}: {} mode", m.mode.as_str());
@@ -372,8 +437,7 @@ pub struct ImportArgs {
 
 /// Runs `import-rtde`.
 pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
-    let text = std::fs::read_to_string(&args.file)
-        .map_err(|e| CliError::input(format!("{}: cannot read file: {e}", args.file.display())))?;
+    let text = crate::files::read_text(&args.file)?;
     let rows = rtde::parse_csv(&text, &args.file.display().to_string())
         .map_err(|e| CliError::input(e.to_string()))?;
     let cfg = ExerciseConfig {
@@ -387,16 +451,10 @@ pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
     if !(args.threshold.is_finite() && args.threshold > 0.0) {
         return Err(CliError::input("--threshold: must be a positive number"));
     }
-    let completed = write_atomically(&args.out, |file| {
-        let mut sink = McapSink::new(std::io::BufWriter::new(file), LogOptions::default())?;
-        let n = rtde::replay(&rows, &cfg, args.threshold, &mut sink)?;
-        sink.finish()?.flush().map_err(|e| exercise::Error::Io {
-            path: args.out.display().to_string(),
-            source: e,
-        })?;
-        Ok(n)
-    })
-    .map_err(|e| CliError::input(e.to_string()))?;
+    check_output_file(&args.out)?;
+    let completed = write_log(&args.out, LogOptions::default(), |sink| {
+        rtde::replay(&rows, &cfg, args.threshold, sink)
+    })?;
     println!(
         "imported {} rows ({:.1} s) from {}: {completed} completed repetition(s); wrote {}",
         rows.len(),

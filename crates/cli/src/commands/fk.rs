@@ -58,8 +58,7 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
         },
     };
     if args.json {
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     println!("robot      {} ({} DOF)", sel.label, chain.dof());
     println!("q (deg)    {}", crate::output::join(&q_deg, 3));

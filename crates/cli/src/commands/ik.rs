@@ -75,8 +75,7 @@ pub fn run(args: &IkArgs) -> CliResult<()> {
         numerical(chain, &sel.label, &target, args)?
     };
     if args.json {
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     println!("robot   {} ({} DOF)", sel.label, chain.dof());
     if let Some(why) = &out.unreachable {

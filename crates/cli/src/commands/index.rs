@@ -143,8 +143,7 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
             .collect(),
     };
     if args.json {
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     println!(
         "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; policy {}; convention {}",

@@ -2,7 +2,7 @@
 
 use crate::commands::index::PolicyArg;
 use crate::error::{CliError, CliResult};
-use crate::files::{ensure_dir, write_atomic};
+use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{heat_map_svg, MapPicture};
 use crate::robot::load_preset;
 use clap::Args;
@@ -104,16 +104,10 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
         .station()
         .map_err(|e| CliError::input(e.to_string()))?;
     let problem = scenario.problem(&station);
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
-        if n == 0 {
-            return Err(CliError::input("--threads: must be at least 1"));
-        }
-        pool = pool.num_threads(n);
+    let pool = crate::threads::pool(args.threads)?;
+    if let Some(dir) = &args.out {
+        check_output_dir(dir)?;
     }
-    let pool = pool
-        .build()
-        .map_err(|e| CliError::input(format!("--threads: {e}")))?;
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::new(layout::progress_total(&problem) as u64);
         b.set_style(
@@ -139,8 +133,7 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
         write_outputs(dir, &summary, &results, &problem)?;
     }
     if args.json {
-        crate::output::print_json(&summary);
-        return Ok(());
+        return crate::output::print_json(&summary);
     }
     print_summary(
         &scenario,
@@ -213,19 +206,29 @@ fn write_outputs(
     results: &[PlaneResult],
     problem: &LayoutProblem<'_>,
 ) -> CliResult<()> {
-    ensure_dir(dir)?;
-    let json = serde_json::to_string_pretty(summary).expect("serialisable");
-    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    let mut out = OutputDir::create(dir)?;
+    let json = crate::output::to_json(summary, "summary.json")?;
+    out.write("summary.json", json.as_bytes())?;
     for p in results {
         let stem = file_stem(&p.map.plane.name);
+        let name = format!("plane-{stem}.csv");
         let mut csv = String::from("x,y,z,velocity,force\n");
         for c in &p.map.cells {
-            csv.push_str(&format!(
-                "{},{},{},{},{}\n",
-                c.base[0], c.base[1], c.base[2], c.scores.velocity, c.scores.force
-            ));
+            let cells = [
+                c.base[0],
+                c.base[1],
+                c.base[2],
+                c.scores.velocity,
+                c.scores.force,
+            ];
+            let row: Vec<String> = cells
+                .iter()
+                .map(|v| crate::output::csv_number(*v, || name.clone()))
+                .collect::<CliResult<_>>()?;
+            csv.push_str(&row.join(","));
+            csv.push('\n');
         }
-        write_atomic(&dir.join(format!("plane-{stem}.csv")), csv.as_bytes())?;
+        out.write(&name, csv.as_bytes())?;
         for index in ["velocity", "force"] {
             let opt = p.objectives.iter().find(|o| o.name == index);
             let picture = MapPicture {
@@ -241,15 +244,13 @@ fn write_outputs(
                 grid_optimum: opt.map(|o| o.grid),
                 refined_optimum: opt.and_then(|o| o.refined),
             };
-            let svg = heat_map_svg(&picture)
-                .map_err(|e| CliError::input(format!("drawing plane {}: {e}", p.map.plane.name)))?;
-            write_atomic(
-                &dir.join(format!("plane-{stem}-{index}.svg")),
-                svg.as_bytes(),
-            )?;
+            let svg = heat_map_svg(&picture).map_err(|e| {
+                CliError::failure(format!("drawing plane {}: {e}", p.map.plane.name))
+            })?;
+            out.write(&format!("plane-{stem}-{index}.svg"), svg.as_bytes())?;
         }
     }
-    Ok(())
+    out.publish()
 }
 
 fn file_stem(name: &str) -> String {

@@ -32,7 +32,7 @@ pub fn run(json: bool) -> CliResult<()> {
                 .into(),
     });
     if json {
-        crate::output::print_json(&rows);
+        crate::output::print_json(&rows)?;
     } else {
         println!("{:<12} {:>3}  {:<8}  source", "name", "dof", "dh");
         for r in rows {

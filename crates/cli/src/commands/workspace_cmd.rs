@@ -1,8 +1,8 @@
 //! `rehab-layout map` and `place`: manipulability maps of a robot's workspace and the best
 //! placement of an exercise trajectory in them (seed 001, SPEC §8).
 
-use crate::error::{CliError, CliResult};
-use crate::files::{ensure_dir, write_atomic};
+use crate::error::{as_flag, CliError, CliResult};
+use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{grid_heat_map_svg, GridPicture};
 use crate::robot::load_preset;
 use crate::values;
@@ -133,15 +133,7 @@ impl ArmArgs {
     }
 
     fn pool(&self) -> CliResult<rayon::ThreadPool> {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = self.threads {
-            if n == 0 {
-                return Err(CliError::input("--threads: must be at least 1"));
-            }
-            b = b.num_threads(n);
-        }
-        b.build()
-            .map_err(|e| CliError::input(format!("--threads: {e}")))
+        crate::threads::pool(self.threads)
     }
 }
 
@@ -209,6 +201,9 @@ struct SliceOut {
 
 /// Runs `map`.
 pub fn map(args: &MapArgs) -> CliResult<()> {
+    if let Some(dir) = &args.out {
+        check_output_dir(dir)?;
+    }
     let chain = args.arm.chain()?;
     let b = match &args.bounds {
         Some(t) => values::exactly::<6>("--box", t)?,
@@ -220,9 +215,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
     let spec = args.arm.map_spec(b, args.step)?;
     let start = std::time::Instant::now();
     let pool = args.arm.pool()?;
-    let map = pool
-        .install(|| build_map(&chain, &spec))
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let map = pool.install(|| build_map(&chain, &spec)).map_err(as_flag)?;
     let elapsed = start.elapsed().as_secs_f64();
     let best_slice = map.best_slice(Axis::Z, 0.5);
     let out = MapOut {
@@ -242,7 +235,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
         elapsed_s: elapsed,
     };
     if let Some(dir) = &args.out {
-        ensure_dir(dir)?;
+        let mut files = OutputDir::create(dir)?;
         let mut csv = String::from("x,y,z,index,reachable");
         for i in 1..=chain.dof() {
             csv.push_str(&format!(",q{i}"));
@@ -269,7 +262,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
             }
             csv.push('\n');
         }
-        write_atomic(&dir.join("map.csv"), csv.as_bytes())?;
+        files.write("map.csv", csv.as_bytes())?;
         if let Some((k, z, _)) = best_slice {
             let values: Vec<Option<f64>> = (0..map.xs.len())
                 .flat_map(|ix| (0..map.ys.len()).map(move |iy| (ix, iy)))
@@ -290,12 +283,12 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
                 markers: Vec::new(),
             })
             .map_err(|e| CliError::input(format!("drawing the slice: {e}")))?;
-            write_atomic(&dir.join("best-slice.svg"), svg.as_bytes())?;
+            files.write("best-slice.svg", svg.as_bytes())?;
         }
+        files.publish()?;
     }
     if args.json {
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     println!(
         "{} map of {}: {} points at {} m steps, {} reachable ({:.2} s on {} threads)",
@@ -382,44 +375,20 @@ struct PlaceOut {
 
 /// Runs `place`.
 pub fn place(args: &PlaceArgs) -> CliResult<()> {
+    if let Some(dir) = &args.out {
+        check_output_dir(dir)?;
+    }
     let chain = args.arm.chain()?;
     let rotation = args.arm.rotation()?;
     let index = args.arm.index()?;
     let traj = match (&args.arc, &args.waypoints) {
         (Some(t), None) => {
             let [r, s, e] = values::exactly::<3>("--arc", t)?;
-            Trajectory::arc(r, s, e, args.samples).ok_or_else(|| {
-                CliError::input("--arc: radius must be positive, start ≠ end, --samples ≥ 2")
-            })?
+            Trajectory::arc(r, s, e, args.samples).map_err(as_flag)?
         }
         (None, Some(path)) => {
-            let text = std::fs::read_to_string(path).map_err(|e| {
-                CliError::input(format!("{}: cannot read file: {e}", path.display()))
-            })?;
-            let mut pts = Vec::new();
-            for (i, line) in text.lines().enumerate() {
-                let l = line.trim();
-                if l.is_empty() || l.starts_with('#') || l.starts_with(|c: char| c.is_alphabetic())
-                {
-                    continue;
-                }
-                let v = values::numbers(&format!("{}:{}", path.display(), i + 1), l)?;
-                if v.len() != 2 {
-                    return Err(CliError::input(format!(
-                        "{}:{}: expected 2 columns u,v, got {}",
-                        path.display(),
-                        i + 1,
-                        v.len()
-                    )));
-                }
-                pts.push([v[0], v[1]]);
-            }
-            Trajectory::waypoints(pts).ok_or_else(|| {
-                CliError::input(format!(
-                    "{}: at least two waypoints are needed",
-                    path.display()
-                ))
-            })?
+            let text = crate::files::read_text(path)?;
+            Trajectory::from_csv(&text, &path.display().to_string())?
         }
         _ => {
             return Err(CliError::input(
@@ -487,8 +456,9 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
     };
     let result = pool
         .install(|| search(&traj, &plane, &s, score))
+        .map_err(as_flag)?
         .ok_or_else(|| {
-            CliError::input("no feasible placement: every placement has an unreachable sample")
+            CliError::failure("no feasible placement: every placement has an unreachable sample")
         })?;
     let describe = |sp: &optimiser::placement::ScoredPlacement| -> CliResult<PlacementOut> {
         let (pts, tans) = sp.placement.apply(&traj, &plane);
@@ -518,7 +488,7 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
         elapsed_s: start.elapsed().as_secs_f64(),
     };
     if let Some(dir) = &args.out {
-        ensure_dir(dir)?;
+        let mut files = OutputDir::create(dir)?;
         let (pts, _) = result.best.placement.apply(&traj, &plane);
         let uv: Vec<(f64, f64)> = pts
             .iter()
@@ -549,11 +519,11 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
             )],
         })
         .map_err(|e| CliError::input(format!("drawing: {e}")))?;
-        write_atomic(&dir.join("placement.svg"), svg.as_bytes())?;
+        files.write("placement.svg", svg.as_bytes())?;
+        files.publish()?;
     }
     if args.json {
-        crate::output::print_json(&out);
-        return Ok(());
+        return crate::output::print_json(&out);
     }
     println!(
         "{} placement on {} in the slice {:?} = {:.3} m: {} of {} placements feasible ({:.2} s)",

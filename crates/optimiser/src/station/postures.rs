@@ -89,9 +89,6 @@ pub fn parse_csv(text: &str, origin: &str, arm: &Chain) -> Result<Vec<(String, V
 /// Reads postures from a CSV file (see [`parse_csv`]).
 pub fn read_csv(path: impl AsRef<Path>, arm: &Chain) -> Result<Vec<(String, Vec<f64>)>> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::InvalidInput {
-        field: path.display().to_string(),
-        reason: format!("cannot read file: {e}"),
-    })?;
+    let text = kinematics::input::read_text(path, kinematics::input::MAX_TEXT_BYTES)?;
     parse_csv(&text, &path.display().to_string(), arm)
 }
