@@ -4,7 +4,7 @@ use crate::error::{CliError, CliResult};
 use crate::values;
 use clap::{Args, ValueEnum};
 use kinematics::human::{HumanArm, SegmentLengths, Side};
-use kinematics::{preset, urdf, Chain, Pose, Translation3};
+use kinematics::{preset, urdf, Chain, JointKind, Pose, Translation3};
 use std::path::PathBuf;
 
 /// Which arm of the patient.
@@ -87,6 +87,33 @@ impl PatientArgs {
     }
 }
 
+/// Joint values as typed (degrees for revolute joints, metres for prismatic ones) in the
+/// library's units (radians, metres).
+pub fn joints_from_cli(chain: &Chain, values: &[f64]) -> Vec<f64> {
+    chain
+        .joints()
+        .iter()
+        .zip(values)
+        .map(|(j, v)| match j.kind {
+            JointKind::Revolute => v.to_radians(),
+            JointKind::Prismatic => *v,
+        })
+        .collect()
+}
+
+/// Joint values in the command line's units (see [`joints_from_cli`]).
+pub fn joints_to_cli(chain: &Chain, q: &[f64]) -> Vec<f64> {
+    chain
+        .joints()
+        .iter()
+        .zip(q)
+        .map(|(j, v)| match j.kind {
+            JointKind::Revolute => v.to_degrees(),
+            JointKind::Prismatic => *v,
+        })
+        .collect()
+}
+
 /// A preset robot by name, with the CLI's error wording.
 pub fn load_preset(name: &str) -> CliResult<Chain> {
     preset::load(name).map_err(|e| match e {
@@ -103,6 +130,8 @@ pub struct Selected {
     pub chain: Chain,
     /// What to call it in output.
     pub label: String,
+    /// Whether it is the patient's arm (whose postures must respect its joint limits).
+    pub human: bool,
 }
 
 impl RobotArgs {
@@ -128,6 +157,11 @@ impl RobotArgs {
             let rot = chain.base().rotation;
             chain.set_base(Pose::from_parts(Translation3::new(x, y, z), rot));
         }
-        Ok(Selected { chain, label })
+        let human = self.urdf.is_none() && self.robot == "human";
+        Ok(Selected {
+            chain,
+            label,
+            human,
+        })
     }
 }

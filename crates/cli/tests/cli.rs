@@ -124,8 +124,10 @@ fn fk_human_arm_at_rest_is_in_front_and_below() {
 
 #[test]
 fn fk_reports_limits_violations() {
-    let v = json(&["fk", "--robot", "human", "--q", "0,0,0,170,0,0,0", "--json"]);
+    // A robot posture outside the limits is reported; an arm posture is refused (exit 2).
+    let v = json(&["fk", "--robot", "ur5e", "--q", "0,0,400,0,0,0", "--json"]);
     assert_eq!(v["within_limits"], false);
+    fails_with(&["fk", "--robot", "human", "--q", "0,0,0,170,0,0,0"], "joint limits");
 }
 
 #[test]

@@ -65,17 +65,40 @@ pub enum Side {
     Left,
 }
 
-/// Segment lengths of the arm (m).
+/// Segment lengths of the arm (m), validated: built by [`SegmentLengths::from_height`] or
+/// [`SegmentLengths::new`] (also when deserialised), so every length is in (0, 1.5] m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawLengths")]
 pub struct SegmentLengths {
-    /// Shoulder to elbow.
-    pub arm: f64,
-    /// Elbow to wrist.
-    pub forearm: f64,
-    /// Wrist to fingertip (full hand).
-    pub hand: f64,
-    /// Grip point (hand centre of gravity) as a fraction of `hand`.
-    pub grip_ratio: f64,
+    arm: f64,
+    forearm: f64,
+    hand: f64,
+    grip_ratio: f64,
+}
+
+/// The serialised form of [`SegmentLengths`], checked on the way in.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLengths {
+    arm: f64,
+    forearm: f64,
+    hand: f64,
+    grip_ratio: f64,
+}
+
+impl TryFrom<RawLengths> for SegmentLengths {
+    type Error = Error;
+    fn try_from(r: RawLengths) -> Result<Self> {
+        let mut l = SegmentLengths::new(r.arm, r.forearm, r.hand)?;
+        if !(r.grip_ratio.is_finite() && (0.0..=1.0).contains(&r.grip_ratio)) {
+            return Err(Error::InvalidValue {
+                field: "grip_ratio".into(),
+                reason: format!("{} is not in [0, 1]", r.grip_ratio),
+            });
+        }
+        l.grip_ratio = r.grip_ratio;
+        Ok(l)
+    }
 }
 
 impl SegmentLengths {
@@ -123,6 +146,26 @@ impl SegmentLengths {
             hand,
             grip_ratio: ratios::GRIP,
         })
+    }
+
+    /// Shoulder to elbow (m).
+    pub fn arm(&self) -> f64 {
+        self.arm
+    }
+
+    /// Elbow to wrist (m).
+    pub fn forearm(&self) -> f64 {
+        self.forearm
+    }
+
+    /// Wrist to fingertip, the full hand (m).
+    pub fn hand(&self) -> f64 {
+        self.hand
+    }
+
+    /// Grip point (the hand's centre of gravity) as a fraction of the hand (0.506).
+    pub fn grip_ratio(&self) -> f64 {
+        self.grip_ratio
     }
 
     /// Distance from the wrist to the grip point, `grip_ratio · hand` (0.0912 m at h = 1.70).

@@ -12,9 +12,9 @@ fn deg(q: &[f64]) -> Vec<f64> {
 #[test]
 fn segment_lengths_match_thesis_table_7() {
     let l = SegmentLengths::from_height(1.70).unwrap();
-    assert!((l.arm - 0.2737).abs() < 5e-5);
-    assert!((l.forearm - 0.2482).abs() < 5e-5);
-    assert!((l.hand - 0.1802).abs() < 5e-5);
+    assert!((l.arm() - 0.2737).abs() < 5e-5);
+    assert!((l.forearm() - 0.2482).abs() < 5e-5);
+    assert!((l.hand() - 0.1802).abs() < 5e-5);
     assert!((l.grip_offset() - 0.0912).abs() < 5e-5);
 }
 
@@ -44,15 +44,15 @@ fn zero_configuration_hangs_straight_down() {
     let wrist = frames[6].translation.vector;
     let hand = chain.fk(&[0.0; 7]).unwrap().translation.vector;
     assert!(
-        (elbow - Vector3::new(0.0, 0.0, -l.arm)).norm() < 1e-12,
+        (elbow - Vector3::new(0.0, 0.0, -l.arm())).norm() < 1e-12,
         "elbow {elbow}"
     );
     assert!(
-        (wrist - Vector3::new(0.0, 0.0, -l.arm - l.forearm)).norm() < 1e-12,
+        (wrist - Vector3::new(0.0, 0.0, -l.arm() - l.forearm())).norm() < 1e-12,
         "wrist {wrist}"
     );
     assert!(
-        (hand - Vector3::new(0.0, 0.0, -l.arm - l.forearm - l.grip_offset())).norm() < 1e-12,
+        (hand - Vector3::new(0.0, 0.0, -l.arm() - l.forearm() - l.grip_offset())).norm() < 1e-12,
         "hand {hand}"
     );
 }
@@ -66,7 +66,7 @@ fn shoulder_flexion_of_90_degrees_points_the_arm_forward() {
     let q = deg(&[90.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let elbow = chain.link_frames(&q).unwrap()[4].translation.vector;
     assert!(
-        (elbow - Vector3::new(0.0, arm.lengths.arm, 0.0)).norm() < 1e-12,
+        (elbow - Vector3::new(0.0, arm.lengths.arm(), 0.0)).norm() < 1e-12,
         "elbow {elbow}"
     );
 }
@@ -81,7 +81,7 @@ fn elbow_flexion_of_90_degrees_brings_the_forearm_forward() {
     let wrist = chain.link_frames(&q).unwrap()[6].translation.vector;
     let l = arm.lengths;
     assert!(
-        (wrist - Vector3::new(0.0, l.forearm, -l.arm)).norm() < 1e-12,
+        (wrist - Vector3::new(0.0, l.forearm(), -l.arm())).norm() < 1e-12,
         "wrist {wrist}"
     );
 }

@@ -459,7 +459,7 @@ impl Scenario {
 
     /// The planes with their heights resolved.
     pub fn planes(&self) -> Vec<Plane> {
-        let arm = self.arm().map(|a| a.lengths.arm).unwrap_or(0.0);
+        let arm = self.arm().map(|a| a.lengths.arm()).unwrap_or(0.0);
         self.planes
             .iter()
             .map(|p| Plane {

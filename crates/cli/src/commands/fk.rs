@@ -2,7 +2,8 @@
 
 use crate::error::{CliError, CliResult};
 use crate::output::{matrix_rows, print_matrix};
-use crate::robot::RobotArgs;
+use crate::robot::{joints_from_cli, RobotArgs};
+use kinematics::JointKind;
 use crate::values;
 use clap::Args;
 use serde::Serialize;
@@ -12,7 +13,7 @@ use serde::Serialize;
 pub struct FkArgs {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joint values in degrees, comma-separated, one per joint.
+    /// Joint values, comma-separated, one per joint: degrees (revolute), metres (prismatic).
     #[arg(long, value_name = "D1,D2,...", allow_hyphen_values = true)]
     q: String,
     /// Also print the world-frame geometric Jacobian (6 × n, linear rows first).
@@ -45,7 +46,24 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
             q_deg.len()
         )));
     }
-    let q: Vec<f64> = q_deg.iter().map(|d| d.to_radians()).collect();
+    let q = joints_from_cli(chain, &q_deg);
+    if sel.human {
+        if let Some((j, v)) = chain
+            .joints()
+            .iter()
+            .zip(&q)
+            .find(|(j, v)| !j.within_limits(**v, 1e-9))
+        {
+            let l = j.limits.map_or((f64::NAN, f64::NAN), |l| (l.lower, l.upper));
+            return Err(CliError::input(format!(
+                "--q: {} = {:.3}° is outside the arm's joint limits [{:.3}°, {:.3}°]",
+                j.name,
+                v.to_degrees(),
+                l.0.to_degrees(),
+                l.1.to_degrees()
+            )));
+        }
+    }
     let pose = chain.fk(&q)?;
     let out = FkOutput {
         position: pose.translation.vector.into(),
@@ -74,14 +92,15 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
         if out.within_limits { "yes" } else { "no" }
     );
     for (j, v) in chain.joints().iter().zip(&q) {
-        if !j.within_limits(*v, 1e-9) {
-            let l = j.limits.expect("only limited joints can be outside");
+        if let (false, Some(l)) = (j.within_limits(*v, 1e-9), j.limits) {
+            let show = |x: f64| joints_to_cli_one(j.kind, x);
             println!(
-                "  {} = {:.3}° outside [{:.3}°, {:.3}°]",
+                "  {} = {:.3} outside [{:.3}, {:.3}] ({})",
                 j.name,
-                v.to_degrees(),
-                l.lower.to_degrees(),
-                l.upper.to_degrees()
+                show(*v),
+                show(l.lower),
+                show(l.upper),
+                unit_of(j.kind)
             );
         }
     }
@@ -90,4 +109,18 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
         print_matrix(jac, 5);
     }
     Ok(())
+}
+
+fn joints_to_cli_one(kind: JointKind, v: f64) -> f64 {
+    match kind {
+        JointKind::Revolute => v.to_degrees(),
+        JointKind::Prismatic => v,
+    }
+}
+
+fn unit_of(kind: JointKind) -> &'static str {
+    match kind {
+        JointKind::Revolute => "degrees",
+        JointKind::Prismatic => "metres",
+    }
 }

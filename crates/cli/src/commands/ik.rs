@@ -1,7 +1,7 @@
 //! `rehab-layout ik`: inverse kinematics, numerical from a seed or every closed-form branch.
 
 use crate::error::{CliError, CliResult};
-use crate::robot::RobotArgs;
+use crate::robot::{joints_from_cli, joints_to_cli, RobotArgs};
 use crate::values;
 use clap::Args;
 use kinematics::ik::{self, ur::UrSolver, IkOptions};
@@ -19,7 +19,7 @@ pub struct IkArgs {
     /// Target rotation matrix, row by row: R11,R12,R13,R21,...,R33 (identity if omitted).
     #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
     rotation: Option<String>,
-    /// Seed configuration in degrees (default: zeros, clamped into the joint limits).
+    /// Seed configuration: degrees (revolute), metres (prismatic) (default: zeros, clamped into the joint limits).
     #[arg(long, value_name = "D1,...", allow_hyphen_values = true)]
     seed: Option<String>,
     /// Every closed-form solution (UR-family robots only).
@@ -74,8 +74,10 @@ pub fn run(args: &IkArgs) -> CliResult<()> {
     } else {
         numerical(chain, &sel.label, &target, args)?
     };
+    let failed = no_solution(&out);
     if args.json {
-        return crate::output::print_json(&out);
+        crate::output::print_json(&out)?;
+        return failed;
     }
     println!("robot   {} ({} DOF)", sel.label, chain.dof());
     if let Some(why) = &out.unreachable {
@@ -97,7 +99,18 @@ pub fn run(args: &IkArgs) -> CliResult<()> {
             if s.wrist_singular { "  (wrist singular)" } else { "" }
         );
     }
-    Ok(())
+    failed
+}
+
+/// Exit code 1 when no solution converged (the output above says why).
+fn no_solution(out: &IkOutput) -> CliResult<()> {
+    if out.solutions.iter().any(|s| s.converged) {
+        return Ok(());
+    }
+    Err(CliError::failure(match &out.unreachable {
+        Some(why) => format!("no solution: {why}"),
+        None => "no solution: the solver did not converge within its tolerances".into(),
+    }))
 }
 
 fn closed_form(chain: &Chain, label: &str, target: &Pose) -> CliResult<IkOutput> {
@@ -113,7 +126,7 @@ fn closed_form(chain: &Chain, label: &str, target: &Pose) -> CliResult<IkOutput>
         .map(|s| {
             let (pe, oe) = ik::pose_error(target, &chain.fk(&s.q).expect("6 joints"));
             SolutionOut {
-                q_deg: s.q.iter().map(|v| v.to_degrees()).collect(),
+                q_deg: joints_to_cli(chain, &s.q),
                 position_error_m: pe,
                 orientation_error_rad: oe,
                 converged: pe < 1e-9 && oe < 1e-9,
@@ -140,7 +153,7 @@ fn numerical(chain: &Chain, label: &str, target: &Pose, args: &IkArgs) -> CliRes
                     s.len()
                 )));
             }
-            s.iter().map(|d| d.to_radians()).collect()
+            joints_from_cli(chain, &s)
         }
         None => {
             let mut z = vec![0.0; chain.dof()];
@@ -169,7 +182,7 @@ fn numerical(chain: &Chain, label: &str, target: &Pose, args: &IkArgs) -> CliRes
     });
     Ok(IkOutput {
         solutions: vec![SolutionOut {
-            q_deg: s.q.iter().map(|v| v.to_degrees()).collect(),
+            q_deg: joints_to_cli(chain, &s.q),
             position_error_m: s.position_error,
             orientation_error_rad: s.orientation_error,
             converged: s.converged,

@@ -149,9 +149,9 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
         "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; policy {}; convention {}",
         args.robot,
         format!("{:?}", arm.side).to_lowercase(),
-        arm.lengths.arm,
-        arm.lengths.forearm,
-        arm.lengths.hand,
+        arm.lengths.arm(),
+        arm.lengths.forearm(),
+        arm.lengths.hand(),
         out.ik_policy,
         out.convention
     );

@@ -161,9 +161,11 @@ pub struct Evaluation {
 
 /// A station: the patient's arm with its solved postures and a robot preset.
 ///
-/// The robot chain keeps its preset's mounting rotation; a base *position* is applied per
-/// evaluation, so one `Station` evaluates any number of bases, in parallel if wished
-/// (`&self` only).
+/// The robot chain's own base pose is its *mounting*: the transform from the base position to
+/// the robot's base frame (a preset's mounting rotation, a pedestal offset). A base *position*
+/// is applied per evaluation, in front of the mounting, so one `Station` evaluates any number
+/// of bases, in parallel if wished (`&self` only); the robot's base frame then sits at
+/// `T(position) · mounting`.
 #[derive(Debug, Clone)]
 pub struct Station {
     robot: Chain,
@@ -245,11 +247,9 @@ impl Station {
             Vec<f64>,
             Option<human_ik::HumanIkSolution>,
         )>,
-        mut robot: Chain,
+        robot: Chain,
         options: StationOptions,
     ) -> Result<Self> {
-        let rot = robot.base().rotation;
-        robot.set_base(Pose::from_parts(Translation3::identity(), rot));
         let solver = UrSolver::new(&robot).ok();
         if options.ik_policy.needs_closed_form() && solver.is_none() {
             return Err(Error::InvalidInput {
@@ -289,7 +289,9 @@ impl Station {
         }
         Ok(Self {
             robot_reach: reach(&robot),
-            reach_bound: reach_bound(&robot),
+            // Distances are measured from the base position, the chain's own base (its
+            // mounting) is one more fixed offset.
+            reach_bound: reach_bound(&robot) + robot.base().translation.vector.norm(),
             robot,
             solver,
             poses,
