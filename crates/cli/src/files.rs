@@ -354,10 +354,12 @@ pub fn check_output_dir(dir: &Path) -> CliResult<()> {
             .filter(|l| !l.starts_with('#') && !l.is_empty())
             .map(str::to_string)
             .collect(),
-        Err(_) => return Err(CliError::input(format!(
+        Err(_) => {
+            return Err(CliError::input(format!(
             "{}: exists, is not empty and is not an output of rehab-layout; choose another folder",
             dir.display()
-        ))),
+        )))
+        }
     };
     if let Some(other) = entries
         .iter()

@@ -127,7 +127,10 @@ fn fk_reports_limits_violations() {
     // A robot posture outside the limits is reported; an arm posture is refused (exit 2).
     let v = json(&["fk", "--robot", "ur5e", "--q", "0,0,400,0,0,0", "--json"]);
     assert_eq!(v["within_limits"], false);
-    fails_with(&["fk", "--robot", "human", "--q", "0,0,0,170,0,0,0"], "joint limits");
+    fails_with(
+        &["fk", "--robot", "human", "--q", "0,0,0,170,0,0,0"],
+        "joint limits",
+    );
 }
 
 #[test]

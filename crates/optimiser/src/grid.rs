@@ -33,12 +33,24 @@ pub const MAX_CELLS_PER_PLANE: usize = 5_000_000;
 impl GridSpec {
     /// The x values; an error for a bad range or step, or more than [`MAX_CELLS_PER_PLANE`].
     pub fn xs(&self) -> Result<Vec<f64>> {
-        crate::steps::axis("grid.x", self.x.0, self.x.1, self.step, MAX_CELLS_PER_PLANE)
+        crate::steps::axis(
+            ("grid.x", "grid.step"),
+            self.x.0,
+            self.x.1,
+            self.step,
+            MAX_CELLS_PER_PLANE,
+        )
     }
 
     /// The y values (see [`GridSpec::xs`]).
     pub fn ys(&self) -> Result<Vec<f64>> {
-        crate::steps::axis("grid.y", self.y.0, self.y.1, self.step, MAX_CELLS_PER_PLANE)
+        crate::steps::axis(
+            ("grid.y", "grid.step"),
+            self.y.0,
+            self.y.1,
+            self.step,
+            MAX_CELLS_PER_PLANE,
+        )
     }
 
     /// The number of cells, checked against [`MAX_CELLS_PER_PLANE`] before anything is built.
@@ -49,8 +61,20 @@ impl GridSpec {
                 reason: format!("{:?} must be a positive number", self.step),
             });
         }
-        let nx = crate::steps::count("grid.x", self.x.0, self.x.1, self.step, MAX_CELLS_PER_PLANE)?;
-        let ny = crate::steps::count("grid.y", self.y.0, self.y.1, self.step, MAX_CELLS_PER_PLANE)?;
+        let nx = crate::steps::count(
+            ("grid.x", "grid.step"),
+            self.x.0,
+            self.x.1,
+            self.step,
+            MAX_CELLS_PER_PLANE,
+        )?;
+        let ny = crate::steps::count(
+            ("grid.y", "grid.step"),
+            self.y.0,
+            self.y.1,
+            self.step,
+            MAX_CELLS_PER_PLANE,
+        )?;
         crate::steps::product("grid.step", &[nx, ny], MAX_CELLS_PER_PLANE)
     }
 }

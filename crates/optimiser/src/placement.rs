@@ -292,7 +292,7 @@ where
     }
     let nb = (360.0 / spec.beta_step_deg).round().max(1.0) as usize;
     let count = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::count(field, lo, hi, spec.step, MAX_PLACEMENTS)
+        crate::steps::count((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
     let (na, nbv) = (count("search a", spec.a)?, count("search b", spec.b)?);
     let placements = crate::steps::product("search", &[nb, na, nbv], MAX_PLACEMENTS)?;
@@ -307,7 +307,7 @@ where
         });
     }
     let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::axis(field, lo, hi, spec.step, MAX_PLACEMENTS)
+        crate::steps::axis((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
     let (av, bv) = (axis("search a", spec.a)?, axis("search b", spec.b)?);
     let betas: Vec<f64> = (0..nb).map(|k| k as f64 * spec.beta_step_deg).collect();

@@ -4,7 +4,7 @@
 use crate::{Error, Result};
 
 /// The values `lo + i·step`, `i = 0 … n` with `n = ⌊(hi − lo)/step + 10⁻⁹⌋`; `field` names
-/// the input in errors.
+/// the range and `step_field` the step in errors.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] when `lo`/`hi` are not finite or reversed, `step` is not a positive
@@ -13,35 +13,51 @@ use crate::{Error, Result};
 /// # Examples
 /// ```
 /// use optimiser::steps::axis;
-/// assert_eq!(axis("x", 0.0, 0.3, 0.1, 100).unwrap().len(), 4);
-/// assert!(axis("x", 0.0, 1.0, 1e-300, 1_000_000).is_err());
-/// assert!(axis("x", 1.0, 0.0, 0.1, 100).is_err());
+/// assert_eq!(axis(("x", "step"), 0.0, 0.3, 0.1, 100).unwrap().len(), 4);
+/// assert!(axis(("x", "step"), 0.0, 1.0, 1e-300, 1_000_000).is_err());
+/// assert!(axis(("x", "step"), 1.0, 0.0, 0.1, 100).is_err());
 /// ```
-pub fn axis(field: &str, lo: f64, hi: f64, step: f64, max_points: usize) -> Result<Vec<f64>> {
-    let n = count(field, lo, hi, step, max_points)?;
+pub fn axis(
+    fields: (&str, &str),
+    lo: f64,
+    hi: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<Vec<f64>> {
+    let n = count(fields, lo, hi, step, max_points)?;
     Ok((0..n).map(|i| lo + i as f64 * step).collect())
 }
 
 /// The number of values [`axis`] would return, with the same checks.
-pub fn count(field: &str, lo: f64, hi: f64, step: f64, max_points: usize) -> Result<usize> {
-    let bad = |reason: String| {
+pub fn count(
+    (field, step_field): (&str, &str),
+    lo: f64,
+    hi: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<usize> {
+    let bad = |field: &str, reason: String| {
         Err(Error::InvalidInput {
             field: field.to_string(),
             reason,
         })
     };
     if !(step.is_finite() && step > 0.0) {
-        return bad(format!("step {step} must be a positive number"));
+        return bad(step_field, format!("{step:?} must be a positive number"));
     }
     if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-        return bad(format!("range [{lo}, {hi}] must be finite with min <= max"));
+        return bad(
+            field,
+            format!("range [{lo:?}, {hi:?}] must be finite with min <= max"),
+        );
     }
     // In floating point: the quotient of a tiny step is huge or infinite, never wrapped.
     let n = ((hi - lo) / step + 1e-9).floor() + 1.0;
     if n.is_nan() || n > max_points as f64 {
-        return bad(format!(
-            "[{lo}, {hi}] at step {step} gives {n:.3e} values, more than {max_points}"
-        ));
+        return bad(
+            step_field,
+            format!("{step:?} over {field} [{lo:?}, {hi:?}] gives {n:.3e} values, more than {max_points}"),
+        );
     }
     Ok(n as usize)
 }

@@ -337,7 +337,7 @@ pub const MAX_MAP_POINTS: usize = 5_000_000;
 /// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
     let count = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::count(field, lo, hi, spec.step, MAX_MAP_POINTS)
+        crate::steps::count((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
     let (nx, ny, nz) = (
         count("box x", spec.x)?,
@@ -346,7 +346,7 @@ pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
     );
     crate::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
     let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::axis(field, lo, hi, spec.step, MAX_MAP_POINTS)
+        crate::steps::axis((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
     let (xs, ys, zs) = (
         axis("box x", spec.x)?,

@@ -112,6 +112,18 @@ fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
         cfg.target = values::exactly::<3>("--target", t)?;
     }
     cfg.validate().map_err(|e| {
+        // A value given on the command line is named by its flag.
+        if let exercise::Error::InvalidConfig { field, reason } = &e {
+            let flag = match field.as_str() {
+                "repetitions" if args.reps.is_some() => Some("--reps"),
+                "start" if args.start.is_some() => Some("--start"),
+                "target" if args.target.is_some() => Some("--target"),
+                _ => None,
+            };
+            if let Some(flag) = flag {
+                return CliError::input(format!("{flag}: {reason}"));
+            }
+        }
         CliError::input(match &args.config {
             Some(path) => format!("{}: {e}", path.display()),
             None => e.to_string(),
@@ -437,9 +449,6 @@ pub struct ImportArgs {
 
 /// Runs `import-rtde`.
 pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
-    let text = crate::files::read_text(&args.file)?;
-    let rows = rtde::parse_csv(&text, &args.file.display().to_string())
-        .map_err(|e| CliError::input(e.to_string()))?;
     let cfg = ExerciseConfig {
         start: values::exactly::<3>("--start", &args.start)?,
         target: values::exactly::<3>("--target", &args.target)?,
@@ -452,6 +461,9 @@ pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         return Err(CliError::input("--threshold: must be a positive number"));
     }
     check_output_file(&args.out)?;
+    let text = crate::files::read_text(&args.file)?;
+    let rows = rtde::parse_csv(&text, &args.file.display().to_string())
+        .map_err(|e| CliError::input(e.to_string()))?;
     let completed = write_log(&args.out, LogOptions::default(), |sink| {
         rtde::replay(&rows, &cfg, args.threshold, sink)
     })?;

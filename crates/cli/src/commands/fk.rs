@@ -3,9 +3,9 @@
 use crate::error::{CliError, CliResult};
 use crate::output::{matrix_rows, print_matrix};
 use crate::robot::{joints_from_cli, RobotArgs};
-use kinematics::JointKind;
 use crate::values;
 use clap::Args;
+use kinematics::JointKind;
 use serde::Serialize;
 
 /// Options of `fk`.
@@ -54,7 +54,9 @@ pub fn run(args: &FkArgs) -> CliResult<()> {
             .zip(&q)
             .find(|(j, v)| !j.within_limits(**v, 1e-9))
         {
-            let l = j.limits.map_or((f64::NAN, f64::NAN), |l| (l.lower, l.upper));
+            let l = j
+                .limits
+                .map_or((f64::NAN, f64::NAN), |l| (l.lower, l.upper));
             return Err(CliError::input(format!(
                 "--q: {} = {:.3}° is outside the arm's joint limits [{:.3}°, {:.3}°]",
                 j.name,
