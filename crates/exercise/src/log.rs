@@ -17,6 +17,7 @@ use crate::session::{Sample, SampleSink};
 use crate::subject::SubjectParams;
 use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
 use mcap::records::MessageHeader;
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
@@ -358,7 +359,15 @@ struct Partial {
     state: Option<(Phase, u32, bool)>,
 }
 
+/// The longest single MCAP record the reader accepts (64 MiB; a log's records are under
+/// 1 KiB): a corrupt length field cannot make it allocate more.
+pub const MAX_RECORD_BYTES: usize = 64 << 20;
+
 /// Parses a session log from its bytes; `origin` names it in errors. Does no I/O.
+///
+/// Reads with mcap's sans-I/O linear reader and a record-length limit
+/// ([`MAX_RECORD_BYTES`]), so corrupt or hostile bytes give an error, never an exhausted
+/// memory.
 ///
 /// # Returns
 /// An error for bytes that are not MCAP or are truncated, a log without the configuration or
@@ -368,23 +377,49 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
         origin: origin.to_string(),
         reason,
     };
-    let stream = mcap::MessageStream::new(bytes)
-        .map_err(|e| bad(format!("not a readable MCAP file: {e}")))?;
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default().with_record_length_limit(MAX_RECORD_BYTES),
+    );
+    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     let mut config = None;
     let mut by_time: BTreeMap<u64, Partial> = BTreeMap::new();
     let mut seen = [false; 4];
     let mut messages = 0;
-    for m in stream {
-        let m = m.map_err(|e| bad(format!("corrupt or truncated MCAP: {e}")))?;
-        messages += 1;
-        let data: &[u8] = &m.data;
-        let parse_err = |e: serde_json::Error| {
-            bad(format!(
-                "message on {} at {} ns: {e}",
-                m.channel.topic, m.log_time
-            ))
+    let mut fed = 0usize;
+    while let Some(event) = reader.next_event() {
+        let event = event.map_err(|e| bad(format!("corrupt or truncated MCAP: {e}")))?;
+        let (opcode, record) = match event {
+            LinearReadEvent::ReadRequest(n) => {
+                let take = n.min(bytes.len() - fed);
+                reader.insert(take).copy_from_slice(&bytes[fed..fed + take]);
+                reader.notify_read(take);
+                fed += take;
+                continue;
+            }
+            LinearReadEvent::Record { opcode, data } => (opcode, data),
         };
-        match m.channel.topic.as_str() {
+        let record = mcap::parse_record(opcode, record)
+            .map_err(|e| bad(format!("corrupt MCAP record: {e}")))?;
+        let (header, data) = match record {
+            mcap::records::Record::Channel(c) => {
+                topics.insert(c.id, c.topic);
+                continue;
+            }
+            mcap::records::Record::Message { header, data } => (header, data),
+            _ => continue,
+        };
+        messages += 1;
+        let topic = topics.get(&header.channel_id).ok_or_else(|| {
+            bad(format!(
+                "message on unknown channel {} at {} ns",
+                header.channel_id, header.log_time
+            ))
+        })?;
+        let data: &[u8] = &data;
+        let log_time = header.log_time;
+        let parse_err =
+            |e: serde_json::Error| bad(format!("message on {topic} at {log_time} ns: {e}"));
+        match topic.as_str() {
             TOPIC_CONFIG => {
                 config = Some(
                     serde_json::from_slice::<ConfigMsg>(data)
@@ -394,7 +429,7 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
             }
             TOPIC_POSE => {
                 let p: PoseMsg = serde_json::from_slice(data).map_err(parse_err)?;
-                by_time.entry(m.log_time).or_default().position = Some(Vector3::new(
+                by_time.entry(log_time).or_default().position = Some(Vector3::new(
                     p.pose.position.x,
                     p.pose.position.y,
                     p.pose.position.z,
@@ -403,8 +438,8 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
             }
             TOPIC_PATIENT_FORCE | TOPIC_ROBOT_FORCE => {
                 let v: VectorMsg = serde_json::from_slice(data).map_err(parse_err)?;
-                let e = by_time.entry(m.log_time).or_default();
-                if m.channel.topic == TOPIC_PATIENT_FORCE {
+                let e = by_time.entry(log_time).or_default();
+                if topic == TOPIC_PATIENT_FORCE {
                     e.f_patient = Some(Vector3::new(v.x, v.y, v.z));
                     seen[1] = true;
                 } else {
@@ -416,12 +451,15 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                 let s: StateMsg = serde_json::from_slice(data).map_err(parse_err)?;
                 let phase = Phase::parse(s.phase)
                     .ok_or_else(|| bad(format!("unknown phase '{}'", s.phase)))?;
-                by_time.entry(m.log_time).or_default().state =
+                by_time.entry(log_time).or_default().state =
                     Some((phase, s.repetition, s.saturated));
                 seen[3] = true;
             }
             _ => {}
         }
+    }
+    if fed < bytes.len() {
+        return Err(bad("data after the end of the MCAP file".into()));
     }
     let config =
         config.ok_or_else(|| bad(format!("no {TOPIC_CONFIG} message: not an exercise log")))?;
