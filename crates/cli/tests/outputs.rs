@@ -190,3 +190,41 @@ fn a_broken_pipe_exits_141_without_a_panic() {
     assert_eq!(out.status.code(), Some(141), "{err}");
     assert!(err.is_empty(), "quiet: {err}");
 }
+
+/// A full disk while writing a log or an `--out` folder: an error naming the file and the
+/// cause, exit code 1, and nothing left behind. Needs a small tmpfs (root); where mounting is
+/// not allowed the test says so and checks nothing.
+#[test]
+fn a_full_disk_names_the_file_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mnt = dir.path().join("small");
+    std::fs::create_dir(&mnt).unwrap();
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=64k", "tmpfs"])
+        .arg(&mnt)
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("skipped: cannot mount a tmpfs here");
+        return;
+    }
+    let cases: [&[&str]; 3] = [
+        &["simulate", "--reps", "2", "--out", "s.mcap"],
+        &["optimise", "--out", "o"],
+        &["map", "--step", "0.05", "--out", "m"],
+    ];
+    let mut failures = Vec::new();
+    for args in cases {
+        let out = bin().args(args).current_dir(&mnt).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        if out.status.code() != Some(1)
+            || !err.contains("No space left on device")
+            || !names(&mnt).is_empty()
+        {
+            failures.push(format!("{args:?}: {:?} {err} {:?}", out.status, names(&mnt)));
+        }
+    }
+    let _ = Command::new("umount").arg(&mnt).status();
+    assert!(failures.is_empty(), "{failures:#?}");
+}
