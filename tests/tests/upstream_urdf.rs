@@ -1,4 +1,4 @@
-//! Real-world URDF files (`../shared/robots-upstream/`) against the DH presets.
+//! Real-world URDF files (`tests/fixtures/urdf/`, with their licences) against the DH presets.
 //!
 //! ROS descriptions place `base_link` and the tool frame differently from the DH tables; each
 //! test states the constant base and tool transforms `B`, `C` with
@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 fn upstream(file: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../shared/robots-upstream")
+        .join("fixtures/urdf")
         .join(file)
 }
 

@@ -1,5 +1,5 @@
 //! A simulated cohort: `N` subjects drawn around a preset, each doing the session in every
-//! requested mode, in parallel (rayon), summarised like seed 004 Tables 2–4.
+//! requested mode, in parallel (rayon), summarised like Sensors 2023 Tables 2–4.
 
 use crate::log::{LogOptions, McapSink};
 use crate::report::{mode_summary, MetricsSink, ModeSummary, SessionMetrics, Tee};

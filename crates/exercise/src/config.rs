@@ -1,9 +1,9 @@
-//! Exercise configuration (SPEC §9), with the published defaults.
+//! Exercise configuration (docs/models.md §9), with the published defaults.
 
 use crate::{Error, Result, Vector3};
 use serde::{Deserialize, Serialize};
 
-/// How the robot acts along the line `r` (seed 004 §2.2).
+/// How the robot acts along the line `r` (Sensors 2023 §2.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
@@ -46,7 +46,7 @@ impl Mode {
     }
 }
 
-/// Exercise phase (seed 004 §2.1).
+/// Exercise phase (Sensors 2023 §2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
@@ -83,7 +83,7 @@ impl Phase {
     }
 }
 
-/// Everything the exercise and the plant need. Defaults: the published values (seed 004)
+/// Everything the exercise and the plant need. Defaults: the published values (Sensors 2023)
 /// where published, documented choices otherwise.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -1,4 +1,4 @@
-//! The robot's force law (seed 004 §2.2, eqs. 2–3; SPEC §9).
+//! The robot's force law (Sensors 2023 §2.2, eqs. 2–3; docs/models.md §9).
 
 use crate::{ExerciseConfig, Mode, Vector3};
 

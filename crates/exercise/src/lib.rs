@@ -1,4 +1,4 @@
-//! The rehabilitation exercise of seed 004 (SPEC §9): the EASY/MEDIUM/HARD assist/resist force
+//! The rehabilitation exercise of Sensors 2023 (docs/models.md §9): the EASY/MEDIUM/HARD assist/resist force
 //! law with its variable-stiffness cone, a simulated subject on an admittance-controlled handle,
 //! session logs as MCAP (they open in Foxglove), and the clinical metrics read back from logs.
 //!
@@ -9,7 +9,7 @@
 //!   to a [`session::SampleSink`].
 //! * [`log`] — the MCAP writer (zstd chunks, JSON messages with JSON schemas) and the
 //!   [`log::read_session`] reader, which parses bytes it is given and does no I/O of its own.
-//! * [`report`] — per-repetition and per-mode metrics (seed 004 Tables 2–4).
+//! * [`report`] — per-repetition and per-mode metrics (Sensors 2023 Tables 2–4).
 //! * [`rtde`] — a recorded session from the cobot's RTDE CSV log, as the same samples.
 #![warn(missing_docs)]
 

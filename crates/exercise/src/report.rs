@@ -1,4 +1,4 @@
-//! Clinical metrics of a session (seed 004 §3, Tables 2–4), computed from a log read back.
+//! Clinical metrics of a session (Sensors 2023 §3, Tables 2–4), computed from a log read back.
 
 use crate::law::Line;
 use crate::log::SessionLog;
@@ -119,7 +119,7 @@ pub fn mean_std(values: &[f64]) -> (f64, f64) {
     (m, s)
 }
 
-/// The cohort summary of one mode, in the shape of seed 004 Tables 2–4: across subjects, the
+/// The cohort summary of one mode, in the shape of Sensors 2023 Tables 2–4: across subjects, the
 /// mean ± std of each subject's mean trajectory error and of each subject's mean, min and max
 /// longitudinal force (all repetitions pooled per subject).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -170,7 +170,7 @@ pub type MeanStd = (f64, f64);
 /// Published figures: trajectory error and `[mean, min, max]` force, each `(mean, std)`.
 pub type Published = (MeanStd, [MeanStd; 3]);
 
-/// The published figures of seed 004 for a subject group and mode:
+/// The published figures of Sensors 2023 for a subject group and mode:
 /// `(error mean, error std)` (Table 2) and `[(mean, std); 3]` of the mean, min and max applied
 /// force (Table 3 for patients, Table 4 for controls). `None` for another group name.
 pub fn published(group: &str, mode: Mode) -> Option<Published> {

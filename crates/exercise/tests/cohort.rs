@@ -1,4 +1,4 @@
-//! A simulated cohort against seed 004 Table 2 (mean trajectory error).
+//! A simulated cohort against Sensors 2023 Table 2 (mean trajectory error).
 
 use exercise::cohort;
 use exercise::log::LogOptions;

@@ -13,7 +13,7 @@ pub const MAX_DOF: usize = 32;
 ///
 /// The end pose for joint values `q` is
 /// `base · Π_i (origin_i · motion_i(q_i + offset_i)) · flange · tool`,
-/// expressed in the world frame (for a station: the patient frame, SPEC §1).
+/// expressed in the world frame (for a station: the patient frame, docs/models.md §1).
 ///
 /// A `Chain` is plain data with no interior mutability: share it across threads
 /// by reference, clone it to change it. All kinematics are pure functions of
@@ -321,7 +321,7 @@ impl Chain {
     /// # Behavior
     /// Column `i` is `[z_i × (p_e − p_i); z_i]` for a revolute joint and `[z_i; 0]` for a
     /// prismatic one, where `z_i` is joint `i`'s axis and `p_i` its origin in the world frame
-    /// and `p_e` the tool-frame origin. Linear rows first (SPEC §1).
+    /// and `p_e` the tool-frame origin. Linear rows first (docs/models.md §1).
     ///
     /// # Returns
     /// The tool pose (the same as [`Chain::fk`]), computed in the same pass.

@@ -3,7 +3,7 @@
 //! Standard, as in the Robotics Toolbox (`Link`/`Revolute`, thesis `UR5_definition`,
 //! `upper_limb_7Dof`): `A_i = Rz(θ_i) · Tz(d_i) · Tx(a_i) · Rx(α_i)`.
 //!
-//! Modified (Craig; Franka's published Panda table, seed 001):
+//! Modified (Craig; Franka's published Panda table, CAD&A 2023):
 //! `A_i = Rx(α_{i-1}) · Tx(a_{i-1}) · Rz(θ_i) · Tz(d_i)`, where row `i` holds
 //! `α_{i-1}` and `a_{i-1}` (the layout of Franka's table).
 //!

@@ -1,4 +1,4 @@
-//! The patient's 7-DOF arm (thesis `upper_limb_7Dof`, `arm_dimension`; SPEC §2).
+//! The patient's 7-DOF arm (thesis `upper_limb_7Dof`, `arm_dimension`; docs/models.md §2).
 //!
 //! Seven revolute joints in standard DH: shoulder flexion–extension (q1), abduction–adduction
 //! (q2), internal–external rotation (q3); elbow flexion–extension (q4), pronation–supination (q5);
@@ -26,10 +26,10 @@ pub mod ratios {
 /// Admissible body heights (m) for [`SegmentLengths::from_height`].
 pub const HEIGHT_RANGE: (f64, f64) = (1.0, 2.3);
 
-/// The thesis's rest posture (seed 000, §2), degrees: `[50, 0, 0, 33, 90, 0, −6]`.
+/// The thesis's rest posture (Machines 2022, §2), degrees: `[50, 0, 0, 33, 90, 0, −6]`.
 pub const REST_DEG: [f64; 7] = [50.0, 0.0, 0.0, 33.0, 90.0, 0.0, -6.0];
 
-/// Joint limits (degrees, lower then upper) of the thesis's code (SPEC §2).
+/// Joint limits (degrees, lower then upper) of the thesis's code (docs/models.md §2).
 ///
 /// The thesis's Table 6 gives 180° for q5's upper limit; the code, which produced the
 /// tables, used 90°, and so does this model.
@@ -122,7 +122,7 @@ impl SegmentLengths {
         })
     }
 
-    /// Explicit (measured) lengths, grip at 0.506 of the hand (seed 000 Table 2 gives
+    /// Explicit (measured) lengths, grip at 0.506 of the hand (Machines 2022 Table 2 gives
     /// 0.280, 0.256, 0.189 m for a 1.75 m subject).
     ///
     /// # Returns
@@ -219,7 +219,7 @@ impl HumanArm {
     /// The arm as a [`Chain`] in the patient frame, with joint names and limits.
     ///
     /// # Behavior
-    /// base = `[[0,0,1],[1,0,0],[0,1,0]]`, tool = `diag(−1, −1, 1)` (SPEC §2). The left arm is
+    /// base = `[[0,0,1],[1,0,0],[0,1,0]]`, tool = `diag(−1, −1, 1)` (docs/models.md §2). The left arm is
     /// [`Chain::mirrored`]: the same joint values give the mirror-image posture about the
     /// shoulder's sagittal plane, in a frame with its origin at the left shoulder.
     ///

@@ -1,4 +1,4 @@
-//! The patient's arm model (SPEC §2).
+//! The patient's arm model (docs/models.md §2).
 mod common;
 
 use common::{pose_gap, random_q, rng};

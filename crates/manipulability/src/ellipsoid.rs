@@ -22,7 +22,7 @@ pub enum EllipsoidKind {
     Force,
 }
 
-/// Which semi-axes the names "velocity" and "force" carry (SPEC §6).
+/// Which semi-axes the names "velocity" and "force" carry (docs/models.md §6).
 ///
 /// With `μ_i` the eigenvalues of `M = Jp·Jpᵀ`:
 ///

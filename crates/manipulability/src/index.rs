@@ -1,4 +1,4 @@
-//! The alignment index of two ellipsoids (thesis `index` and `semiassi_ur`; seed 000 eq. 5).
+//! The alignment index of two ellipsoids (thesis `index` and `semiassi_ur`; Machines 2022 eq. 5).
 
 use crate::Ellipsoid;
 
@@ -8,7 +8,7 @@ use crate::Ellipsoid;
 /// # Behavior
 /// Both ellipsoids must be expressed in the same frame; only their orientation matters
 /// (the thesis's `semiassi_ur` also carried the sub-centimetre offset between the two
-/// end-effector positions into the axes: this function does not, SPEC §6). Pass
+/// end-effector positions into the axes: this function does not, docs/models.md §6). Pass
 /// normalised ellipsoids ([`Ellipsoid::normalised`]) to reproduce the thesis.
 ///
 /// # Returns

@@ -1,5 +1,5 @@
 //! Manipulability from Jacobians: ellipsoids, scalar measures and the alignment index of
-//! two ellipsoids (the human–robot index of the thesis, seed 002 §3.5–3.6, journal seed 000 eq. 5).
+//! two ellipsoids (the human–robot index of the thesis, thesis §3.5–3.6, Machines 2022 eq. 5).
 //!
 //! Pure mathematics on Jacobian matrices: nothing here knows about patients or stations.
 //! No NaN leaves the crate: singular and near-singular matrices are handled explicitly

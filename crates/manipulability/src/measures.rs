@@ -3,7 +3,7 @@
 use crate::{Matrix6xX, Vector3};
 use nalgebra::{Dyn, Matrix, RawStorage, U3};
 
-/// Yoshikawa's index of the full Jacobian, `m = sqrt(det(J Jᵀ))` (seed 001 eq. 1).
+/// Yoshikawa's index of the full Jacobian, `m = sqrt(det(J Jᵀ))` (CAD&A 2023 eq. 1).
 ///
 /// Mixes linear (m/rad) and angular (rad/rad) rows, as the paper does. 0 for fewer than six
 /// joints or at a singularity (negative round-off is clamped).

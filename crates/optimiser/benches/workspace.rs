@@ -1,4 +1,4 @@
-//! A 5 cm Yoshikawa map of the Panda's reachable box (seed 001's flange orientation), with the
+//! A 5 cm Yoshikawa map of the Panda's reachable box (CAD&A 2023's flange orientation), with the
 //! `seed` redundancy resolution, on every core.
 //!
 //! `cargo bench -p optimiser --bench workspace`. Target: under 2 s on 2 cores.

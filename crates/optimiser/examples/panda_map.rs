@@ -1,5 +1,5 @@
 //! A 5 cm Yoshikawa map of the Panda's reachable box for the paper's flange orientation
-//! (seed 001: R = [[0,0,1],[0,1,0],[−1,0,0]]), and its best z slice.
+//! (CAD&A 2023: R = [[0,0,1],[0,1,0],[−1,0,0]]), and its best z slice.
 //!
 //! `cargo run --release -p optimiser --example panda_map`
 use kinematics::preset;

@@ -1,7 +1,7 @@
 //! A quasi-Newton minimiser that behaves like Matlab's `fminunc` (algorithm `quasi-newton`),
 //! for reproducing the thesis's robot IK (`ikunc` = `fminunc` on the toolbox pose cost).
 //!
-//! # Behavior (SPEC §5.3)
+//! # Behavior (docs/models.md §5.3)
 //! * BFGS on the inverse Hessian, starting from the identity, rescaled to
 //!   `(yᵀs / yᵀy)·I` before the first update (a scaled-identity initial Hessian).
 //! * First step along `−g₀` with length `min(1, 1/‖g₀‖∞)`, later steps from `α = 1`.

@@ -1,5 +1,5 @@
 //! The global step: I_av over a grid of base positions on candidate planes (thesis §3.7,
-//! SPEC §7), evaluated in parallel.
+//! docs/models.md §7), evaluated in parallel.
 
 use crate::station::{Objective, Scores, Station};
 use crate::Result;

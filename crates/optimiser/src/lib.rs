@@ -2,7 +2,7 @@
 //!
 //! * [`station`] — a cobot station (patient arm, robot preset, base position, the cloud of 18
 //!   hand poses) and its layout quality `I_av`, the thesis's human–robot ellipsoid alignment
-//!   index averaged over the cloud (seed 002 §3, SPEC §4–§6).
+//!   index averaged over the cloud (thesis §3, docs/models.md §4–§6).
 //! * [`fminunc`] — the quasi-Newton minimiser that imitates Matlab's `fminunc`, used to
 //!   reproduce the thesis's robot IK (`ikunc`).
 //! * [`grid`] and [`layout`] — the global grid over candidate planes (rayon) and the

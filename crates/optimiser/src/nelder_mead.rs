@@ -1,4 +1,4 @@
-//! Nelder–Mead with Matlab `fminsearch`'s defaults and stopping rule (thesis §3.7, SPEC §7).
+//! Nelder–Mead with Matlab `fminsearch`'s defaults and stopping rule (thesis §3.7, docs/models.md §7).
 //!
 //! The same algorithm as `fminsearch` and SciPy's `fmin` (which mirrors it):
 //! reflection 1, expansion 2, contraction ½, shrink ½; initial simplex `x0` plus, per

@@ -1,4 +1,4 @@
-//! Placement of an exercise trajectory in a slice of the workspace (seed 001 §3, SPEC §8): the
+//! Placement of an exercise trajectory in a slice of the workspace (CAD&A 2023 §3, docs/models.md §8): the
 //! trajectory is moved in the slice by `(a, b, β)` — a translation in the slice's plane and a
 //! rotation about its normal — and scored by its worst point, `m_min`; the best placement gives
 //! `m_opt = max m_min`.

@@ -1,4 +1,4 @@
-//! The Robotics Toolbox's IK pose cost (`ikcon`, `ikunc`; SPEC §5.1, §5.3).
+//! The Robotics Toolbox's IK pose cost (`ikcon`, `ikunc`; docs/models.md §5.1, §5.3).
 //!
 //! `C(q) = Σ (((T⁻¹·FK(q)) − I)·Ω)²` over the 16 entries, `Ω = diag(1, 1, 1, 3/reach)`,
 //! `reach = Σ|a_i| + Σ|d_i|` of the DH table. For rotation matrices this equals

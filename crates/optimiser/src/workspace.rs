@@ -1,5 +1,5 @@
-//! Manipulability maps of a robot's workspace for a fixed end-effector orientation (seed 001
-//! §2, SPEC §8): IK at every point of a 3-D grid, the index there, slices of the map.
+//! Manipulability maps of a robot's workspace for a fixed end-effector orientation (CAD&A 2023
+//! §2, docs/models.md §8): IK at every point of a 3-D grid, the index there, slices of the map.
 
 use crate::station::reach_bound;
 use crate::Result;
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MapIndex {
-    /// `sqrt(det(J Jᵀ))` of the full 6 × n Jacobian (seed 001 eq. 1).
+    /// `sqrt(det(J Jᵀ))` of the full 6 × n Jacobian (CAD&A 2023 eq. 1).
     Yoshikawa,
     /// `sqrt(det(Jp Jpᵀ))` of the translational block.
     Translational,
@@ -54,7 +54,7 @@ impl MapIndex {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Redundancy {
-    /// Whatever the IK reaches from its (warm) seed — what seed 001 mapped.
+    /// Whatever the IK reaches from its (warm) seed — what CAD&A 2023 mapped.
     #[default]
     Seed,
     /// Then climb the index in the null space, holding the pose, within the limits: the best
@@ -89,7 +89,7 @@ pub fn seed001_rotation() -> Rotation3 {
 }
 
 impl MapSpec {
-    /// The Panda's reachable box at 5 cm with seed 001's orientation, Yoshikawa, `seed`
+    /// The Panda's reachable box at 5 cm with CAD&A 2023's orientation, Yoshikawa, `seed`
     /// (the benchmark case).
     pub fn panda_5cm() -> Self {
         Self {
@@ -190,7 +190,7 @@ impl WorkspaceMap {
     }
 
     /// The slice along `axis` holding the most points whose index is at least
-    /// `fraction` of the map's largest (seed 001's sub-zones). Returns `(k, value, count)`.
+    /// `fraction` of the map's largest (CAD&A 2023's sub-zones). Returns `(k, value, count)`.
     pub fn best_slice(&self, axis: Axis, fraction: f64) -> Option<(usize, f64, usize)> {
         let top = self.best()?.index?;
         let values = self.axis_values(axis);

@@ -1,4 +1,4 @@
-//! The layout optimisation against the thesis (Tables 13–14, SPEC §7), determinism, scenarios.
+//! The layout optimisation against the thesis (Tables 13–14, docs/models.md §7), determinism, scenarios.
 
 use optimiser::layout::{optimise, PlaneResult};
 use optimiser::scenario::Scenario;
@@ -40,7 +40,7 @@ fn results_do_not_depend_on_the_thread_count() {
 /// plane I velocity and force at (−0.2, 1.1, 0): 0.7367 and 0.8342;
 /// plane II velocity at (0, 1.1, −0.2737): 0.7038; force at the same cell: 0.7857.
 ///
-/// Expected (SPEC §7): the same cell or a neighbour, I_av within a few hundredths.
+/// Expected (docs/models.md §7): the same cell or a neighbour, I_av within a few hundredths.
 /// Reached with this crate's human IK: the same cell for three of the four, values 0.003–0.007
 /// below the thesis (docs/reproduction.md explains the arm postures behind it); the plane-II
 /// force optimum moves two cells in x to (−0.2, 1.0), where it scores 0.7841 — within 0.002 of
@@ -80,7 +80,7 @@ fn grid_optima_match_thesis_table_13() {
 /// (0.001, 1.1579, −0.1127) 0.7392; force (−0.1937, 1.1292, 0.001) 0.8386 and
 /// (0.001, 1.1471, −0.1036) 0.8127.
 ///
-/// SPEC §7: the refined optima sit on cliffs of the 1 cm closure rule, so ±0.01 in I_av and a
+/// docs/models.md §7: the refined optima sit on cliffs of the 1 cm closure rule, so ±0.01 in I_av and a
 /// few cm are the best to expect. Reached: plane I within 0.007 in value and 1 cm; plane II
 /// velocity within 0.004 and 1.3 cm in y, 1.4 cm in z; plane II force starts from the other
 /// grid cell (see Table 13) and climbs to a higher optimum (0.837 at z ≈ −0.03 m, 20 cm to the
@@ -184,11 +184,11 @@ fn scenario_errors_name_file_line_and_field() {
     assert!(e.contains("ik_policy") || e.contains("fast"), "{e}");
 }
 
-/// SPEC §7: "Using Table 12's rounded angles instead of unrounded IK moves the plane-II
+/// docs/models.md §7: "Using Table 12's rounded angles instead of unrounded IK moves the plane-II
 /// velocity maximum to (−0.2, 1.1) at 0.724." Reached: (−0.2, 1.1) at 0.7244. Tolerance 0.002:
 /// the same postures and robot solver, so only the fminunc imitation's path differs.
 #[test]
-fn table_12_postures_move_the_plane_ii_velocity_maximum_as_the_spec_says() {
+fn table_12_postures_move_the_plane_ii_velocity_maximum_as_the_models_say() {
     let sc = Scenario::from_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../data/scenarios/thesis-h170-table12.toml"

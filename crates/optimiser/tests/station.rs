@@ -1,4 +1,4 @@
-//! The station pipeline against the thesis (seed 002 Tables 11–13, SPEC §4–§7).
+//! The station pipeline against the thesis (thesis Tables 11–13, docs/models.md §4–§7).
 
 use kinematics::human::{HumanArm, Side};
 use kinematics::{preset, Vector3};
@@ -95,7 +95,7 @@ fn human_ik_reaches_what_the_thesis_reaches() {
             assert!(thesis_gap < 0.01, "{}: thesis gap {thesis_gap}", hp.label);
             assert!(own_gap < 1e-3, "{}: own gap {own_gap}", hp.label);
         } else {
-            // E': Table 12 prints q3 = −3°, 14 cm off; about −32° reaches (SPEC §5.1).
+            // E': Table 12 prints q3 = −3°, 14 cm off; about −32° reaches (docs/models.md §5.1).
             assert!(thesis_gap > 0.1 && own_gap < 1e-3);
             assert!((hp.q[2].to_degrees() + 32.0).abs() < 3.0);
         }
@@ -108,7 +108,7 @@ fn human_ik_reaches_what_the_thesis_reaches() {
 /// Tolerance 0.01 on I_av: with its own IK the station lands 0.002–0.007 below the thesis at
 /// these bases, because the redundant arm's posture at G and I' differs from the one
 /// `fmincon` chose (15–23° on some joints, same hand pose); with Table 12's postures the gap is
-/// 0.001–0.008, the 1° rounding of the table (SPEC §7). See docs/reproduction.md.
+/// 0.001–0.008, the 1° rounding of the table (docs/models.md §7). See docs/reproduction.md.
 #[test]
 fn thesis_grid_maxima_are_reproduced_within_0_01() {
     let arm = arm();
@@ -134,7 +134,7 @@ fn thesis_grid_maxima_are_reproduced_within_0_01() {
     }
 }
 
-/// SPEC §5.3: at the plane-I optimum the thesis-like solutions are 15 × (elbow up, wrist θ5 ≈ −90°)
+/// docs/models.md §5.3: at the plane-I optimum the thesis-like solutions are 15 × (elbow up, wrist θ5 ≈ −90°)
 /// and 3 × elbow down.
 #[test]
 fn seeded_branches_at_the_plane_i_optimum() {

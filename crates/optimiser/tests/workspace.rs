@@ -1,4 +1,4 @@
-//! Workspace maps and trajectory placement (seed 001, SPEC §8).
+//! Workspace maps and trajectory placement (CAD&A 2023, docs/models.md §8).
 
 use kinematics::{preset, urdf, Matrix3, Pose, Rotation3, Translation3, Vector3};
 use optimiser::placement::{search, PlacementSearch, SlicePlane, Trajectory};

@@ -1,4 +1,4 @@
-//! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (seed 004, SPEC §9).
+//! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (Sensors 2023, docs/models.md §9).
 
 use crate::error::{CliError, CliResult};
 use crate::files::{check_output_file, write_atomic_with, OutputDir};
@@ -367,7 +367,7 @@ fn print_cohort(group: &str, summary: &[ModeSummary]) {
         );
         if let Some(((e, es), [f, fmin, fmax])) = published(group, s.mode) {
             println!(
-                "  published (seed 004 Tables 2–4): {e:.3} ± {es:.3}      {:.2} ± {:.2}    {:.2} ± {:.2}   {:.2} ± {:.2}",
+                "  published (Sensors 2023 Tables 2–4): {e:.3} ± {es:.3}      {:.2} ± {:.2}    {:.2} ± {:.2}   {:.2} ± {:.2}",
                 f.0, f.1, fmin.0, fmin.1, fmax.0, fmax.1
             );
         }

@@ -10,7 +10,7 @@ use optimiser::station::{postures, IkPolicy, Station, StationOptions};
 use serde::Serialize;
 use std::path::PathBuf;
 
-/// Robot branch policy (SPEC §5.3).
+/// Robot branch policy (docs/models.md §5.3).
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum PolicyArg {
     /// The thesis's local solve from q0_ur = [0,-90,0,0,-90,0] deg (fminunc-like BFGS).
@@ -34,7 +34,7 @@ impl From<PolicyArg> for IkPolicy {
     }
 }
 
-/// Ellipsoid naming (SPEC §6).
+/// Ellipsoid naming (docs/models.md §6).
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ConventionArg {
     /// The thesis's names: velocity semi-axes 1/sqrt(mu), force sqrt(mu).

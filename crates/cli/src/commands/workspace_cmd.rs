@@ -1,5 +1,5 @@
 //! `rehab-layout map` and `place`: manipulability maps of a robot's workspace and the best
-//! placement of an exercise trajectory in them (seed 001, SPEC §8).
+//! placement of an exercise trajectory in them (CAD&A 2023, docs/models.md §8).
 
 use crate::error::{as_flag, CliError, CliResult};
 use crate::files::{check_output_dir, OutputDir};
@@ -53,7 +53,7 @@ pub struct ArmArgs {
     /// Tip link in the URDF.
     #[arg(long, requires = "urdf")]
     tip_link: Option<String>,
-    /// Fixed end-effector rotation, row by row (default: seed 001's rows (0,0,1), (0,1,0), (-1,0,0)).
+    /// Fixed end-effector rotation, row by row (default: CAD&A 2023's rows (0,0,1), (0,1,0), (-1,0,0)).
     #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
     rotation: Option<String>,
     /// Index to map.

@@ -1,5 +1,5 @@
 //! The cloud of 18 hand poses around the patient (thesis §3.1, Tables 10–11, `workspace`,
-//! `orientation_arm_ik`; SPEC §4).
+//! `orientation_arm_ik`; docs/models.md §4).
 
 use kinematics::human::{SegmentLengths, Side};
 use kinematics::{Matrix3, Pose, Rotation3, Translation3, Vector3};

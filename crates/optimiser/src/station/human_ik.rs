@@ -1,4 +1,4 @@
-//! The patient's IK for the cloud (thesis: the toolbox's `ikcon`, SPEC §5.1).
+//! The patient's IK for the cloud (thesis: the toolbox's `ikcon`, docs/models.md §5.1).
 
 use crate::toolbox_cost::reach;
 use kinematics::nalgebra::{DMatrix, DVector};
@@ -36,7 +36,7 @@ pub struct HumanIkSolution {
 /// Marquardt scaling and an active set: a joint at a bound whose descent points outwards is
 /// held there. Stops when the cost is below 1e-24, the step is below 1e-14 rad, or after
 /// 500 iterations (the thesis's `MaxIter`). An unreachable target returns the best bounded
-/// posture with its residual (SPEC §5.1: B, E, H, B′, H′ miss by about 3 cm because q1 stops
+/// posture with its residual (docs/models.md §5.1: B, E, H, B′, H′ miss by about 3 cm because q1 stops
 /// at +90°).
 ///
 /// `fmincon`, which the thesis used, is an interior-point method: on the redundant arm's

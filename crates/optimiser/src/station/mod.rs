@@ -1,4 +1,4 @@
-//! A cobot station and its layout quality `I_av` (thesis §3.3–3.6; SPEC §4–§6).
+//! A cobot station and its layout quality `I_av` (thesis §3.3–3.6; docs/models.md §4–§6).
 //!
 //! The pipeline of the thesis's grid script, for one robot base position:
 //! 1. the cloud of 18 hand poses ([`cloud`]) and the patient's posture at each

@@ -1,4 +1,4 @@
-//! Robot IK at each hand pose, under an explicit branch policy (SPEC §5.3).
+//! Robot IK at each hand pose, under an explicit branch policy (docs/models.md §5.3).
 
 use crate::fminunc::{self, FminuncOptions};
 use crate::toolbox_cost::PoseCost;
