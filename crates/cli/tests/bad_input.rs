@@ -798,7 +798,7 @@ fn config_cases() -> Vec<Case> {
     cases
 }
 
-const UR5E_URDF: &str = include_str!("../../../data/robots/ur5e.urdf");
+const UR5E_URDF: &str = kinematics::preset::EMBEDDED_URDF[0].1;
 
 /// URDF files.
 fn urdf_cases() -> Vec<Case> {
@@ -1161,11 +1161,7 @@ fn output_cases() -> Vec<Case> {
         .collect()
     };
     let mut cases = Vec::new();
-    let rtde_ok = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/rtde/sample-session.csv"
-    ))
-    .unwrap();
+    let rtde_ok = exercise::rtde::SAMPLE_SESSION.to_string();
     for (what, target, needle) in [
         ("a folder", "notes", "not a regular file"),
         ("a symbolic link", "link.mcap", "not a regular file"),

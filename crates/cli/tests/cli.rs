@@ -276,7 +276,13 @@ fn malformed_urdf_file_names_the_file_and_line() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/thesis/table12.csv");
+/// The thesis's Table 12 (embedded in the optimiser crate) as a file for `--human-q`.
+fn table12_file() -> String {
+    let dir = tmp("table12");
+    let path = dir.join("table12.csv");
+    std::fs::write(&path, optimiser::station::postures::THESIS_TABLE_12).unwrap();
+    path.display().to_string()
+}
 
 #[test]
 fn index_json_has_the_documented_shape() {
@@ -313,7 +319,7 @@ fn index_with_table_12_postures_reproduces_the_plane_i_maximum() {
         "--base",
         "-0.2,1.1,0",
         "--human-q",
-        TABLE12,
+        &table12_file(),
         "--json",
     ]);
     assert!((v["velocity"].as_f64().unwrap() - 0.7367).abs() < 0.01);
@@ -343,9 +349,7 @@ fn index_bad_input_is_a_clear_error() {
     let dir = std::env::temp_dir().join(format!("rehab-layout-idx-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.csv");
-    let text = std::fs::read_to_string(TABLE12)
-        .unwrap()
-        .replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
+    let text = optimiser::station::postures::THESIS_TABLE_12.replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
     std::fs::write(&path, text).unwrap();
     fails_with(
         &[
@@ -567,10 +571,9 @@ fn cohort_writes_one_log_per_subject_and_mode() {
 #[test]
 fn import_rtde_gives_a_log_report_can_read() {
     let dir = tmp("rtde");
-    let csv = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../data/rtde/sample-session.csv"
-    );
+    let csv_path = dir.join("sample-session.csv");
+    std::fs::write(&csv_path, exercise::rtde::SAMPLE_SESSION).unwrap();
+    let csv = csv_path.to_str().unwrap();
     let out = dir.join("r.mcap");
     let r = run(&[
         "import-rtde",

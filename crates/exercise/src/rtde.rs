@@ -32,6 +32,11 @@ pub const REQUIRED_COLUMNS: [&str; 13] = [
     "actual_TCP_force_5",
 ];
 
+/// A synthetic recording in the RTDE CSV layout (`data/rtde/sample-session.csv`: a simulated
+/// control subject at 125 Hz with 0.2 N of force noise, written by the `make_rtde_sample`
+/// example), to try the importer on.
+pub const SAMPLE_SESSION: &str = include_str!("../data/rtde/sample-session.csv");
+
 /// The most data rows an import takes (about 6 hours at 500 Hz).
 pub const MAX_ROWS: usize = 10_000_000;
 

@@ -7,7 +7,7 @@ use exercise::{rtde, ExerciseConfig};
 use proptest::prelude::*;
 use std::io::Cursor;
 
-const RTDE_SAMPLE: &str = include_str!("../../../data/rtde/sample-session.csv");
+const RTDE_SAMPLE: &str = include_str!("../data/rtde/sample-session.csv");
 
 fn mutate_bytes(base: &[u8], edits: &[(usize, u8, u8)]) -> Vec<u8> {
     let mut b = base.to_vec();

@@ -256,7 +256,7 @@ fn config_errors_name_the_field() {
 fn rtde_recording_replays_into_the_same_report_shape() {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../data/rtde/sample-session.csv"
+        "/data/rtde/sample-session.csv"
     ))
     .unwrap();
     let rows = rtde::parse_csv(&text, "sample-session.csv").unwrap();

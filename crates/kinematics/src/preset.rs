@@ -15,14 +15,37 @@ use std::path::Path;
 pub const EMBEDDED: &[(&str, &str)] = &[
     (
         "ur5e-thesis",
-        include_str!("../../../data/robots/ur5e-thesis.toml"),
+        include_str!("../data/robots/ur5e-thesis.toml"),
     ),
-    ("ur3e", include_str!("../../../data/robots/ur3e.toml")),
-    ("ur5e", include_str!("../../../data/robots/ur5e.toml")),
-    ("ur10e", include_str!("../../../data/robots/ur10e.toml")),
-    ("ur5", include_str!("../../../data/robots/ur5.toml")),
-    ("panda", include_str!("../../../data/robots/panda.toml")),
+    ("ur3e", include_str!("../data/robots/ur3e.toml")),
+    ("ur5e", include_str!("../data/robots/ur5e.toml")),
+    ("ur10e", include_str!("../data/robots/ur10e.toml")),
+    ("ur5", include_str!("../data/robots/ur5.toml")),
+    ("panda", include_str!("../data/robots/panda.toml")),
 ];
+
+/// URDF files written from the same published tables as the presets `ur5e` and `panda`
+/// (`data/robots/NAME.urdf`): `(name, URDF text, root link, tip link)`.
+pub const EMBEDDED_URDF: &[(&str, &str, &str, &str)] = &[
+    ("ur5e", include_str!("../data/robots/ur5e.urdf"), "base_link", "tool0"),
+    ("panda", include_str!("../data/robots/panda.urdf"), "panda_link0", "panda_link8"),
+];
+
+/// The URDF description of preset `name` shipped with the crate, if there is one (see
+/// [`EMBEDDED_URDF`]): `(URDF text, root link, tip link)`.
+///
+/// # Examples
+/// ```
+/// let (xml, root, tip) = kinematics::preset::urdf("panda").unwrap();
+/// let chain = kinematics::urdf::parse(xml, "panda.urdf", root, tip).unwrap();
+/// assert_eq!(chain.dof(), 7);
+/// ```
+pub fn urdf(name: &str) -> Option<(&'static str, &'static str, &'static str)> {
+    EMBEDDED_URDF
+        .iter()
+        .find(|(n, ..)| *n == name)
+        .map(|(_, xml, root, tip)| (*xml, *root, *tip))
+}
 
 /// A parsed preset: its description and the chain it defines.
 #[derive(Debug, Clone)]

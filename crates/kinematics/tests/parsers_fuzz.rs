@@ -3,8 +3,8 @@
 
 use proptest::prelude::*;
 
-const UR5E_URDF: &str = include_str!("../../../data/robots/ur5e.urdf");
-const PANDA_PRESET: &str = include_str!("../../../data/robots/panda.toml");
+const UR5E_URDF: &str = include_str!("../data/robots/ur5e.urdf");
+const PANDA_PRESET: &str = include_str!("../data/robots/panda.toml");
 
 /// `base` with byte edits: (position, byte, kind) = replace, insert or delete.
 fn mutate(base: &str, edits: &[(usize, u8, u8)]) -> String {

@@ -4,7 +4,7 @@ mod common;
 use common::{pose_gap, random_q, rng};
 use kinematics::{preset, urdf, Error};
 
-const UR5E_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/robots/ur5e.urdf");
+const UR5E_URDF: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/robots/ur5e.urdf");
 
 #[test]
 fn every_embedded_preset_parses_and_names_itself() {

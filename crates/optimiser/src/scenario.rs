@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The thesis scenario (h = 1.70 m, UR5e as modelled in the thesis, planes I and II).
-pub const DEFAULT_SCENARIO: &str = include_str!("../../../data/scenarios/thesis-h170.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("../data/scenarios/thesis-h170.toml");
 
 /// The largest closure tolerance a scenario may set (m): a hand pose missed by more is not a
 /// pose of the exercise.

@@ -191,7 +191,7 @@ fn scenario_errors_name_file_line_and_field() {
 fn table_12_postures_move_the_plane_ii_velocity_maximum_as_the_models_say() {
     let sc = Scenario::from_file(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../data/scenarios/thesis-h170-table12.toml"
+        "/data/scenarios/thesis-h170-table12.toml"
     ))
     .unwrap();
     let mut sc = sc;

@@ -5,7 +5,7 @@ use optimiser::placement::Trajectory;
 use optimiser::scenario::{Scenario, DEFAULT_SCENARIO};
 use proptest::prelude::*;
 
-const TABLE12: &str = include_str!("../../../data/thesis/table12.csv");
+const TABLE12: &str = include_str!("../data/thesis/table12.csv");
 
 fn mutate(base: &str, edits: &[(usize, u8, u8)]) -> String {
     let mut b = base.as_bytes().to_vec();

@@ -5,7 +5,7 @@ use kinematics::{preset, Vector3};
 use optimiser::station::{cloud, postures, IkPolicy, Station, StationOptions};
 use optimiser::toolbox_cost::{reach, PoseCost};
 
-const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/thesis/table12.csv");
+const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/thesis/table12.csv");
 
 fn arm() -> HumanArm {
     HumanArm::from_height(1.70, Side::Right).unwrap()

@@ -11,12 +11,8 @@ fn paper_rotation() -> Rotation3 {
 /// `data/robots/panda.urdf`, written from Franka's published DH table, equals the preset.
 #[test]
 fn panda_urdf_written_from_franka_kinematics_equals_the_preset() {
-    let u = urdf::load_file(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/robots/panda.urdf"),
-        "panda_link0",
-        "panda_link8",
-    )
-    .unwrap();
+    let (xml, root, tip) = preset::urdf("panda").unwrap();
+    let u = urdf::parse(xml, "panda.urdf", root, tip).unwrap();
     let p = preset::load("panda").unwrap();
     for k in 0..200 {
         let q: Vec<f64> = (0..7)

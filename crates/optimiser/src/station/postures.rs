@@ -8,6 +8,11 @@ use crate::{Error, Result};
 use kinematics::Chain;
 use std::path::Path;
 
+/// The thesis's Table 12 (`data/thesis/table12.csv`): the patient's postures for the 18 cloud
+/// points at h = 1.70 m, rounded to 1°, each row under the cloud point it reaches (see the
+/// file's header and docs/models.md §5).
+pub const THESIS_TABLE_12: &str = include_str!("../../data/thesis/table12.csv");
+
 /// Reads postures (radians) from CSV text; `origin` names the file in errors.
 ///
 /// # Returns
@@ -15,6 +20,7 @@ use std::path::Path;
 /// count, a value that is not a finite number, an unknown or repeated label, a missing label,
 /// or an angle outside the arm's limits (the joint is named).
 pub fn parse_csv(text: &str, origin: &str, arm: &Chain) -> Result<Vec<(String, Vec<f64>)>> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let bad = |line: usize, reason: String| Error::InvalidInput {
         field: format!("{origin}:{line}"),
         reason,
