@@ -798,7 +798,10 @@ fn config_cases() -> Vec<Case> {
     cases
 }
 
-const UR5E_URDF: &str = kinematics::preset::EMBEDDED_URDF[0].1;
+/// The UR5e URDF shipped with the kinematics crate.
+fn ur5e_urdf() -> &'static str {
+    kinematics::preset::urdf("ur5e").expect("shipped").0
+}
 
 /// URDF files.
 fn urdf_cases() -> Vec<Case> {
@@ -813,12 +816,12 @@ fn urdf_cases() -> Vec<Case> {
         ("not XML", "robot".into(), "u.urdf"),
         ("unclosed tag", "<robot name=\"r\"><link name=\"a\">".into(), "u.urdf"),
         ("no robot element", "<thing/>".into(), "u.urdf"),
-        ("missing link", UR5E_URDF.replace("<link name=\"tool0\"/>", ""), "tool0"),
-        ("joint axis zero", UR5E_URDF.replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1), "u.urdf"),
-        ("origin nan", UR5E_URDF.replacen("xyz=\"0 0 0.1625\"", "xyz=\"0 0 nan\"", 1), "u.urdf"),
+        ("missing link", ur5e_urdf().replace("<link name=\"tool0\"/>", ""), "tool0"),
+        ("joint axis zero", ur5e_urdf().replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1), "u.urdf"),
+        ("origin nan", ur5e_urdf().replacen("xyz=\"0 0 0.1625\"", "xyz=\"0 0 nan\"", 1), "u.urdf"),
         ("cycle", "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><joint name=\"j1\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint><joint name=\"j2\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>".into(), "u.urdf"),
         ("floating joint", "<robot name=\"r\"><link name=\"base_link\"/><link name=\"tool0\"/><joint name=\"j\" type=\"floating\"><parent link=\"base_link\"/><child link=\"tool0\"/></joint></robot>".into(), "u.urdf"),
-        ("limit reversed", UR5E_URDF.replacen("lower=\"-6.283185307179586\" upper=\"6.283185307179586\"", "lower=\"1\" upper=\"-1\"", 1), "u.urdf"),
+        ("limit reversed", ur5e_urdf().replacen("lower=\"-6.283185307179586\" upper=\"6.283185307179586\"", "lower=\"1\" upper=\"-1\"", 1), "u.urdf"),
     ];
     let mut cases = Vec::new();
     for (name, text, needle) in bad {
@@ -889,7 +892,7 @@ fn urdf_cases() -> Vec<Case> {
             2,
             "hand",
         )
-        .with("u.urdf", UR5E_URDF),
+        .with("u.urdf", ur5e_urdf()),
     );
     cases.push(
         case(
@@ -906,7 +909,7 @@ fn urdf_cases() -> Vec<Case> {
             2,
             "--tip-link",
         )
-        .with("u.urdf", UR5E_URDF),
+        .with("u.urdf", ur5e_urdf()),
     );
     cases
 }

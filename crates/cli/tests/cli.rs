@@ -349,7 +349,8 @@ fn index_bad_input_is_a_clear_error() {
     let dir = std::env::temp_dir().join(format!("rehab-layout-idx-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.csv");
-    let text = optimiser::station::postures::THESIS_TABLE_12.replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
+    let text = optimiser::station::postures::THESIS_TABLE_12
+        .replace("C,51,0,0,33,90,0,-6", "C,51,0,0,33,95,0,-6");
     std::fs::write(&path, text).unwrap();
     fails_with(
         &[

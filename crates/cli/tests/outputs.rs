@@ -222,7 +222,11 @@ fn a_full_disk_names_the_file_and_leaves_nothing() {
             || !err.contains("No space left on device")
             || !names(&mnt).is_empty()
         {
-            failures.push(format!("{args:?}: {:?} {err} {:?}", out.status, names(&mnt)));
+            failures.push(format!(
+                "{args:?}: {:?} {err} {:?}",
+                out.status,
+                names(&mnt)
+            ));
         }
     }
     let _ = Command::new("umount").arg(&mnt).status();

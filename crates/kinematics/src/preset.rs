@@ -27,8 +27,18 @@ pub const EMBEDDED: &[(&str, &str)] = &[
 /// URDF files written from the same published tables as the presets `ur5e` and `panda`
 /// (`data/robots/NAME.urdf`): `(name, URDF text, root link, tip link)`.
 pub const EMBEDDED_URDF: &[(&str, &str, &str, &str)] = &[
-    ("ur5e", include_str!("../data/robots/ur5e.urdf"), "base_link", "tool0"),
-    ("panda", include_str!("../data/robots/panda.urdf"), "panda_link0", "panda_link8"),
+    (
+        "ur5e",
+        include_str!("../data/robots/ur5e.urdf"),
+        "base_link",
+        "tool0",
+    ),
+    (
+        "panda",
+        include_str!("../data/robots/panda.urdf"),
+        "panda_link0",
+        "panda_link8",
+    ),
 ];
 
 /// The URDF description of preset `name` shipped with the crate, if there is one (see
