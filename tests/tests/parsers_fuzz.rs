@@ -6,8 +6,8 @@
 use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::subject::SubjectParams;
 use exercise::{rtde, ExerciseConfig};
-use optimiser::placement::Trajectory;
-use optimiser::scenario::{Scenario, DEFAULT_SCENARIO};
+use optimiser::layout::scenario::{Scenario, DEFAULT_SCENARIO};
+use optimiser::workspace::placement::Trajectory;
 use proptest::prelude::*;
 use std::io::Cursor;
 
@@ -102,7 +102,7 @@ proptest! {
         if let Ok(s) = Scenario::from_toml_str(&mutate_text(DEFAULT_SCENARIO, &e), "m.toml") {
             // What parses is bounded: its grid can be built and is not huge.
             let cells = s.grid().cells().expect("a parsed scenario has a valid grid");
-            prop_assert!(cells <= optimiser::grid::MAX_CELLS_PER_PLANE);
+            prop_assert!(cells <= optimiser::layout::grid::MAX_CELLS_PER_PLANE);
             prop_assert!(s.planes().iter().all(|p| p.z.is_finite()));
         }
     }

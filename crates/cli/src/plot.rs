@@ -1,7 +1,7 @@
 //! Heat maps of I_av over a plane (the thesis's Figs. 45–48, its Matlab `plot_index`), as SVG,
 //! and generic grid heat maps for workspace maps and placements.
 
-use optimiser::grid::{ExclusionBox, PlaneMap};
+use optimiser::layout::grid::{ExclusionBox, PlaneMap};
 use optimiser::layout::Optimum;
 use plotters::prelude::*;
 
@@ -66,7 +66,7 @@ fn draw<DB: DrawingBackend>(
         .y_desc("y (m), forward")
         .label_style(("sans-serif", 14))
         .draw()?;
-    let value = |c: &optimiser::grid::Cell| {
+    let value = |c: &optimiser::layout::grid::Cell| {
         if p.index == "force" {
             c.scores.force
         } else {

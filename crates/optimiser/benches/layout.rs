@@ -6,7 +6,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use optimiser::layout::optimise;
-use optimiser::scenario::Scenario;
+use optimiser::layout::scenario::Scenario;
 use optimiser::station::IkPolicy;
 
 fn whole_scenario(policy: IkPolicy) {

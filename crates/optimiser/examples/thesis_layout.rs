@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p optimiser --example thesis_layout`
 use optimiser::layout::optimise;
-use optimiser::scenario::Scenario;
+use optimiser::layout::scenario::Scenario;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sc = Scenario::thesis();

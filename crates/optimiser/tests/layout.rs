@@ -1,7 +1,7 @@
 //! The layout optimisation against the thesis (Tables 13–14, docs/models.md §7), determinism, scenarios.
 
+use optimiser::layout::scenario::Scenario;
 use optimiser::layout::{optimise, PlaneResult};
-use optimiser::scenario::Scenario;
 
 fn run(scenario: &Scenario, threads: usize) -> Vec<PlaneResult> {
     let station = scenario.station().unwrap();

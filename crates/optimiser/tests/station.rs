@@ -2,8 +2,8 @@
 
 use kinematics::human::{HumanArm, Side};
 use kinematics::{preset, Vector3};
+use optimiser::numerics::toolbox_cost::{reach, PoseCost};
 use optimiser::station::{cloud, postures, IkPolicy, Station, StationOptions};
-use optimiser::toolbox_cost::{reach, PoseCost};
 
 const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/thesis/table12.csv");
 

@@ -1,11 +1,11 @@
 //! Workspace maps and trajectory placement (CAD&A 2023, docs/models.md §8).
 
 use kinematics::{preset, urdf, Matrix3, Pose, Rotation3, Translation3, Vector3};
-use optimiser::placement::{search, PlacementSearch, SlicePlane, Trajectory};
+use optimiser::workspace::placement::{search, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::workspace::{build_map, maximise, Axis, MapIndex, MapSpec, PointSolver, Redundancy};
 
 fn paper_rotation() -> Rotation3 {
-    optimiser::workspace::seed001_rotation()
+    optimiser::workspace::paper_flange_rotation()
 }
 
 /// `data/robots/panda.urdf`, written from Franka's published DH table, equals the preset.

@@ -8,8 +8,8 @@ use crate::robot::load_preset;
 use crate::values;
 use clap::{Args, ValueEnum};
 use kinematics::{pose_from_rows, urdf, Chain, Rotation3, Vector3};
-use optimiser::placement::{search, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::station::reach_bound;
+use optimiser::workspace::placement::{search, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::workspace::{
     build_map, path_force_capacity, path_indices, Axis, MapIndex, MapSpec, PointSolver, Redundancy,
 };
@@ -460,22 +460,23 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
         .ok_or_else(|| {
             CliError::failure("no feasible placement: every placement has an unreachable sample")
         })?;
-    let describe = |sp: &optimiser::placement::ScoredPlacement| -> CliResult<PlacementOut> {
-        let (pts, tans) = sp.placement.apply(&traj, &plane);
-        let qs: Vec<Vec<f64>> = path_indices(&solver, &rotation, &index, &pts)
-            .map_err(|e| CliError::input(e.to_string()))?
-            .map(|v| v.into_iter().map(|(_, q)| q).collect())
-            .unwrap_or_default();
-        let f =
-            path_force_capacity(&chain, &qs, &tans).map_err(|e| CliError::input(e.to_string()))?;
-        Ok(PlacementOut {
-            a: sp.placement.a,
-            b: sp.placement.b,
-            beta_deg: sp.placement.beta_deg,
-            m_min: sp.m_min,
-            force_capacity_n: f,
-        })
-    };
+    let describe =
+        |sp: &optimiser::workspace::placement::ScoredPlacement| -> CliResult<PlacementOut> {
+            let (pts, tans) = sp.placement.apply(&traj, &plane);
+            let qs: Vec<Vec<f64>> = path_indices(&solver, &rotation, &index, &pts)
+                .map_err(|e| CliError::input(e.to_string()))?
+                .map(|v| v.into_iter().map(|(_, q)| q).collect())
+                .unwrap_or_default();
+            let f = path_force_capacity(&chain, &qs, &tans)
+                .map_err(|e| CliError::input(e.to_string()))?;
+            Ok(PlacementOut {
+                a: sp.placement.a,
+                b: sp.placement.b,
+                beta_deg: sp.placement.beta_deg,
+                m_min: sp.m_min,
+                force_capacity_n: f,
+            })
+        };
     let out = PlaceOut {
         robot: chain.name().to_string(),
         index: index_name(args.arm.index),

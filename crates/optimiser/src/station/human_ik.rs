@@ -1,6 +1,6 @@
 //! The patient's IK for the cloud (thesis: the toolbox's `ikcon`, docs/models.md §5.1).
 
-use crate::toolbox_cost::reach;
+use crate::numerics::toolbox_cost::reach;
 use kinematics::nalgebra::{DMatrix, DVector};
 use kinematics::{Chain, Matrix3, Matrix6xX, Pose, Vector3};
 
@@ -54,7 +54,7 @@ pub fn solve(chain: &Chain, target: &Pose, seed: &[f64]) -> kinematics::Result<H
 pub const REACHED: f64 = 1e-6;
 
 /// A bounded quasi-Newton descent of the `ikcon` cost (the family `fmincon` belongs to): the
-/// `fminunc`-like BFGS of [`crate::fminunc`] on `C(clamp(q))`, the gradient of a coordinate
+/// `fminunc`-like BFGS of [`crate::numerics::fminunc`] on `C(clamp(q))`, the gradient of a coordinate
 /// held at a bound zeroed when it points outwards.
 pub fn solve_quasi_newton(
     chain: &Chain,
@@ -62,7 +62,7 @@ pub fn solve_quasi_newton(
     seed: &[f64],
 ) -> kinematics::Result<HumanIkSolution> {
     chain.check_q(seed)?;
-    let cost = crate::toolbox_cost::PoseCost::new(*target, reach(chain));
+    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, reach(chain));
     let n = chain.dof();
     let mut jac = Matrix6xX::zeros(n);
     let mut failed = None;
@@ -88,13 +88,13 @@ pub fn solve_quasi_newton(
             }
         }
     };
-    let options = crate::fminunc::FminuncOptions {
+    let options = crate::numerics::fminunc::FminuncOptions {
         max_iterations: 500,
         max_evaluations_per_variable: 500,
         optimality_tolerance: 1e-10,
         step_tolerance: 1e-12,
     };
-    let r = crate::fminunc::minimise(f, seed, &options);
+    let r = crate::numerics::fminunc::minimise(f, seed, &options);
     if let Some(e) = failed {
         return Err(e);
     }
@@ -103,7 +103,7 @@ pub fn solve_quasi_newton(
     let pose = chain.fk(&q)?;
     let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
     Ok(HumanIkSolution {
-        cost: crate::toolbox_cost::PoseCost::new(*target, reach(chain)).at_pose(&pose),
+        cost: crate::numerics::toolbox_cost::PoseCost::new(*target, reach(chain)).at_pose(&pose),
         q,
         position_error,
         orientation_error,

@@ -16,7 +16,7 @@ pub mod human_ik;
 pub mod postures;
 pub mod robot_ik;
 
-use crate::toolbox_cost::reach;
+use crate::numerics::toolbox_cost::reach;
 use crate::{Error, Result};
 use kinematics::human::HumanArm;
 use kinematics::ik::ur::{Branch, UrSolver};

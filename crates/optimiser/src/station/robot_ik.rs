@@ -1,7 +1,7 @@
 //! Robot IK at each hand pose, under an explicit branch policy (docs/models.md §5.3).
 
-use crate::fminunc::{self, FminuncOptions};
-use crate::toolbox_cost::PoseCost;
+use crate::numerics::fminunc::{self, FminuncOptions};
+use crate::numerics::toolbox_cost::PoseCost;
 use kinematics::ik::ur::{Branch, UrSolver};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose};
 use serde::{Deserialize, Serialize};
@@ -14,7 +14,7 @@ pub const Q0_UR_DEG: [f64; 6] = [0.0, -90.0, 0.0, 0.0, -90.0, 0.0];
 #[serde(rename_all = "lowercase")]
 pub enum IkPolicy {
     /// The thesis's behaviour: a local quasi-Newton solve of the toolbox pose cost from
-    /// `q0_ur` at every pose ([`crate::fminunc`], imitating `ikunc`/`fminunc`).
+    /// `q0_ur` at every pose ([`crate::numerics::fminunc`], imitating `ikunc`/`fminunc`).
     #[default]
     Seeded,
     /// The closed-form branch nearest `q0_ur` in joint space (fast, approximate).

@@ -82,7 +82,7 @@ pub struct MapSpec {
 }
 
 /// Seed 001's flange orientation, `R = [[0,0,1],[0,1,0],[−1,0,0]]` (flange axis along +x).
-pub fn seed001_rotation() -> Rotation3 {
+pub fn paper_flange_rotation() -> Rotation3 {
     Rotation3::from_matrix_unchecked(kinematics::Matrix3::new(
         0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0,
     ))
@@ -97,7 +97,7 @@ impl MapSpec {
             y: (-0.9, 0.9),
             z: (-0.4, 1.2),
             step: 0.05,
-            rotation: seed001_rotation(),
+            rotation: paper_flange_rotation(),
             index: MapIndex::Yoshikawa,
             redundancy: Redundancy::Seed,
         }
@@ -337,16 +337,16 @@ pub const MAX_MAP_POINTS: usize = 5_000_000;
 /// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
     let count = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::count((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
+        crate::numerics::steps::count((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
     let (nx, ny, nz) = (
         count("box x", spec.x)?,
         count("box y", spec.y)?,
         count("box z", spec.z)?,
     );
-    crate::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
+    crate::numerics::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
     let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::axis((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
+        crate::numerics::steps::axis((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
     let (xs, ys, zs) = (
         axis("box x", spec.x)?,

@@ -1,8 +1,8 @@
 //! Layout optimisation: the grid over candidate planes, then Nelder–Mead refinement from each
 //! plane's best cells (thesis §3.7: `fminsearch` on `1/I_av`; docs/models.md §7).
 
-use crate::grid::{self, Cell, ExclusionBox, GridSpec, Plane, PlaneMap};
-use crate::nelder_mead::{self, NelderMeadOptions};
+use crate::layout::grid::{self, Cell, ExclusionBox, GridSpec, Plane, PlaneMap};
+use crate::numerics::nelder_mead::{self, NelderMeadOptions};
 use crate::station::{Objective, Scores, Station};
 use crate::Result;
 use kinematics::Vector3;

@@ -33,7 +33,7 @@ pub const MAX_CELLS_PER_PLANE: usize = 5_000_000;
 impl GridSpec {
     /// The x values; an error for a bad range or step, or more than [`MAX_CELLS_PER_PLANE`].
     pub fn xs(&self) -> Result<Vec<f64>> {
-        crate::steps::axis(
+        crate::numerics::steps::axis(
             ("grid.x", "grid.step"),
             self.x.0,
             self.x.1,
@@ -44,7 +44,7 @@ impl GridSpec {
 
     /// The y values (see [`GridSpec::xs`]).
     pub fn ys(&self) -> Result<Vec<f64>> {
-        crate::steps::axis(
+        crate::numerics::steps::axis(
             ("grid.y", "grid.step"),
             self.y.0,
             self.y.1,
@@ -61,21 +61,21 @@ impl GridSpec {
                 reason: format!("{:?} must be a positive number", self.step),
             });
         }
-        let nx = crate::steps::count(
+        let nx = crate::numerics::steps::count(
             ("grid.x", "grid.step"),
             self.x.0,
             self.x.1,
             self.step,
             MAX_CELLS_PER_PLANE,
         )?;
-        let ny = crate::steps::count(
+        let ny = crate::numerics::steps::count(
             ("grid.y", "grid.step"),
             self.y.0,
             self.y.1,
             self.step,
             MAX_CELLS_PER_PLANE,
         )?;
-        crate::steps::product("grid.step", &[nx, ny], MAX_CELLS_PER_PLANE)
+        crate::numerics::steps::product("grid.step", &[nx, ny], MAX_CELLS_PER_PLANE)
     }
 }
 

@@ -3,8 +3,8 @@
 //! rotation about its normal — and scored by its worst point, `m_min`; the best placement gives
 //! `m_opt = max m_min`.
 
-use crate::nelder_mead::{self, NelderMeadOptions};
-use crate::workspace::Axis;
+use crate::numerics::nelder_mead::{self, NelderMeadOptions};
+use crate::workspace::map::Axis;
 use crate::{Error, Result};
 use kinematics::Vector3;
 use serde::Serialize;
@@ -36,9 +36,9 @@ impl Trajectory {
     ///
     /// # Examples
     /// ```
-    /// let arc = optimiser::placement::Trajectory::arc(0.6, 0.0, 90.0, 19).unwrap();
+    /// let arc = optimiser::workspace::placement::Trajectory::arc(0.6, 0.0, 90.0, 19).unwrap();
     /// assert_eq!(arc.points.len(), 19);
-    /// assert!(optimiser::placement::Trajectory::arc(0.6, 0.0, 0.0, 19).is_err());
+    /// assert!(optimiser::workspace::placement::Trajectory::arc(0.6, 0.0, 0.0, 19).is_err());
     /// ```
     pub fn arc(radius: f64, start_deg: f64, end_deg: f64, samples: usize) -> Result<Self> {
         let bad = |field: &str, reason: String| {
@@ -292,10 +292,10 @@ where
     }
     let nb = (360.0 / spec.beta_step_deg).round().max(1.0) as usize;
     let count = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::count((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
+        crate::numerics::steps::count((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
     let (na, nbv) = (count("search a", spec.a)?, count("search b", spec.b)?);
-    let placements = crate::steps::product("search", &[nb, na, nbv], MAX_PLACEMENTS)?;
+    let placements = crate::numerics::steps::product("search", &[nb, na, nbv], MAX_PLACEMENTS)?;
     let solves = placements as f64 * traj.points.len() as f64;
     if solves > MAX_SEARCH_POINTS {
         return Err(Error::InvalidInput {
@@ -307,7 +307,7 @@ where
         });
     }
     let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::steps::axis((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
+        crate::numerics::steps::axis((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
     let (av, bv) = (axis("search a", spec.a)?, axis("search b", spec.b)?);
     let betas: Vec<f64> = (0..nb).map(|k| k as f64 * spec.beta_step_deg).collect();

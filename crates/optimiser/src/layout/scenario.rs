@@ -4,9 +4,9 @@
 //!
 //! Unknown fields are errors (`deny_unknown_fields`); messages name the file, line and field.
 
-use crate::grid::{ExclusionBox, GridSpec, Plane};
-use crate::layout::{Bounds, LayoutProblem, NamedObjective, RefineOptions};
-use crate::nelder_mead::NelderMeadOptions;
+use crate::layout::grid::{ExclusionBox, GridSpec, Plane};
+use crate::layout::search::{Bounds, LayoutProblem, NamedObjective, RefineOptions};
+use crate::numerics::nelder_mead::NelderMeadOptions;
 use crate::station::{postures, IkPolicy, Objective, Station, StationOptions};
 use crate::{Error, Result};
 use kinematics::human::{HumanArm, SegmentLengths, Side};
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The thesis scenario (h = 1.70 m, UR5e as modelled in the thesis, planes I and II).
-pub const DEFAULT_SCENARIO: &str = include_str!("../data/scenarios/thesis-h170.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("../../data/scenarios/thesis-h170.toml");
 
 /// The largest closure tolerance a scenario may set (m): a hand pose missed by more is not a
 /// pose of the exercise.

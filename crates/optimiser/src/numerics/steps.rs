@@ -12,7 +12,7 @@ use crate::{Error, Result};
 ///
 /// # Examples
 /// ```
-/// use optimiser::steps::axis;
+/// use optimiser::numerics::steps::axis;
 /// assert_eq!(axis(("x", "step"), 0.0, 0.3, 0.1, 100).unwrap().len(), 4);
 /// assert!(axis(("x", "step"), 0.0, 1.0, 1e-300, 1_000_000).is_err());
 /// assert!(axis(("x", "step"), 1.0, 0.0, 0.1, 100).is_err());

@@ -1,0 +1,19 @@
+//! Layout search: where to put the robot base in front of the patient.
+//!
+//! * [`grid`] — the global step: `I_av` over a grid of base positions on candidate planes, in
+//!   parallel (thesis §3.7, docs/models.md §7).
+//! * [`search`] — the whole optimisation: the grid on every plane, then Nelder–Mead from each
+//!   plane's best cells (the thesis's `fminsearch` on `1/I_av`).
+//! * [`scenario`] — scenario files (TOML) that describe a patient, a robot, the station's
+//!   settings, the grid, planes, exclusions, objectives and the refinement.
+
+pub mod grid;
+pub mod scenario;
+pub mod search;
+
+pub use grid::{ExclusionBox, GridSpec, Plane, PlaneMap};
+pub use scenario::Scenario;
+pub use search::{
+    optimise, progress_total, Bounds, LayoutProblem, NamedObjective, ObjectiveResult, Optimum,
+    PlaneResult, RefineOptions,
+};

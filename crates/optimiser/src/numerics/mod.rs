@@ -1,0 +1,12 @@
+//! Generic numerics the station and the searches are built on.
+//!
+//! * [`fminunc`] — the quasi-Newton minimiser that imitates Matlab's `fminunc`, used to
+//!   reproduce the thesis's robot IK (`ikunc`).
+//! * [`nelder_mead`] — Nelder–Mead with Matlab `fminsearch`'s defaults and stopping rule.
+//! * [`toolbox_cost`] — the Robotics Toolbox's `ikcon`/`ikunc` pose cost and its gradient.
+//! * [`steps`] — evenly spaced grid axes, counted before anything is allocated.
+
+pub mod fminunc;
+pub mod nelder_mead;
+pub mod steps;
+pub mod toolbox_cost;
