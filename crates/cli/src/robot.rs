@@ -2,29 +2,10 @@
 
 use crate::error::{CliError, CliResult};
 use crate::values;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use kinematics::human::{HumanArm, SegmentLengths, Side};
 use kinematics::{preset, urdf, Chain, JointKind, Pose, Translation3};
 use std::path::PathBuf;
-
-/// Which arm of the patient.
-#[derive(Debug, Clone, Copy, ValueEnum, Default)]
-pub enum SideArg {
-    /// Right arm (the thesis's model).
-    #[default]
-    Right,
-    /// Left arm (mirror image).
-    Left,
-}
-
-impl From<SideArg> for Side {
-    fn from(s: SideArg) -> Self {
-        match s {
-            SideArg::Right => Side::Right,
-            SideArg::Left => Side::Left,
-        }
-    }
-}
 
 /// Options that select a robot or the patient's arm.
 #[derive(Debug, Args)]
@@ -58,8 +39,8 @@ pub struct PatientArgs {
     #[arg(long, value_name = "A,F,H", allow_hyphen_values = true)]
     pub arm_lengths: Option<String>,
     /// Which arm.
-    #[arg(long, value_enum, default_value_t = SideArg::Right)]
-    pub side: SideArg,
+    #[arg(long, value_parser = values::named::<Side>, default_value = "right")]
+    pub side: Side,
 }
 
 impl PatientArgs {
@@ -82,7 +63,7 @@ impl PatientArgs {
         };
         Ok(HumanArm {
             lengths,
-            side: self.side.into(),
+            side: self.side,
         })
     }
 }

@@ -32,3 +32,10 @@ pub fn exactly<const N: usize>(option: &str, text: &str) -> CliResult<[f64; N]> 
         ))
     })
 }
+
+/// Parses a library enum by its documented name (the name it has in scenario and
+/// configuration files, from its serde derive); the error lists the names it knows.
+pub fn named<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    use serde::de::IntoDeserializer;
+    T::deserialize(text.into_deserializer()).map_err(|e: serde::de::value::Error| e.to_string())
+}

@@ -3,7 +3,7 @@
 use crate::error::{CliError, CliResult};
 use crate::files::{check_output_file, write_atomic_with, OutputDir};
 use crate::values;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::report::{mode_summary, published, session_metrics, ModeSummary, SessionMetrics};
 use exercise::subject::SubjectParams;
@@ -12,48 +12,18 @@ use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// Exercise mode.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ModeArg {
-    /// The robot helps along the line (F∥ = c·F_p∥).
-    Easy,
-    /// Free drive along the line.
-    Medium,
-    /// The robot resists (F∥ = −c·F_p∥).
-    Hard,
-}
-
-impl From<ModeArg> for Mode {
-    fn from(m: ModeArg) -> Self {
-        match m {
-            ModeArg::Easy => Mode::Easy,
-            ModeArg::Medium => Mode::Medium,
-            ModeArg::Hard => Mode::Hard,
-        }
-    }
-}
-
-/// Simulated subject preset.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum SubjectArg {
-    /// A healthy control subject.
-    Control,
-    /// A chronic-stroke patient.
-    Patient,
-}
-
 /// Options of `simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Exercise mode (a cohort runs all three unless given).
-    #[arg(long, value_enum)]
-    mode: Option<ModeArg>,
+    #[arg(long, value_parser = values::named::<Mode>)]
+    mode: Option<Mode>,
     /// Repetitions.
     #[arg(long)]
     reps: Option<u32>,
     /// Simulated subject.
-    #[arg(long, value_enum, default_value_t = SubjectArg::Control)]
-    subject: SubjectArg,
+    #[arg(long, value_parser = subject_preset, default_value = "control")]
+    subject: SubjectParams,
     /// Start point P_i X,Y,Z (m).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     start: Option<String>,
@@ -83,11 +53,10 @@ pub struct SimulateArgs {
     json: bool,
 }
 
-fn subject_of(s: SubjectArg) -> SubjectParams {
-    match s {
-        SubjectArg::Control => SubjectParams::control(),
-        SubjectArg::Patient => SubjectParams::patient(),
-    }
+/// A simulated subject preset by name (`control`, `patient`).
+fn subject_preset(name: &str) -> Result<SubjectParams, String> {
+    SubjectParams::preset(name)
+        .ok_or_else(|| format!("unknown subject '{name}'; known: control, patient"))
 }
 
 fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
@@ -100,7 +69,7 @@ fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
         None => ExerciseConfig::default(),
     };
     if let Some(m) = args.mode {
-        cfg.mode = m.into();
+        cfg.mode = m;
     }
     if let Some(r) = args.reps {
         cfg.repetitions = r;
@@ -161,7 +130,7 @@ fn write_log<T>(
 /// Runs `simulate`.
 pub fn simulate(args: &SimulateArgs) -> CliResult<()> {
     let cfg = config_of(args)?;
-    let subject = subject_of(args.subject);
+    let subject = args.subject.clone();
     cfg.check_stability(&subject).map_err(|e| {
         CliError::input(match &args.config {
             Some(path) => format!("{}: {e}", path.display()),
@@ -295,7 +264,7 @@ fn simulate_cohort(
         )));
     }
     let modes: Vec<Mode> = match args.mode {
-        Some(m) => vec![m.into()],
+        Some(m) => vec![m],
         None => vec![Mode::Easy, Mode::Medium, Mode::Hard],
     };
     let log = log_options(args, 5)?;
@@ -437,8 +406,8 @@ pub struct ImportArgs {
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     target: String,
     /// Mode the session was run in.
-    #[arg(long, value_enum, default_value_t = ModeArg::Easy)]
-    mode: ModeArg,
+    #[arg(long, value_parser = values::named::<Mode>, default_value = "easy")]
+    mode: Mode,
     /// Start threshold F_t (N).
     #[arg(long, default_value_t = 5.0)]
     threshold: f64,
@@ -452,7 +421,7 @@ pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
     let cfg = ExerciseConfig {
         start: values::exactly::<3>("--start", &args.start)?,
         target: values::exactly::<3>("--target", &args.target)?,
-        mode: args.mode.into(),
+        mode: args.mode,
         ..ExerciseConfig::default()
     };
     cfg.validate()

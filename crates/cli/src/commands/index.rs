@@ -3,54 +3,12 @@
 use crate::error::{CliError, CliResult};
 use crate::robot::{load_preset, PatientArgs};
 use crate::values;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use kinematics::Vector3;
 use manipulability::Convention;
 use optimiser::station::{postures, IkPolicy, Station, StationOptions};
 use serde::Serialize;
 use std::path::PathBuf;
-
-/// Robot branch policy (docs/models.md §5.3).
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum PolicyArg {
-    /// The thesis's local solve from q0_ur = [0,-90,0,0,-90,0] deg (fminunc-like BFGS).
-    Seeded,
-    /// The closed-form branch nearest q0_ur.
-    Nearest,
-    /// The closed-form branch that maximises the pose's mean index.
-    Best,
-    /// Like best, among branches inside the robot's joint limits.
-    Limits,
-}
-
-impl From<PolicyArg> for IkPolicy {
-    fn from(p: PolicyArg) -> Self {
-        match p {
-            PolicyArg::Seeded => IkPolicy::Seeded,
-            PolicyArg::Nearest => IkPolicy::Nearest,
-            PolicyArg::Best => IkPolicy::Best,
-            PolicyArg::Limits => IkPolicy::Limits,
-        }
-    }
-}
-
-/// Ellipsoid naming (docs/models.md §6).
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ConventionArg {
-    /// The thesis's names: velocity semi-axes 1/sqrt(mu), force sqrt(mu).
-    Thesis,
-    /// Yoshikawa's names: velocity sqrt(mu), force 1/sqrt(mu).
-    Textbook,
-}
-
-impl From<ConventionArg> for Convention {
-    fn from(c: ConventionArg) -> Self {
-        match c {
-            ConventionArg::Thesis => Convention::Thesis,
-            ConventionArg::Textbook => Convention::Textbook,
-        }
-    }
-}
 
 /// Options of `index`.
 #[derive(Debug, Args)]
@@ -67,12 +25,16 @@ pub struct IndexArgs {
     /// for example data/thesis/table12.csv; default: solve the patient's IK.
     #[arg(long, value_name = "FILE.csv")]
     human_q: Option<PathBuf>,
-    /// Robot branch policy.
-    #[arg(long, value_enum, default_value_t = PolicyArg::Seeded)]
-    ik_policy: PolicyArg,
-    /// Ellipsoid naming.
-    #[arg(long, value_enum, default_value_t = ConventionArg::Thesis)]
-    convention: ConventionArg,
+    /// Robot branch policy (docs/models.md §5.3): seeded (the thesis's local solve from
+    /// q0_ur = [0,-90,0,0,-90,0] deg, fminunc-like), nearest (the closed-form branch nearest
+    /// q0_ur), best (the branch that maximises the pose's mean index), limits (best among the
+    /// branches inside the joint limits).
+    #[arg(long, value_parser = values::named::<IkPolicy>, default_value = "seeded")]
+    ik_policy: IkPolicy,
+    /// Ellipsoid names (docs/models.md §6): thesis (velocity semi-axes 1/sqrt(mu), force
+    /// sqrt(mu)) or textbook (Yoshikawa's: velocity sqrt(mu), force 1/sqrt(mu)).
+    #[arg(long, value_parser = values::named::<Convention>, default_value = "thesis")]
+    convention: Convention,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -106,8 +68,8 @@ pub fn run(args: &IndexArgs) -> CliResult<()> {
     let arm = args.patient.arm()?;
     let robot = load_preset(&args.robot)?;
     let options = StationOptions::default()
-        .with_policy(args.ik_policy.into())
-        .with_convention(args.convention.into());
+        .with_policy(args.ik_policy)
+        .with_convention(args.convention);
     let station = match &args.human_q {
         Some(path) => {
             let q = postures::read_csv(path, &arm.chain()?)

@@ -1,6 +1,5 @@
 //! `rehab-layout optimise`: the layout optimisation of a scenario (grid + Nelder–Mead).
 
-use crate::commands::index::PolicyArg;
 use crate::error::{CliError, CliResult};
 use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{heat_map_svg, MapPicture};
@@ -27,8 +26,8 @@ pub struct OptimiseArgs {
     #[arg(long)]
     robot: Option<String>,
     /// Override the robot branch policy.
-    #[arg(long, value_enum)]
-    ik_policy: Option<PolicyArg>,
+    #[arg(long, value_parser = crate::values::named::<optimiser::station::IkPolicy>)]
+    ik_policy: Option<optimiser::station::IkPolicy>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -94,7 +93,7 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
         scenario.robot.preset = r.clone();
     }
     if let Some(p) = args.ik_policy {
-        scenario.station.ik_policy = p.into();
+        scenario.station.ik_policy = p;
     }
     scenario
         .arm()

@@ -6,7 +6,7 @@ use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{grid_heat_map_svg, GridPicture};
 use crate::robot::load_preset;
 use crate::values;
-use clap::{Args, ValueEnum};
+use clap::Args;
 use kinematics::{pose_from_rows, urdf, Chain, Rotation3, Vector3};
 use optimiser::station::reach_bound;
 use optimiser::workspace::placement::{search, PlacementSearch, SlicePlane, Trajectory};
@@ -15,28 +15,6 @@ use optimiser::workspace::{
 };
 use serde::Serialize;
 use std::path::PathBuf;
-
-/// Index of a map.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum IndexArg {
-    /// sqrt(det(J Jᵀ)), full 6 × n Jacobian.
-    Yoshikawa,
-    /// sqrt(det(Jp Jpᵀ)), translational block.
-    Translational,
-    /// σ_min/σ_max of J.
-    InverseCondition,
-    /// Largest force along --direction before a joint's torque limit (N).
-    ForceCapacity,
-}
-
-/// Redundancy resolution.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum RedundancyArg {
-    /// Whatever the IK reaches from its warm start.
-    Seed,
-    /// Climb the index in the null space (redundant arms).
-    Maximise,
-}
 
 /// Robot selection and the fixed orientation, shared by `map` and `place`.
 #[derive(Debug, Args)]
@@ -57,8 +35,11 @@ pub struct ArmArgs {
     #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
     rotation: Option<String>,
     /// Index to map.
-    #[arg(long, value_enum, default_value_t = IndexArg::Yoshikawa)]
-    index: IndexArg,
+    /// (yoshikawa: sqrt(det(J Jᵀ)) of the full Jacobian; translational: of its 3 × n
+    /// translational block; inverse-condition: σ_min/σ_max; force-capacity: the largest force
+    /// along --direction before a joint's torque limit, N.)
+    #[arg(long, default_value = "yoshikawa")]
+    index: String,
     /// Direction of the force for --index force-capacity.
     #[arg(
         long,
@@ -68,8 +49,10 @@ pub struct ArmArgs {
     )]
     direction: String,
     /// Redundancy resolution.
-    #[arg(long, value_enum, default_value_t = RedundancyArg::Seed)]
-    redundancy: RedundancyArg,
+    /// (seed: whatever the IK reaches from its warm start; maximise: then climb the index in
+    /// the null space, for redundant arms.)
+    #[arg(long, value_parser = values::named::<Redundancy>, default_value = "seed")]
+    redundancy: Redundancy,
     /// Worker threads (results do not depend on it).
     #[arg(long)]
     threads: Option<usize>,
@@ -102,18 +85,12 @@ impl ArmArgs {
     }
 
     fn index(&self) -> CliResult<MapIndex> {
-        Ok(match self.index {
-            IndexArg::Yoshikawa => MapIndex::Yoshikawa,
-            IndexArg::Translational => MapIndex::Translational,
-            IndexArg::InverseCondition => MapIndex::InverseCondition,
-            IndexArg::ForceCapacity => {
-                let d = values::exactly::<3>("--direction", &self.direction)?;
-                if Vector3::from(d).norm() == 0.0 {
-                    return Err(CliError::input("--direction: must not be zero"));
-                }
-                MapIndex::ForceCapacity(d)
-            }
-        })
+        let d = if self.index == "force-capacity" {
+            values::exactly::<3>("--direction", &self.direction)?
+        } else {
+            [0.0, 0.0, -1.0]
+        };
+        MapIndex::from_name(&self.index, d).map_err(as_flag)
     }
 
     /// The map of box `b` (XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX) at `step` with these options.
@@ -125,10 +102,7 @@ impl ArmArgs {
             step,
             rotation: self.rotation()?,
             index: self.index()?,
-            redundancy: match self.redundancy {
-                RedundancyArg::Seed => Redundancy::Seed,
-                RedundancyArg::Maximise => Redundancy::Maximise,
-            },
+            redundancy: self.redundancy,
         })
     }
 
@@ -141,15 +115,6 @@ fn default_box(chain: &Chain) -> [f64; 6] {
     let r = (reach_bound(chain) * 0.75).min(1.5);
     let b = chain.base().translation.vector;
     [b.x - r, b.x + r, b.y - r, b.y + r, b.z - 0.5 * r, b.z + r]
-}
-
-fn index_name(i: IndexArg) -> &'static str {
-    match i {
-        IndexArg::Yoshikawa => "yoshikawa",
-        IndexArg::Translational => "translational",
-        IndexArg::InverseCondition => "inverse-condition",
-        IndexArg::ForceCapacity => "force-capacity",
-    }
 }
 
 /// Options of `map`.
@@ -220,7 +185,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
     let best_slice = map.best_slice(Axis::Z, 0.5);
     let out = MapOut {
         robot: chain.name().to_string(),
-        index: index_name(args.arm.index),
+        index: args.arm.index()?.name(),
         points: map.points.len(),
         reachable: map.reachable(),
         best: map.best().map(|p| BestOut {
@@ -479,7 +444,7 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
         };
     let out = PlaceOut {
         robot: chain.name().to_string(),
-        index: index_name(args.arm.index),
+        index: args.arm.index()?.name(),
         slice: plane,
         m_opt: result.best.m_min,
         best: describe(&result.best)?,

@@ -25,7 +25,65 @@ pub enum MapIndex {
     ForceCapacity([f64; 3]),
 }
 
+/// The names of the map indices, as [`MapIndex::name`] gives them.
+pub const MAP_INDEX_NAMES: [&str; 4] = [
+    "yoshikawa",
+    "translational",
+    "inverse-condition",
+    "force-capacity",
+];
+
 impl MapIndex {
+    /// The index called `name` (one of [`MAP_INDEX_NAMES`]); `direction` is the force's
+    /// direction for `force-capacity` (ignored otherwise).
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidInput`] naming `index` for an unknown name, or `direction` for a
+    /// zero or non-finite direction of `force-capacity`.
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::workspace::MapIndex;
+    /// assert_eq!(MapIndex::from_name("yoshikawa", [0.0; 3]).unwrap(), MapIndex::Yoshikawa);
+    /// assert!(MapIndex::from_name("force-capacity", [0.0; 3]).is_err());
+    /// ```
+    pub fn from_name(name: &str, direction: [f64; 3]) -> Result<Self> {
+        Ok(match name {
+            "yoshikawa" => MapIndex::Yoshikawa,
+            "translational" => MapIndex::Translational,
+            "inverse-condition" => MapIndex::InverseCondition,
+            "force-capacity" => {
+                let d = Vector3::from(direction);
+                if !(d.iter().all(|v| v.is_finite()) && d.norm() > 0.0) {
+                    return Err(crate::Error::InvalidInput {
+                        field: "direction".into(),
+                        reason: "must be a non-zero finite vector".into(),
+                    });
+                }
+                MapIndex::ForceCapacity(direction)
+            }
+            other => {
+                return Err(crate::Error::InvalidInput {
+                    field: "index".into(),
+                    reason: format!(
+                        "unknown index '{other}'; known: {}",
+                        MAP_INDEX_NAMES.join(", ")
+                    ),
+                })
+            }
+        })
+    }
+
+    /// The index's name (one of [`MAP_INDEX_NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            MapIndex::Yoshikawa => MAP_INDEX_NAMES[0],
+            MapIndex::Translational => MAP_INDEX_NAMES[1],
+            MapIndex::InverseCondition => MAP_INDEX_NAMES[2],
+            MapIndex::ForceCapacity(_) => MAP_INDEX_NAMES[3],
+        }
+    }
+
     /// The index at configuration `q` (its Jacobian `jac` is computed here).
     pub fn value(&self, chain: &Chain, q: &[f64], jac: &mut Matrix6xX) -> Result<f64> {
         chain.jacobian_into(q, jac)?;
