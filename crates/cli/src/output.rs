@@ -100,15 +100,3 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult<()> {
     println!("{text}");
     Ok(())
 }
-
-/// A number for a CSV cell, refused when NaN or infinite; `what` names the file and column.
-pub fn csv_number(v: f64, what: impl FnOnce() -> String) -> CliResult<String> {
-    if v.is_finite() {
-        Ok(v.to_string())
-    } else {
-        Err(CliError::failure(format!(
-            "{}: non-finite value {v}; nothing written",
-            what()
-        )))
-    }
-}

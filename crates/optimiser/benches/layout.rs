@@ -14,7 +14,7 @@ fn whole_scenario(policy: IkPolicy) {
     sc.station.ik_policy = policy;
     let station = sc.station().unwrap();
     let problem = sc.problem(&station);
-    optimise(&problem, &|| {}).unwrap();
+    optimise(&problem).unwrap();
 }
 
 fn bench(c: &mut Criterion) {

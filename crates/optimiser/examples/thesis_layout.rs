@@ -9,7 +9,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = std::time::Instant::now();
     let station = sc.station()?;
     let problem = sc.problem(&station);
-    for plane in optimise(&problem, &|| {})? {
+    for plane in optimise(&problem)? {
         for o in &plane.objectives {
             let r = o.refined.as_ref();
             println!(

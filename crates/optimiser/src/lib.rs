@@ -23,7 +23,7 @@
 //! let scenario = Scenario::thesis();
 //! let station = scenario.station().unwrap();
 //! let problem = scenario.problem(&station);
-//! let planes = layout::optimise(&problem, &|| {}).unwrap();
+//! let planes = layout::optimise(&problem).unwrap();
 //! let best = &planes[0].objectives[0].grid;
 //! assert!(best.value > 0.7); // plane I, velocity: 0.73 at (−0.2, 1.1, 0)
 //! ```

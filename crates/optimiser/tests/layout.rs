@@ -10,7 +10,7 @@ fn run(scenario: &Scenario, threads: usize) -> Vec<PlaneResult> {
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| optimise(&problem, &|| {})).unwrap()
+    pool.install(|| optimise(&problem)).unwrap()
 }
 
 fn objective<'a>(

@@ -118,7 +118,7 @@ pub fn run(args: &OptimiseArgs) -> CliResult<()> {
         ProgressBar::hidden()
     };
     let results = pool
-        .install(|| layout::optimise(&problem, &|| bar.inc(1)))
+        .install(|| layout::optimise_with_progress(&problem, &|| bar.inc(1)))
         .map_err(|e| CliError::input(e.to_string()))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
@@ -211,22 +211,10 @@ fn write_outputs(
     for p in results {
         let stem = file_stem(&p.map.plane.name);
         let name = format!("plane-{stem}.csv");
-        let mut csv = String::from("x,y,z,velocity,force\n");
-        for c in &p.map.cells {
-            let cells = [
-                c.base[0],
-                c.base[1],
-                c.base[2],
-                c.scores.velocity,
-                c.scores.force,
-            ];
-            let row: Vec<String> = cells
-                .iter()
-                .map(|v| crate::output::csv_number(*v, || name.clone()))
-                .collect::<CliResult<_>>()?;
-            csv.push_str(&row.join(","));
-            csv.push('\n');
-        }
+        let csv = p
+            .map
+            .to_csv()
+            .map_err(|e| CliError::failure(format!("{name}: {e}; nothing written")))?;
         out.write(&name, csv.as_bytes())?;
         for index in ["velocity", "force"] {
             let opt = p.objectives.iter().find(|o| o.name == index);

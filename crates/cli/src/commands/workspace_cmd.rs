@@ -7,12 +7,10 @@ use crate::plot::{grid_heat_map_svg, GridPicture};
 use crate::robot::load_preset;
 use crate::values;
 use clap::Args;
-use kinematics::{pose_from_rows, urdf, Chain, Rotation3, Vector3};
+use kinematics::{pose_from_rows, urdf, Chain, Rotation3};
 use optimiser::station::reach_bound;
-use optimiser::workspace::placement::{search, PlacementSearch, SlicePlane, Trajectory};
-use optimiser::workspace::{
-    build_map, path_force_capacity, path_indices, Axis, MapIndex, MapSpec, PointSolver, Redundancy,
-};
+use optimiser::workspace::placement::{self, PlacementSearch, SlicePlane, Trajectory};
+use optimiser::workspace::{build_map, Axis, MapIndex, MapSpec, Redundancy};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -201,32 +199,9 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
     };
     if let Some(dir) = &args.out {
         let mut files = OutputDir::create(dir)?;
-        let mut csv = String::from("x,y,z,index,reachable");
-        for i in 1..=chain.dof() {
-            csv.push_str(&format!(",q{i}"));
-        }
-        csv.push('\n');
-        for p in &map.points {
-            csv.push_str(&format!(
-                "{},{},{},",
-                p.position[0], p.position[1], p.position[2]
-            ));
-            match (&p.index, &p.q) {
-                (Some(m), Some(q)) => {
-                    csv.push_str(&format!("{m},true"));
-                    for v in q {
-                        csv.push_str(&format!(",{}", v.to_degrees()));
-                    }
-                }
-                _ => {
-                    csv.push_str(",false");
-                    for _ in 0..chain.dof() {
-                        csv.push(',');
-                    }
-                }
-            }
-            csv.push('\n');
-        }
+        let csv = map
+            .to_csv(&chain)
+            .map_err(|e| CliError::failure(format!("map.csv: {e}; nothing written")))?;
         files.write("map.csv", csv.as_bytes())?;
         if let Some((k, z, _)) = best_slice {
             let values: Vec<Option<f64>> = (0..map.xs.len())
@@ -414,41 +389,27 @@ pub fn place(args: &PlaceArgs) -> CliResult<()> {
             }
         }
     };
-    let solver = PointSolver::new(&chain);
-    let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
-        let samples = path_indices(&solver, &rotation, &index, pts).ok()??;
-        samples.iter().map(|(m, _)| *m).reduce(f64::min)
-    };
-    let result = pool
-        .install(|| search(&traj, &plane, &s, score))
+    let study = pool
+        .install(|| placement::study(&chain, &rotation, &index, &traj, &plane, &s))
         .map_err(as_flag)?
         .ok_or_else(|| {
             CliError::failure("no feasible placement: every placement has an unreachable sample")
         })?;
-    let describe =
-        |sp: &optimiser::workspace::placement::ScoredPlacement| -> CliResult<PlacementOut> {
-            let (pts, tans) = sp.placement.apply(&traj, &plane);
-            let qs: Vec<Vec<f64>> = path_indices(&solver, &rotation, &index, &pts)
-                .map_err(|e| CliError::input(e.to_string()))?
-                .map(|v| v.into_iter().map(|(_, q)| q).collect())
-                .unwrap_or_default();
-            let f = path_force_capacity(&chain, &qs, &tans)
-                .map_err(|e| CliError::input(e.to_string()))?;
-            Ok(PlacementOut {
-                a: sp.placement.a,
-                b: sp.placement.b,
-                beta_deg: sp.placement.beta_deg,
-                m_min: sp.m_min,
-                force_capacity_n: f,
-            })
-        };
+    let result = &study.search;
+    let describe = |e: &placement::EvaluatedPlacement| PlacementOut {
+        a: e.scored.placement.a,
+        b: e.scored.placement.b,
+        beta_deg: e.scored.placement.beta_deg,
+        m_min: e.scored.m_min,
+        force_capacity_n: e.force_capacity_n,
+    };
     let out = PlaceOut {
         robot: chain.name().to_string(),
         index: args.arm.index()?.name(),
         slice: plane,
         m_opt: result.best.m_min,
-        best: describe(&result.best)?,
-        worst: describe(&result.worst)?,
+        best: describe(&study.best),
+        worst: describe(&study.worst),
         feasible: result.feasible,
         tried: result.tried,
         elapsed_s: start.elapsed().as_secs_f64(),

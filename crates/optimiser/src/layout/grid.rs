@@ -146,6 +146,26 @@ impl PlaneMap {
     }
 }
 
+impl PlaneMap {
+    /// The map as CSV, `x,y,z,velocity,force` (m, the two I_av), cells in order.
+    ///
+    /// # Errors
+    /// [`crate::Error::NonFinite`] for a non-finite value.
+    pub fn to_csv(&self) -> Result<String> {
+        let mut csv = String::from("x,y,z,velocity,force\n");
+        for (k, c) in self.cells.iter().enumerate() {
+            let [x, y, z] = c.base;
+            let row = [x, y, z, c.scores.velocity, c.scores.force];
+            crate::numerics::csv::push_row(
+                &mut csv,
+                &row,
+                &format!("plane {} cell {k}", self.plane.name),
+            )?;
+        }
+        Ok(csv)
+    }
+}
+
 /// I_av at `base`, 0 inside any exclusion zone.
 pub fn scores_at(
     station: &Station,

@@ -14,6 +14,6 @@ pub mod search;
 pub use grid::{ExclusionBox, GridSpec, Plane, PlaneMap};
 pub use scenario::Scenario;
 pub use search::{
-    optimise, progress_total, Bounds, LayoutProblem, NamedObjective, ObjectiveResult, Optimum,
-    PlaneResult, RefineOptions,
+    optimise, optimise_with_progress, progress_total, Bounds, LayoutProblem, NamedObjective,
+    ObjectiveResult, Optimum, PlaneResult, RefineOptions,
 };

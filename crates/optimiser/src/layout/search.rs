@@ -232,7 +232,19 @@ pub struct PlaneResult {
 /// Nelder–Mead run started from a grid cell, so results do not depend on the thread count.
 /// The refinement minimises `1/value` like the thesis; a base in an exclusion zone or outside
 /// the bounds has value 0 (cost `+∞`).
-pub fn optimise(
+///
+/// # Errors
+/// [`LayoutProblem::validate`]'s errors, before any work; a station evaluation's error.
+///
+/// # Examples
+/// See the crate documentation; [`optimise_with_progress`] reports progress as it goes.
+pub fn optimise(problem: &LayoutProblem<'_>) -> Result<Vec<PlaneResult>> {
+    optimise_with_progress(problem, &|| {})
+}
+
+/// [`optimise`], calling `progress` once per grid cell and once per refinement, from worker
+/// threads ([`progress_total`] ticks in all).
+pub fn optimise_with_progress(
     problem: &LayoutProblem<'_>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<PlaneResult>> {

@@ -11,6 +11,48 @@ use manipulability::{
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+impl WorkspaceMap {
+    /// The map as CSV, `x,y,z,index,reachable,q1..qn`: positions in metres, joint values in
+    /// the data files' units (degrees for revolute joints of `chain`, metres for prismatic
+    /// ones); an unreachable point has `index` and the joints empty and `reachable` false.
+    ///
+    /// # Errors
+    /// [`crate::Error::NonFinite`] for a non-finite value.
+    pub fn to_csv(&self, chain: &Chain) -> Result<String> {
+        let mut csv = String::from("x,y,z,index,reachable");
+        for i in 1..=chain.dof() {
+            csv.push_str(&format!(",q{i}"));
+        }
+        csv.push('\n');
+        for (k, p) in self.points.iter().enumerate() {
+            let what = format!("map point {k}");
+            let num = |v: f64| crate::numerics::csv::number(v, &what);
+            let mut cells: Vec<String> =
+                p.position.iter().map(|v| num(*v)).collect::<Result<_>>()?;
+            match (&p.index, &p.q) {
+                (Some(m), Some(q)) => {
+                    cells.push(num(*m)?);
+                    cells.push("true".into());
+                    for (j, v) in chain.joints().iter().zip(q) {
+                        cells.push(num(match j.kind {
+                            kinematics::JointKind::Revolute => v.to_degrees(),
+                            kinematics::JointKind::Prismatic => *v,
+                        })?);
+                    }
+                }
+                _ => {
+                    cells.push(String::new());
+                    cells.push("false".into());
+                    cells.extend(std::iter::repeat_n(String::new(), chain.dof()));
+                }
+            }
+            csv.push_str(&cells.join(","));
+            csv.push('\n');
+        }
+        Ok(csv)
+    }
+}
+
 /// Which index a map holds.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

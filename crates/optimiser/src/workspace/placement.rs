@@ -392,3 +392,69 @@ where
         b_values: bv,
     }))
 }
+
+/// A scored placement with the trajectory's force capacity along it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EvaluatedPlacement {
+    /// The placement and its `m_min`.
+    pub scored: ScoredPlacement,
+    /// The smallest, over the trajectory's samples, of the largest force along the tangent
+    /// that the robot can apply before a joint reaches its torque limit (N).
+    pub force_capacity_n: f64,
+}
+
+/// The whole placement study of one trajectory: the search, then the best and the worst
+/// feasible placement with the force capacity along each.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlacementStudy {
+    /// The search's result (grid, best, worst, the best β's map).
+    pub search: PlacementResult,
+    /// The best placement (`m_opt`) and its force capacity.
+    pub best: EvaluatedPlacement,
+    /// The worst feasible grid placement and its force capacity.
+    pub worst: EvaluatedPlacement,
+}
+
+/// Places `traj` in `plane` for `chain` holding the flange at `rotation`: [`search`] scored
+/// by `index`'s worst point (IK warm-started along the path, any unreachable sample makes a
+/// placement infeasible), then the force capacity along the best and the worst placement.
+/// Runs in rayon's current pool.
+///
+/// # Returns
+/// `Ok(None)` when no placement is feasible.
+///
+/// # Errors
+/// The search's errors ([`search`]); the kinematics' errors.
+pub fn study(
+    chain: &kinematics::Chain,
+    rotation: &kinematics::Rotation3,
+    index: &crate::workspace::MapIndex,
+    traj: &Trajectory,
+    plane: &SlicePlane,
+    spec: &PlacementSearch,
+) -> Result<Option<PlacementStudy>> {
+    use crate::workspace::{path_force_capacity, path_indices, PointSolver};
+    let solver = PointSolver::new(chain);
+    let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
+        let samples = path_indices(&solver, rotation, index, pts).ok()??;
+        samples.iter().map(|(m, _)| *m).reduce(f64::min)
+    };
+    let Some(result) = search(traj, plane, spec, score)? else {
+        return Ok(None);
+    };
+    let evaluate = |sp: &ScoredPlacement| -> Result<EvaluatedPlacement> {
+        let (pts, tans) = sp.placement.apply(traj, plane);
+        let qs: Vec<Vec<f64>> = path_indices(&solver, rotation, index, &pts)?
+            .map(|v| v.into_iter().map(|(_, q)| q).collect())
+            .unwrap_or_default();
+        Ok(EvaluatedPlacement {
+            scored: *sp,
+            force_capacity_n: path_force_capacity(chain, &qs, &tans)?,
+        })
+    };
+    Ok(Some(PlacementStudy {
+        best: evaluate(&result.best)?,
+        worst: evaluate(&result.worst)?,
+        search: result,
+    }))
+}
