@@ -9,7 +9,7 @@ use std::fmt;
 
 /// An error the user can act on: bad input (exit code 2) or a failure of the run (exit code 1).
 #[derive(Debug)]
-pub struct CliError {
+pub(crate) struct CliError {
     /// One line, naming the file, option or field and the reason.
     pub message: String,
     /// Process exit code.
@@ -17,13 +17,13 @@ pub struct CliError {
 }
 
 /// Exit code of bad input.
-pub const EXIT_INPUT: u8 = 2;
+pub(crate) const EXIT_INPUT: u8 = 2;
 /// Exit code of a run that failed for a reason outside its input.
-pub const EXIT_FAILURE: u8 = 1;
+pub(crate) const EXIT_FAILURE: u8 = 1;
 
 impl CliError {
     /// Bad input from the user: exit code 2.
-    pub fn input(message: impl Into<String>) -> Self {
+    pub(crate) fn input(message: impl Into<String>) -> Self {
         Self {
             message: one_line(message.into()),
             code: EXIT_INPUT,
@@ -31,7 +31,7 @@ impl CliError {
     }
 
     /// A failure that is not the input's fault (I/O, no solution): exit code 1.
-    pub fn failure(message: impl Into<String>) -> Self {
+    pub(crate) fn failure(message: impl Into<String>) -> Self {
         Self {
             message: one_line(message.into()),
             code: EXIT_FAILURE,
@@ -83,7 +83,7 @@ impl From<exercise::Error> for CliError {
 }
 
 /// An optimiser error whose field is a command-line flag (`step` → `--step`).
-pub fn as_flag(e: optimiser::Error) -> CliError {
+pub(crate) fn as_flag(e: optimiser::Error) -> CliError {
     match e {
         optimiser::Error::InvalidInput { field, reason } => {
             CliError::input(format!("--{field}: {reason}"))
@@ -93,4 +93,4 @@ pub fn as_flag(e: optimiser::Error) -> CliError {
 }
 
 /// Result alias of the CLI.
-pub type CliResult<T> = Result<T, CliError>;
+pub(crate) type CliResult<T> = Result<T, CliError>;

@@ -19,10 +19,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
 /// The file in a `--out` folder that lists what the run wrote there.
-pub const MARKER: &str = ".rehab-layout-output";
+pub(crate) const MARKER: &str = ".rehab-layout-output";
 
 /// Exit code after an interrupting signal.
-pub const EXIT_INTERRUPTED: i32 = 130;
+pub(crate) const EXIT_INTERRUPTED: i32 = 130;
 
 /// Temporary files and staging folders of this run, removed if it does not finish.
 static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -55,7 +55,7 @@ fn remove_any(path: &Path) {
 }
 
 /// Removes every temporary file and staging folder of the run (on a signal or a fatal error).
-pub fn abandon_all() {
+pub(crate) fn abandon_all() {
     let mut list = pending();
     for p in list.drain(..) {
         remove_any(&p);
@@ -63,7 +63,7 @@ pub fn abandon_all() {
 }
 
 /// Removes the run's temporary files on SIGINT, SIGTERM and SIGHUP, then exits with code 130.
-pub fn install_signal_cleanup() {
+pub(crate) fn install_signal_cleanup() {
     // A handler that cannot be installed (one is already set) leaves the default behaviour.
     let _ = ctrlc::set_handler(|| {
         abandon_all();
@@ -130,7 +130,7 @@ fn kind_of(t: &fs::FileType) -> &'static str {
 
 /// Checks before any work that `path` can be written: its folder exists and nothing but a
 /// regular file is at `path`.
-pub fn check_output_file(path: &Path) -> CliResult<()> {
+pub(crate) fn check_output_file(path: &Path) -> CliResult<()> {
     if path.as_os_str().is_empty() {
         return Err(CliError::input("--out: empty path"));
     }
@@ -146,7 +146,7 @@ pub fn check_output_file(path: &Path) -> CliResult<()> {
 }
 
 /// Writes the file at `path` through `fill`, atomically (see the module docs).
-pub fn write_atomic_with<T>(
+pub(crate) fn write_atomic_with<T>(
     path: &Path,
     fill: impl FnOnce(&mut fs::File) -> CliResult<T>,
 ) -> CliResult<T> {
@@ -183,7 +183,7 @@ pub fn write_atomic_with<T>(
 
 /// Writes `bytes` to `path` atomically.
 #[cfg(test)]
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     use std::io::Write;
     write_atomic_with(path, |f| {
         f.write_all(bytes)
@@ -192,26 +192,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
 }
 
 /// The largest MCAP log `report` reads: 2 GiB.
-pub const MAX_LOG_BYTES: u64 = 2 << 30;
+pub(crate) const MAX_LOG_BYTES: u64 = 2 << 30;
 
 /// Reads a text input file (regular file, at most 64 MiB, UTF-8, byte-order mark dropped).
-pub fn read_text(path: &Path) -> CliResult<String> {
-    kinematics::input::read_text(path, kinematics::input::MAX_TEXT_BYTES).map_err(read_error)
+pub(crate) fn read_text(path: &Path) -> CliResult<String> {
+    kinematics::input::read_text(path, kinematics::input::MAX_TEXT_BYTES)
+        .map_err(|e| read_error(&e))
 }
 
 /// Reads a binary input file (regular file, at most [`MAX_LOG_BYTES`]).
-pub fn read_bytes(path: &Path) -> CliResult<Vec<u8>> {
-    kinematics::input::read_bytes(path, MAX_LOG_BYTES).map_err(read_error)
+pub(crate) fn read_bytes(path: &Path) -> CliResult<Vec<u8>> {
+    kinematics::input::read_bytes(path, MAX_LOG_BYTES).map_err(|e| read_error(&e))
 }
 
-fn read_error(e: kinematics::Error) -> CliError {
+fn read_error(e: &kinematics::Error) -> CliError {
     CliError::input(e.to_string())
 }
 
 /// A `--out DIR` folder being written: files go to a staging folder beside it, published as a
 /// whole by [`OutputDir::publish`]; dropped unpublished, the staging folder is removed.
 #[derive(Debug)]
-pub struct OutputDir {
+pub(crate) struct OutputDir {
     target: PathBuf,
     staging: PathBuf,
     names: BTreeSet<String>,
@@ -221,7 +222,7 @@ pub struct OutputDir {
 impl OutputDir {
     /// Checks `dir` (absent, empty, or a previous output of this tool) and creates the staging
     /// folder beside it (and `dir`'s parent folders if missing).
-    pub fn create(dir: &Path) -> CliResult<Self> {
+    pub(crate) fn create(dir: &Path) -> CliResult<Self> {
         if dir.as_os_str().is_empty() {
             return Err(CliError::input("--out: empty path"));
         }
@@ -247,13 +248,13 @@ impl OutputDir {
     }
 
     /// The staging folder (for a library call that writes files itself).
-    pub fn staging(&self) -> &Path {
+    pub(crate) fn staging(&self) -> &Path {
         &self.staging
     }
 
     /// Writes the file `name` into the folder; two outputs of one run under the same name are
     /// an error (they would overwrite each other).
-    pub fn write(&mut self, name: &str, bytes: &[u8]) -> CliResult<()> {
+    pub(crate) fn write(&mut self, name: &str, bytes: &[u8]) -> CliResult<()> {
         if name == MARKER || !self.names.insert(name.to_string()) {
             return Err(CliError::input(format!(
                 "{}: two outputs of this run are both named '{name}'",
@@ -271,7 +272,7 @@ impl OutputDir {
 
     /// Publishes the folder: the staging folder takes `dir`'s name; a previous output there is
     /// removed once the new one is in place.
-    pub fn publish(mut self) -> CliResult<()> {
+    pub(crate) fn publish(mut self) -> CliResult<()> {
         let fail = |e: std::io::Error| {
             CliError::failure(format!("{}: cannot publish: {e}", self.target.display()))
         };
@@ -326,7 +327,7 @@ impl Drop for OutputDir {
 
 /// `dir` may be replaced: absent, an empty folder, or a folder holding only what a previous
 /// run listed in its marker.
-pub fn check_output_dir(dir: &Path) -> CliResult<()> {
+pub(crate) fn check_output_dir(dir: &Path) -> CliResult<()> {
     let meta = match fs::symlink_metadata(dir) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),

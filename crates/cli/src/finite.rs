@@ -9,7 +9,7 @@ use std::fmt;
 
 /// Checks every floating-point number in `value`; the error is the path of the first
 /// non-finite one (`planes[1].grid.force.value`).
-pub fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), String> {
+pub(crate) fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), String> {
     let mut walker = Walker { path: Vec::new() };
     match value.serialize(&mut walker) {
         Ok(()) => Ok(()),

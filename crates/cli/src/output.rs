@@ -11,10 +11,10 @@ use kinematics::nalgebra::{Dim, Matrix, RawStorage};
 use std::io::Write;
 
 /// Exit code after a broken pipe on standard output (128 + SIGPIPE, as a shell reports it).
-pub const EXIT_BROKEN_PIPE: u8 = 141;
+pub(crate) const EXIT_BROKEN_PIPE: u8 = 141;
 
 /// Writes formatted text to standard output, or ends the run as described in the module docs.
-pub fn write_stdout(args: std::fmt::Arguments<'_>) {
+pub(crate) fn write_stdout(args: std::fmt::Arguments<'_>) {
     let mut out = std::io::stdout().lock();
     if let Err(e) = out.write_fmt(args) {
         stdout_failed(&e);
@@ -23,12 +23,12 @@ pub fn write_stdout(args: std::fmt::Arguments<'_>) {
 
 /// Writes formatted text to standard error; a closed or full standard error is ignored (there
 /// is nowhere left to report it).
-pub fn write_stderr(args: std::fmt::Arguments<'_>) {
+pub(crate) fn write_stderr(args: std::fmt::Arguments<'_>) {
     let _ = std::io::stderr().lock().write_fmt(args);
 }
 
 /// Flushes standard output at the end of a run.
-pub fn flush_stdout() {
+pub(crate) fn flush_stdout() {
     if let Err(e) = std::io::stdout().lock().flush() {
         stdout_failed(&e);
     }
@@ -45,7 +45,7 @@ fn stdout_failed(e: &std::io::Error) -> ! {
 }
 
 /// A matrix as a list of rows (for JSON).
-pub fn matrix_rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
+pub(crate) fn matrix_rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
     m: &Matrix<f64, R, C, S>,
 ) -> Vec<Vec<f64>> {
     (0..m.nrows())
@@ -54,7 +54,7 @@ pub fn matrix_rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
 }
 
 /// Prints rows of numbers, aligned, with `decimals` decimals.
-pub fn print_matrix(rows: &[Vec<f64>], decimals: usize) {
+pub(crate) fn print_matrix(rows: &[Vec<f64>], decimals: usize) {
     for row in rows {
         let cells: Vec<String> = row
             .iter()
@@ -65,7 +65,7 @@ pub fn print_matrix(rows: &[Vec<f64>], decimals: usize) {
 }
 
 /// Joins numbers with commas at `decimals` decimals.
-pub fn join(values: &[f64], decimals: usize) -> String {
+pub(crate) fn join(values: &[f64], decimals: usize) -> String {
     values
         .iter()
         .map(|v| format!("{:.d$}", clean(*v), d = decimals))
@@ -84,7 +84,7 @@ fn clean(v: f64) -> f64 {
 
 /// `value` as pretty JSON, refused if any number in it is NaN or infinite (JSON cannot say
 /// so, and a silent `null` would be a wrong answer); `what` names the output in the error.
-pub fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> {
+pub(crate) fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> {
     crate::finite::check(value).map_err(|path| {
         CliError::failure(format!(
             "{what}: the result has a non-finite number ({path}); nothing written"
@@ -95,7 +95,7 @@ pub fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> 
 }
 
 /// Prints `value` as pretty JSON on stdout (every command's `--json`), checked as [`to_json`].
-pub fn print_json<T: serde::Serialize>(value: &T) -> CliResult<()> {
+pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> CliResult<()> {
     let text = to_json(value, "--json")?;
     println!("{text}");
     Ok(())

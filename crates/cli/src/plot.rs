@@ -6,7 +6,7 @@ use optimiser::layout::Optimum;
 use plotters::prelude::*;
 
 /// What to draw on one map.
-pub struct MapPicture<'a> {
+pub(crate) struct MapPicture<'a> {
     /// The plane's map.
     pub map: &'a PlaneMap,
     /// `velocity` or `force` (which index of each cell to colour by).
@@ -22,7 +22,7 @@ pub struct MapPicture<'a> {
 }
 
 /// Renders the heat map to an SVG string.
-pub fn heat_map_svg(p: &MapPicture<'_>) -> Result<String, String> {
+pub(crate) fn heat_map_svg(p: &MapPicture<'_>) -> Result<String, String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (860, 520)).into_drawing_area();
@@ -182,7 +182,7 @@ fn colour_map(v: f64) -> RGBColor {
 
 /// A generic heat map of values on a regular grid (x-outer order; `None` = unreachable, grey),
 /// with optional polylines drawn over it.
-pub struct GridPicture<'a> {
+pub(crate) struct GridPicture<'a> {
     /// Title line.
     pub title: String,
     /// Grid x values.
@@ -204,7 +204,7 @@ pub struct GridPicture<'a> {
 }
 
 /// Renders a [`GridPicture`] to SVG; colours span the values' range.
-pub fn grid_heat_map_svg(p: &GridPicture<'_>) -> Result<String, String> {
+pub(crate) fn grid_heat_map_svg(p: &GridPicture<'_>) -> Result<String, String> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (860, 620)).into_drawing_area();

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 /// Options that select a robot or the patient's arm.
 #[derive(Debug, Args)]
-pub struct RobotArgs {
+pub(crate) struct RobotArgs {
     /// Preset name (see `rehab-layout robots`), or `human` for the patient's arm.
     #[arg(long, default_value = "ur5e-thesis")]
     pub robot: String,
@@ -31,7 +31,7 @@ pub struct RobotArgs {
 
 /// Options that describe the patient.
 #[derive(Debug, Args)]
-pub struct PatientArgs {
+pub(crate) struct PatientArgs {
     /// Patient height in metres, 1.0–2.3 (segment lengths scale with it: arm 0.161 h, forearm 0.146 h, hand 0.106 h).
     #[arg(long, default_value_t = 1.70, allow_hyphen_values = true)]
     pub height: f64,
@@ -45,7 +45,7 @@ pub struct PatientArgs {
 
 impl PatientArgs {
     /// The patient's arm model.
-    pub fn arm(&self) -> CliResult<HumanArm> {
+    pub(crate) fn arm(&self) -> CliResult<HumanArm> {
         let lengths = match &self.arm_lengths {
             Some(text) => {
                 let [a, f, h] = values::exactly::<3>("--arm-lengths", text)?;
@@ -70,7 +70,7 @@ impl PatientArgs {
 
 /// Joint values as typed (degrees for revolute joints, metres for prismatic ones) in the
 /// library's units (radians, metres).
-pub fn joints_from_cli(chain: &Chain, values: &[f64]) -> Vec<f64> {
+pub(crate) fn joints_from_cli(chain: &Chain, values: &[f64]) -> Vec<f64> {
     chain
         .joints()
         .iter()
@@ -83,7 +83,7 @@ pub fn joints_from_cli(chain: &Chain, values: &[f64]) -> Vec<f64> {
 }
 
 /// Joint values in the command line's units (see [`joints_from_cli`]).
-pub fn joints_to_cli(chain: &Chain, q: &[f64]) -> Vec<f64> {
+pub(crate) fn joints_to_cli(chain: &Chain, q: &[f64]) -> Vec<f64> {
     chain
         .joints()
         .iter()
@@ -96,7 +96,7 @@ pub fn joints_to_cli(chain: &Chain, q: &[f64]) -> Vec<f64> {
 }
 
 /// A preset robot by name, with the CLI's error wording.
-pub fn load_preset(name: &str) -> CliResult<Chain> {
+pub(crate) fn load_preset(name: &str) -> CliResult<Chain> {
     preset::load(name).map_err(|e| match e {
         kinematics::Error::UnknownPreset { name, known } => CliError::input(format!(
             "--robot: unknown robot '{name}'; known robots: {known}, human"
@@ -106,7 +106,7 @@ pub fn load_preset(name: &str) -> CliResult<Chain> {
 }
 
 /// The chain chosen, with a label for output.
-pub struct Selected {
+pub(crate) struct Selected {
     /// The chain, base applied.
     pub chain: Chain,
     /// What to call it in output.
@@ -117,7 +117,7 @@ pub struct Selected {
 
 impl RobotArgs {
     /// Builds the chain the options describe.
-    pub fn select(&self) -> CliResult<Selected> {
+    pub(crate) fn select(&self) -> CliResult<Selected> {
         let (mut chain, label) = if let Some(path) = &self.urdf {
             let (Some(root), Some(tip)) = (&self.base_link, &self.tip_link) else {
                 return Err(CliError::input("--urdf needs --base-link and --tip-link"));

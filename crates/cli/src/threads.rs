@@ -3,10 +3,10 @@
 use crate::error::{CliError, CliResult};
 
 /// Most worker threads a command starts (far above any core count this tool is run on).
-pub const MAX_THREADS: usize = 256;
+pub(crate) const MAX_THREADS: usize = 256;
 
 /// A rayon pool of `threads` workers (default: one per core); 1–[`MAX_THREADS`].
-pub fn pool(threads: Option<usize>) -> CliResult<rayon::ThreadPool> {
+pub(crate) fn pool(threads: Option<usize>) -> CliResult<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
         if !(1..=MAX_THREADS).contains(&n) {

@@ -3,7 +3,7 @@
 use crate::error::{CliError, CliResult};
 
 /// Parses `"a,b,c"` into finite numbers; `option` names the flag in errors.
-pub fn numbers(option: &str, text: &str) -> CliResult<Vec<f64>> {
+pub(crate) fn numbers(option: &str, text: &str) -> CliResult<Vec<f64>> {
     text.split(',')
         .enumerate()
         .map(|(i, s)| {
@@ -23,7 +23,7 @@ pub fn numbers(option: &str, text: &str) -> CliResult<Vec<f64>> {
 }
 
 /// Parses exactly `n` numbers.
-pub fn exactly<const N: usize>(option: &str, text: &str) -> CliResult<[f64; N]> {
+pub(crate) fn exactly<const N: usize>(option: &str, text: &str) -> CliResult<[f64; N]> {
     let v = numbers(option, text)?;
     v.as_slice().try_into().map_err(|_| {
         CliError::input(format!(
@@ -35,7 +35,7 @@ pub fn exactly<const N: usize>(option: &str, text: &str) -> CliResult<[f64; N]> 
 
 /// Parses a library enum by its documented name (the name it has in scenario and
 /// configuration files, from its serde derive); the error lists the names it knows.
-pub fn named<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+pub(crate) fn named<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
     use serde::de::IntoDeserializer;
     T::deserialize(text.into_deserializer()).map_err(|e: serde::de::value::Error| e.to_string())
 }

@@ -183,19 +183,8 @@ fn special_files(dir: &Path) {
     {
         let _ = std::os::unix::fs::symlink("keep.mcap", dir.join("link.mcap"));
         let _ = std::os::unix::fs::symlink("notes", dir.join("linkdir"));
-        let fifo = dir.join("fifo");
-        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
-        // SAFETY: mkfifo with a valid NUL-terminated path.
-        unsafe {
-            libc_mkfifo(c.as_ptr(), 0o644);
-        }
+        let _ = Command::new("mkfifo").arg(dir.join("fifo")).status();
     }
-}
-
-#[cfg(unix)]
-extern "C" {
-    #[link_name = "mkfifo"]
-    fn libc_mkfifo(path: *const std::ffi::c_char, mode: u32) -> i32;
 }
 
 const BAD_NUMBERS: [(&str, &str); 6] = [

@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion's macros generate the undocumented `main` and group functions
 //! Simulation steps per second (without logging and with MCAP logging into memory) and report
 //! throughput (messages read per second).
 //!
@@ -19,7 +20,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("session");
     g.throughput(Throughput::Elements(steps));
     g.bench_function("simulate_no_logging_steps", |b| {
-        b.iter(|| simulate(&cfg, &subject, 1, &mut NullSink).unwrap())
+        b.iter(|| simulate(&cfg, &subject, 1, &mut NullSink).unwrap());
     });
     g.bench_function("simulate_mcap_logged_steps", |b| {
         b.iter(|| {
@@ -30,7 +31,7 @@ fn bench(c: &mut Criterion) {
             .unwrap();
             simulate(&cfg, &subject, 1, &mut sink).unwrap();
             sink.finish().unwrap()
-        })
+        });
     });
     g.finish();
     let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
@@ -40,7 +41,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("report");
     g.throughput(Throughput::Elements(messages));
     g.bench_function("read_and_measure_messages", |b| {
-        b.iter(|| session_metrics(&read_session(&bytes, "bench").unwrap()))
+        b.iter(|| session_metrics(&read_session(&bytes, "bench").unwrap()));
     });
     g.finish();
 }

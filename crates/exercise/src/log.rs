@@ -425,7 +425,7 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                     serde_json::from_slice::<ConfigMsg>(data)
                         .map_err(parse_err)?
                         .config,
-                )
+                );
             }
             TOPIC_POSE => {
                 let p: PoseMsg = serde_json::from_slice(data).map_err(parse_err)?;
@@ -448,7 +448,7 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                 }
             }
             TOPIC_STATE => {
-                let s: StateMsg = serde_json::from_slice(data).map_err(parse_err)?;
+                let s: StateMsg<'_> = serde_json::from_slice(data).map_err(parse_err)?;
                 let phase = Phase::parse(s.phase)
                     .ok_or_else(|| bad(format!("unknown phase '{}'", s.phase)))?;
                 by_time.entry(log_time).or_default().state =

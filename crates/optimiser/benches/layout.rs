@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion's macros generate the undocumented `main` and group functions
 //! The whole default scenario (human IK, both planes, both indices, refinement), on one thread
 //! and on every core, with the `seeded` and `best` policies.
 //!
@@ -28,7 +29,7 @@ fn bench(c: &mut Criterion) {
                 .build()
                 .unwrap();
             g.bench_function(format!("{name}/{threads}_threads"), |b| {
-                b.iter(|| pool.install(|| whole_scenario(policy)))
+                b.iter(|| pool.install(|| whole_scenario(policy)));
             });
         }
     }

@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion's macros generate the undocumented `main` and group functions
 //! One base evaluation (18 poses, both indices) per IK policy.
 //!
 //! `cargo bench -p optimiser --bench station`. Targets on a 2-core machine: ≤ 25 µs with the
@@ -26,7 +27,7 @@ fn bench(c: &mut Criterion) {
         )
         .unwrap();
         g.bench_function(policy.as_str(), |b| {
-            b.iter(|| st.scores(black_box(&base)).unwrap())
+            b.iter(|| st.scores(black_box(&base)).unwrap());
         });
     }
     g.finish();
@@ -38,7 +39,7 @@ fn bench(c: &mut Criterion) {
                 StationOptions::default().with_policy(IkPolicy::Best),
             )
             .unwrap()
-        })
+        });
     });
 }
 

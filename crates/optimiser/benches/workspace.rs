@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion's macros generate the undocumented `main` and group functions
 //! A 5 cm Yoshikawa map of the Panda's reachable box (CAD&A 2023's flange orientation), with the
 //! `seed` redundancy resolution, on every core.
 //!
@@ -13,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("workspace_map");
     g.sample_size(10);
     g.bench_function("panda_5cm_seed", |b| {
-        b.iter(|| build_map(&panda, &spec).unwrap())
+        b.iter(|| build_map(&panda, &spec).unwrap());
     });
     g.finish();
 }

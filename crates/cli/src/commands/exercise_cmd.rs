@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 /// Options of `simulate`.
 #[derive(Debug, Args)]
-pub struct SimulateArgs {
+pub(crate) struct SimulateArgs {
     /// Exercise mode (a cohort runs all three unless given).
     #[arg(long, value_parser = values::named::<Mode>)]
     mode: Option<Mode>,
@@ -128,7 +128,7 @@ fn write_log<T>(
 }
 
 /// Runs `simulate`.
-pub fn simulate(args: &SimulateArgs) -> CliResult<()> {
+pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
     let cfg = config_of(args)?;
     let subject = args.subject.clone();
     cfg.check_stability(&subject).map_err(|e| {
@@ -345,7 +345,7 @@ fn print_cohort(group: &str, summary: &[ModeSummary]) {
 
 /// Options of `report`.
 #[derive(Debug, Args)]
-pub struct ReportArgs {
+pub(crate) struct ReportArgs {
     /// MCAP session logs.
     #[arg(required = true)]
     files: Vec<PathBuf>,
@@ -360,7 +360,7 @@ struct ReportOut {
 }
 
 /// Runs `report`.
-pub fn report(args: &ReportArgs) -> CliResult<()> {
+pub(crate) fn report(args: &ReportArgs) -> CliResult<()> {
     let mut all = Vec::new();
     for f in &args.files {
         let bytes = crate::files::read_bytes(f)?;
@@ -396,7 +396,7 @@ pub fn report(args: &ReportArgs) -> CliResult<()> {
 
 /// Options of `import-rtde`.
 #[derive(Debug, Args)]
-pub struct ImportArgs {
+pub(crate) struct ImportArgs {
     /// The RTDE CSV log (columns timestamp, actual_TCP_pose_0..5, actual_TCP_force_0..5).
     file: PathBuf,
     /// Start point P_i X,Y,Z (m).
@@ -417,7 +417,7 @@ pub struct ImportArgs {
 }
 
 /// Runs `import-rtde`.
-pub fn import_rtde(args: &ImportArgs) -> CliResult<()> {
+pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
     let cfg = ExerciseConfig {
         start: values::exactly::<3>("--start", &args.start)?,
         target: values::exactly::<3>("--target", &args.target)?,

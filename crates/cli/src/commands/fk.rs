@@ -10,7 +10,7 @@ use serde::Serialize;
 
 /// Options of `fk`.
 #[derive(Debug, Args)]
-pub struct FkArgs {
+pub(crate) struct FkArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// Joint values, comma-separated, one per joint: degrees (revolute), metres (prismatic).
@@ -34,7 +34,7 @@ struct FkOutput {
 }
 
 /// Runs `fk`.
-pub fn run(args: &FkArgs) -> CliResult<()> {
+pub(crate) fn run(args: &FkArgs) -> CliResult<()> {
     let sel = args.robot.select()?;
     let chain = &sel.chain;
     let q_deg = values::numbers("--q", &args.q)?;

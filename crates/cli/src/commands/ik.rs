@@ -10,7 +10,7 @@ use serde::Serialize;
 
 /// Options of `ik`.
 #[derive(Debug, Args)]
-pub struct IkArgs {
+pub(crate) struct IkArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// Target position X,Y,Z in metres (world frame).
@@ -53,7 +53,7 @@ struct IkOutput {
 }
 
 /// Runs `ik`.
-pub fn run(args: &IkArgs) -> CliResult<()> {
+pub(crate) fn run(args: &IkArgs) -> CliResult<()> {
     let sel = args.robot.select()?;
     let chain = &sel.chain;
     let position = values::exactly::<3>("--position", &args.position)?;

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 /// Options of `index`.
 #[derive(Debug, Args)]
-pub struct IndexArgs {
+pub(crate) struct IndexArgs {
     /// Robot base position X,Y,Z in metres (patient frame).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     base: String,
@@ -63,7 +63,7 @@ struct IndexOut {
 }
 
 /// Runs `index`.
-pub fn run(args: &IndexArgs) -> CliResult<()> {
+pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let [x, y, z] = values::exactly::<3>("--base", &args.base)?;
     let arm = args.patient.arm()?;
     let robot = load_preset(&args.robot)?;

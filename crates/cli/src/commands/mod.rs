@@ -1,9 +1,9 @@
 //! One module per sub-command.
 
-pub mod exercise_cmd;
-pub mod fk;
-pub mod ik;
-pub mod index;
-pub mod optimise;
-pub mod robots;
-pub mod workspace_cmd;
+pub(crate) mod exercise_cmd;
+pub(crate) mod fk;
+pub(crate) mod ik;
+pub(crate) mod index;
+pub(crate) mod optimise;
+pub(crate) mod robots;
+pub(crate) mod workspace_cmd;

@@ -16,7 +16,7 @@ use std::time::Instant;
 
 /// Options of `optimise`.
 #[derive(Debug, Args)]
-pub struct OptimiseArgs {
+pub(crate) struct OptimiseArgs {
     /// Scenario file (TOML, see data/scenarios/README.md); default: the embedded thesis scenario.
     scenario: Option<PathBuf>,
     /// Override the patient's height (m).
@@ -78,7 +78,7 @@ struct Summary<'a> {
 }
 
 /// Runs `optimise`.
-pub fn run(args: &OptimiseArgs) -> CliResult<()> {
+pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let start = Instant::now();
     let mut scenario = match &args.scenario {
         Some(path) => Scenario::from_file(path),

@@ -13,7 +13,7 @@ struct Row {
 }
 
 /// Lists the presets (and the patient's arm) with DOF, DH kind and source.
-pub fn run(json: bool) -> CliResult<()> {
+pub(crate) fn run(json: bool) -> CliResult<()> {
     let mut rows: Vec<Row> = preset::all()?
         .into_iter()
         .map(|p| Row {

@@ -16,7 +16,7 @@ use std::path::PathBuf;
 
 /// Robot selection and the fixed orientation, shared by `map` and `place`.
 #[derive(Debug, Args)]
-pub struct ArmArgs {
+pub(crate) struct ArmArgs {
     /// Robot preset.
     #[arg(long, default_value = "panda")]
     robot: String,
@@ -117,7 +117,7 @@ fn default_box(chain: &Chain) -> [f64; 6] {
 
 /// Options of `map`.
 #[derive(Debug, Args)]
-pub struct MapArgs {
+pub(crate) struct MapArgs {
     #[command(flatten)]
     arm: ArmArgs,
     /// Box of positions XMIN,XMAX,YMIN,YMAX,ZMIN,ZMAX (m; default: around the robot's reach).
@@ -163,7 +163,7 @@ struct SliceOut {
 }
 
 /// Runs `map`.
-pub fn map(args: &MapArgs) -> CliResult<()> {
+pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     if let Some(dir) = &args.out {
         check_output_dir(dir)?;
     }
@@ -260,7 +260,7 @@ pub fn map(args: &MapArgs) -> CliResult<()> {
 
 /// Options of `place`.
 #[derive(Debug, Args)]
-pub struct PlaceArgs {
+pub(crate) struct PlaceArgs {
     #[command(flatten)]
     arm: ArmArgs,
     /// The abduction arc RADIUS,START_DEG,END_DEG (radius = the patient's arm length, m).
@@ -314,7 +314,7 @@ struct PlaceOut {
 }
 
 /// Runs `place`.
-pub fn place(args: &PlaceArgs) -> CliResult<()> {
+pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     if let Some(dir) = &args.out {
         check_output_dir(dir)?;
     }

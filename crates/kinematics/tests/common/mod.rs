@@ -6,12 +6,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// A deterministic generator for a test.
-pub fn rng(seed: u64) -> ChaCha8Rng {
+pub(crate) fn rng(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }
 
 /// A random configuration within the chain's limits (or ±π for unlimited joints).
-pub fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
+pub(crate) fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
     chain
         .joints()
         .iter()
@@ -29,7 +29,7 @@ pub fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
 }
 
 /// Largest difference between two poses: (position m, rotation-matrix entry).
-pub fn pose_gap(a: &Pose, b: &Pose) -> (f64, f64) {
+pub(crate) fn pose_gap(a: &Pose, b: &Pose) -> (f64, f64) {
     let dp = (a.translation.vector - b.translation.vector).norm();
     let dr = (a.rotation.into_inner() - b.rotation.into_inner()).amax();
     (dp, dr)
