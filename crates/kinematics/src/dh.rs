@@ -11,11 +11,13 @@
 //! `d_i = d + q_i + offset_i` and `θ_i = theta` is fixed.
 
 use crate::{JointKind, Pose, Rotation3, Translation3, Vector3};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 /// Which Denavit–Hartenberg convention a table uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum DhConvention {
     /// Standard (distal) DH: `Rz(θ) Tz(d) Tx(a) Rx(α)`.
     Standard,
@@ -34,7 +36,8 @@ impl DhConvention {
 }
 
 /// One row of a DH table. Lengths in metres, angles in radians.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct DhRow {
     /// Revolute or prismatic.
     pub kind: JointKind,
@@ -95,7 +98,8 @@ impl DhRow {
 }
 
 /// A complete DH description: convention, rows and a fixed flange transform after the last row.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct DhTable {
     /// The convention of every row.
     pub convention: DhConvention,

@@ -9,6 +9,7 @@ use crate::{
     Chain, DhConvention, DhRow, DhTable, Error, JointLimits, Matrix3, Pose, Result, Rotation3,
     Translation3,
 };
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 /// Anthropometric ratios of segment length to body height (thesis Table 5, `arm_dimension`).
@@ -55,8 +56,9 @@ pub const JOINT_NAMES: [&str; 7] = [
 ];
 
 /// Which arm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Side {
     /// The right arm, as modelled in the thesis.
     #[default]
@@ -67,8 +69,9 @@ pub enum Side {
 
 /// Segment lengths of the arm (m), validated: built by [`SegmentLengths::from_height`] or
 /// [`SegmentLengths::new`] (also when deserialised), so every length is in (0, 1.5] m.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "RawLengths")]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "RawLengths"))]
 pub struct SegmentLengths {
     arm: f64,
     forearm: f64,
@@ -77,6 +80,7 @@ pub struct SegmentLengths {
 }
 
 /// The serialised form of [`SegmentLengths`], checked on the way in.
+#[cfg(feature = "serde")]
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLengths {
@@ -86,6 +90,7 @@ struct RawLengths {
     grip_ratio: f64,
 }
 
+#[cfg(feature = "serde")]
 impl TryFrom<RawLengths> for SegmentLengths {
     type Error = Error;
     fn try_from(r: RawLengths) -> Result<Self> {
@@ -180,7 +185,8 @@ impl SegmentLengths {
 }
 
 /// The patient's arm model.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct HumanArm {
     /// Segment lengths.
     pub lengths: SegmentLengths,

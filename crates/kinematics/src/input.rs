@@ -75,6 +75,7 @@ pub fn read_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+#[cfg(feature = "serde")]
 /// Deserialises exactly `N` numbers: a list with more or fewer is an error (a TOML list of
 /// three under a two-value key would otherwise be cut short silently).
 ///
@@ -90,6 +91,7 @@ where
         .map_err(|_| D::Error::custom(format!("expected a list of {N} numbers, got {len}")))
 }
 
+#[cfg(feature = "serde")]
 /// [`exact_array`] for an optional field (`None` when the key is absent; needs
 /// `#[serde(default)]`).
 pub fn exact_array_opt<'de, D, const N: usize>(
@@ -101,6 +103,7 @@ where
     exact_array(d).map(Some)
 }
 
+#[cfg(feature = "presets")]
 /// A TOML parse error of `text` as one line: `line L, column C: message` (the parser's own
 /// text spans several lines with a drawing of the place).
 pub fn toml_error(e: &toml::de::Error, text: &str) -> String {

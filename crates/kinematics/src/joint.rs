@@ -1,11 +1,13 @@
 //! One joint of a serial chain: its fixed origin, axis, kind, offset and limits.
 
 use crate::{Pose, Rotation3, UnitVector3, Vector3};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 /// How a joint moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum JointKind {
     /// Rotation about the joint axis; the joint value is an angle in radians.
     Revolute,
@@ -14,7 +16,8 @@ pub enum JointKind {
 }
 
 /// Closed interval of admissible joint values (radians or metres).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct JointLimits {
     /// Smallest admissible value.
     pub lower: f64,
@@ -48,7 +51,8 @@ impl JointLimits {
 /// moving frame of the previous joint (or of the chain base for the first joint),
 /// where `motion` is a rotation about `axis` (revolute) or a translation along it
 /// (prismatic). Fixed transforms between joints are folded into `origin`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct Joint {
     /// Joint name (from the preset or URDF file).
     pub name: String,

@@ -9,6 +9,11 @@
 //!   closed form of the Universal Robots family ([`ik::ur`]).
 //! * The patient's 7-DOF arm scaled from height ([`human::HumanArm`], thesis `upper_limb_7Dof`).
 //!
+//! Features (all on by default): `serde` (Serialize/Deserialize on the public types),
+//! `presets` (the embedded robot presets, [`preset`]; needs `serde`), `urdf` (URDF import,
+//! [`urdf`]). With `default-features = false` the crate is chains, FK, Jacobians, IK and the
+//! patient's arm on nalgebra alone.
+//!
 //! Units: SI and radians throughout. The nalgebra version used in the public API is
 //! re-exported as [`nalgebra`], so dependants need not pin their own.
 //!
@@ -33,7 +38,9 @@ pub mod human;
 pub mod ik;
 pub mod input;
 mod joint;
+#[cfg(feature = "presets")]
 pub mod preset;
+#[cfg(feature = "urdf")]
 pub mod urdf;
 
 pub use chain::{Chain, MAX_DOF};

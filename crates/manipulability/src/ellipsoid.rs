@@ -3,6 +3,7 @@
 
 use crate::{Matrix3, Matrix6xX, Vector3};
 use nalgebra::{Dyn, Matrix, RawStorage, U3};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 /// Eigenvalues of `M = Jp·Jpᵀ` below `SINGULAR_RTOL · μ_max` count as zero.
@@ -13,8 +14,9 @@ use serde::{Deserialize, Serialize};
 pub const SINGULAR_RTOL: f64 = 1e-12;
 
 /// Velocity or force ellipsoid.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum EllipsoidKind {
     /// The "velocity" ellipsoid (under the chosen [`Convention`]).
     Velocity,
@@ -33,8 +35,9 @@ pub enum EllipsoidKind {
 ///
 /// The thesis's two names are swapped relative to textbooks; outputs say which convention
 /// they use so nobody is misled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Convention {
     /// The thesis's naming (reproduces its tables).
     #[default]
@@ -54,7 +57,8 @@ impl Convention {
 }
 
 /// An ellipsoid centred on the end effector: unit axes and semi-axes, largest first.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct Ellipsoid {
     /// Unit axis directions (world frame), in the order of `semi_axes`.
     pub axes: [Vector3; 3],
@@ -91,7 +95,8 @@ impl Ellipsoid {
 }
 
 /// The velocity and force ellipsoids of one Jacobian (one eigen-decomposition for both).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct EllipsoidPair {
     /// Velocity ellipsoid under the convention used.
     pub velocity: Ellipsoid,

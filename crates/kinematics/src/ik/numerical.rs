@@ -2,11 +2,13 @@
 
 use crate::{Chain, Error, JointKind, Matrix6xX, Pose, Result, Vector3};
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 
 /// What the numerical solver matches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum IkMode {
     /// Position and orientation.
     #[default]
@@ -16,7 +18,8 @@ pub enum IkMode {
 }
 
 /// Settings of [`solve`] (builder-style: start from `IkOptions::default()`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct IkOptions {
     /// Pose or position only.
     pub mode: IkMode,
@@ -86,7 +89,8 @@ impl IkOptions {
 }
 
 /// The answer of [`solve`]: always the best configuration found, converged or not.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct IkSolution {
     /// Joint values (rad / m), within limits when `respect_limits` was set.
     pub q: Vec<f64>,

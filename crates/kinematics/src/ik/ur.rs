@@ -19,6 +19,7 @@
 //! where `s_i = sign(sin α_i)`. Up to 8 solutions.
 
 use crate::{wrap_angle, Chain, DhConvention, DhRow, Error, JointKind, Pose, Result, Vector3};
+#[cfg(feature = "serde")]
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -26,8 +27,9 @@ use std::fmt;
 pub const WRIST_SINGULAR_EPS: f64 = 1e-9;
 
 /// Which of the two shoulder solutions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Shoulder {
     /// Looking down the base z axis from the base axis towards the wrist centre, the shoulder
     /// offset (`D·z1`) points to the left.
@@ -37,8 +39,9 @@ pub enum Shoulder {
 }
 
 /// Which of the two elbow solutions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Elbow {
     /// The elbow lies above the shoulder–wrist line (towards the base's +z).
     Up,
@@ -47,8 +50,9 @@ pub enum Elbow {
 }
 
 /// Which of the two wrist solutions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Wrist {
     /// `sin q5 ≥ 0`.
     NoFlip,
@@ -57,7 +61,8 @@ pub enum Wrist {
 }
 
 /// The branch of one closed-form solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct Branch {
     /// Shoulder side.
     pub shoulder: Shoulder,
@@ -87,7 +92,8 @@ impl fmt::Display for Branch {
 }
 
 /// One closed-form solution.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct UrSolution {
     /// Joint values (rad), each wrapped into (−π, π].
     pub q: [f64; 6],
@@ -98,8 +104,9 @@ pub struct UrSolution {
 }
 
 /// Why a target has fewer than 8 solutions (none of these is an error).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Unreachable {
     /// The wrist centre is closer to the base axis than the shoulder offset `|D|`: no θ1.
     InsideShoulderCylinder,
@@ -110,7 +117,8 @@ pub enum Unreachable {
 }
 
 /// All closed-form solutions for one target.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 pub struct UrIkResult {
     /// The solutions found, up to 8.
     pub solutions: Vec<UrSolution>,
