@@ -129,6 +129,48 @@ impl Default for HumanIkOptions {
     }
 }
 
+/// The `ikcon` residual of a pose: the 12 entries of `(R*ᵀR − I, w·R*ᵀ(p − p*))`, whose
+/// squared norm is the toolbox's cost (docs/models.md §5), with its Jacobian in `q`.
+struct IkconResidual {
+    rt: Matrix3,
+    pt: Vector3,
+    w: f64,
+}
+
+impl IkconResidual {
+    fn new(target: &Pose, w: f64) -> Self {
+        Self {
+            rt: *target.rotation.matrix(),
+            pt: target.translation.vector,
+            w,
+        }
+    }
+
+    /// The residual at the end pose `pose`.
+    fn value(&self, pose: &Pose) -> DVector<f64> {
+        let rr = self.rt.transpose() * pose.rotation.matrix() - Matrix3::identity();
+        let rp = self.rt.transpose() * (pose.translation.vector - self.pt) * self.w;
+        DVector::from_iterator(12, rr.iter().copied().chain(rp.iter().copied()))
+    }
+
+    /// Its Jacobian from the chain's geometric Jacobian `jac` at that pose:
+    /// `d(R*ᵀR)/dq_i = R*ᵀ[ω_i]×R` and `d(w R*ᵀp)/dq_i = w R*ᵀ v_i`.
+    fn jacobian(&self, pose: &Pose, jac: &Matrix6xX) -> DMatrix<f64> {
+        let n = jac.ncols();
+        let mut jr = DMatrix::zeros(12, n);
+        for i in 0..n {
+            let v = Vector3::new(jac[(0, i)], jac[(1, i)], jac[(2, i)]);
+            let om = Vector3::new(jac[(3, i)], jac[(4, i)], jac[(5, i)]);
+            let d_rot = self.rt.transpose() * om.cross_matrix() * pose.rotation.matrix();
+            let d_pos = self.rt.transpose() * v * self.w;
+            for (k, val) in d_rot.iter().chain(d_pos.iter()).enumerate() {
+                jr[(k, i)] = *val;
+            }
+        }
+        jr
+    }
+}
+
 /// [`solve`] with explicit settings.
 pub fn solve_with(
     chain: &Chain,
@@ -142,14 +184,8 @@ pub fn solve_with(
     let mut q = seed.to_vec();
     chain.clamp_to_limits(&mut q);
     let mut jac = Matrix6xX::zeros(n);
-    let rt = *target.rotation.matrix();
-    let pt = target.translation.vector;
-
-    let residual = |pose: &Pose| -> DVector<f64> {
-        let rr = rt.transpose() * pose.rotation.matrix() - Matrix3::identity();
-        let rp = rt.transpose() * (pose.translation.vector - pt) * w;
-        DVector::from_iterator(12, rr.iter().copied().chain(rp.iter().copied()))
-    };
+    let ikcon = IkconResidual::new(target, w);
+    let residual = |pose: &Pose| ikcon.value(pose);
     let mut pose = chain.jacobian_into(&q, &mut jac)?;
     let mut r = residual(&pose);
     let mut cost = r.norm_squared();
@@ -159,17 +195,7 @@ pub fn solve_with(
     let mut stalled = false;
     while iterations < 500 && cost > 1e-24 && !stalled {
         iterations += 1;
-        // Residual Jacobian: d(RtᵀR)/dq_i = Rtᵀ[ω_i]×R, d(w Rtᵀp)/dq_i = w Rtᵀ v_i.
-        let mut jr = DMatrix::zeros(12, n);
-        for i in 0..n {
-            let v = Vector3::new(jac[(0, i)], jac[(1, i)], jac[(2, i)]);
-            let om = Vector3::new(jac[(3, i)], jac[(4, i)], jac[(5, i)]);
-            let d_rot = rt.transpose() * om.cross_matrix() * pose.rotation.matrix();
-            let d_pos = rt.transpose() * v * w;
-            for (k, val) in d_rot.iter().chain(d_pos.iter()).enumerate() {
-                jr[(k, i)] = *val;
-            }
-        }
+        let jr = ikcon.jacobian(&pose, &jac);
         let g = jr.transpose() * &r;
         let jtj = jr.transpose() * &jr;
         // Active set: at a bound with the descent direction (−g) pointing out.
@@ -237,4 +263,42 @@ pub fn solve_with(
         cost,
         iterations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinematics::human::{HumanArm, Side};
+
+    /// The analytic residual Jacobian against central differences of the residual through FK,
+    /// at postures spread over the arm's range (h = 1.70 m).
+    #[test]
+    fn residual_jacobian_matches_central_differences() {
+        let chain = HumanArm::from_height(1.7, Side::Right)
+            .unwrap()
+            .chain()
+            .unwrap();
+        let target = chain.fk(&[0.3, -0.2, 0.1, 1.2, 0.8, 0.1, -0.1]).unwrap();
+        let ikcon = IkconResidual::new(&target, 3.0 / reach(&chain));
+        let mut jac = Matrix6xX::zeros(7);
+        for q in [
+            [0.0, 0.0, 0.0, 1.57, 1.57, 0.0, 0.0],
+            [0.5, -0.8, 0.4, 0.6, 0.9, -0.5, 0.3],
+            [-1.2, 0.7, -0.9, 2.2, 0.2, 1.0, -0.4],
+        ] {
+            let pose = chain.jacobian_into(&q, &mut jac).unwrap();
+            let analytic = ikcon.jacobian(&pose, &jac);
+            let h = 1e-6;
+            for i in 0..7 {
+                let (mut qp, mut qm) = (q, q);
+                qp[i] += h;
+                qm[i] -= h;
+                let d = (ikcon.value(&chain.fk(&qp).unwrap())
+                    - ikcon.value(&chain.fk(&qm).unwrap()))
+                    / (2.0 * h);
+                let err = (d - analytic.column(i)).norm();
+                assert!(err < 1e-8, "q {q:?}, joint {i}: {err:e}");
+            }
+        }
+    }
 }

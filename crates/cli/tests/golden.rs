@@ -1,0 +1,96 @@
+//! Golden outputs: a small session log and the default optimisation's summary, made by
+//! `scripts/make-golden.sh`. A difference means an output changed: if that was meant, run the
+//! script and say why in the commit.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
+}
+
+const GOLDEN_LOG: &[u8] = include_bytes!("golden/session-seed7.mcap");
+const GOLDEN_SUMMARY: &str = include_str!("golden/summary.json");
+
+#[test]
+fn a_session_log_is_byte_for_byte_the_golden_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.mcap");
+    let out = bin()
+        .args([
+            "simulate",
+            "--reps",
+            "1",
+            "--seed",
+            "7",
+            "--log-every",
+            "25",
+            "--out",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&path).unwrap();
+    assert!(
+        bytes == GOLDEN_LOG,
+        "the log differs from tests/golden/session-seed7.mcap"
+    );
+    // And the golden log reads back as a session (the reader agrees with the writer).
+    let log = exercise::log::read_session(GOLDEN_LOG, "golden").unwrap();
+    assert_eq!(log.config.repetitions, 1);
+}
+
+/// Every number of the summary but the elapsed time, to 1e-12 relative (the same pipeline,
+/// whatever the thread count).
+#[test]
+fn the_default_optimisation_summary_matches_the_golden_one() {
+    for threads in ["1", "2"] {
+        let out = bin()
+            .args(["optimise", "--json", "--threads", threads])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut got: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let mut want: serde_json::Value = serde_json::from_str(GOLDEN_SUMMARY).unwrap();
+        got["elapsed_s"] = serde_json::Value::Null;
+        want["elapsed_s"] = serde_json::Value::Null;
+        let mut diffs = Vec::new();
+        compare(&got, &want, "summary", &mut diffs);
+        assert!(diffs.is_empty(), "{threads} thread(s): {diffs:#?}");
+    }
+}
+
+fn compare(a: &serde_json::Value, b: &serde_json::Value, path: &str, diffs: &mut Vec<String>) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            if (x - y).abs() > 1e-12 * x.abs().max(y.abs()).max(1.0) {
+                diffs.push(format!("{path}: {x} != {y}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                compare(p, q, &format!("{path}[{i}]"), diffs);
+            }
+        }
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
+            for (k, p) in x {
+                match y.get(k) {
+                    Some(q) => compare(p, q, &format!("{path}.{k}"), diffs),
+                    None => diffs.push(format!("{path}.{k}: missing in the golden file")),
+                }
+            }
+        }
+        _ if a == b => {}
+        _ => diffs.push(format!("{path}: {a} != {b}")),
+    }
+}
