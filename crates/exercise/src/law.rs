@@ -16,11 +16,21 @@ pub struct Line {
 }
 
 impl Line {
-    /// The line from `start` to `target` (`None` when they coincide).
-    pub fn new(start: Vector3, target: Vector3) -> Option<Self> {
+    /// The line from `start` to `target`.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidConfig`] naming `target` when the points coincide or a
+    /// coordinate is not finite.
+    pub fn new(start: Vector3, target: Vector3) -> crate::Result<Self> {
         let v = target - start;
         let length = v.norm();
-        (length > 0.0 && length.is_finite()).then(|| Self {
+        if !(length > 0.0 && length.is_finite()) {
+            return Err(crate::Error::InvalidConfig {
+                field: "target".into(),
+                reason: format!("P_f must differ from P_i, both finite (|P_f − P_i| = {length})"),
+            });
+        }
+        Ok(Self {
             start,
             target,
             dir: v / length,

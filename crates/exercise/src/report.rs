@@ -46,7 +46,7 @@ pub struct SessionMetrics {
 /// interval to the next logged one (so decimated logs give the same durations). The
 /// trajectory error is recomputed from the positions and the logged `P_i`, `P_f`.
 pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
-    let line = Line::new(log.config.start(), log.config.target());
+    let line = Line::new(log.config.start(), log.config.target()).ok();
     let mut reps: Vec<RepetitionMetrics> = Vec::new();
     let s = &log.samples;
     let mut i = 0;

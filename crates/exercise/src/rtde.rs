@@ -177,10 +177,7 @@ pub fn replay(
             return Err(bad(format!("row {k}: time does not increase")));
         }
     }
-    let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
-        field: "target".into(),
-        reason: "P_f equals P_i".into(),
-    })?;
+    let line = Line::new(config.start(), config.target())?;
     let subject = SubjectParams {
         name: "recorded (RTDE)".into(),
         threshold_n,

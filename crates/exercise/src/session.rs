@@ -124,10 +124,7 @@ pub fn simulate(
 ) -> Result<SessionOutcome> {
     config.validate()?;
     config.check_stability(subject)?;
-    let line = Line::new(config.start(), config.target()).ok_or_else(|| Error::InvalidConfig {
-        field: "target".into(),
-        reason: "P_f equals P_i".into(),
-    })?;
+    let line = Line::new(config.start(), config.target())?;
     let dt = 1.0 / config.rate_hz;
     let mode: Mode = config.mode;
     let mut person = Subject::new(subject.clone(), seed, line);

@@ -81,17 +81,46 @@ pub fn wrap_angle(a: f64) -> f64 {
 /// Builds a pose from a position and a rotation matrix given row by row.
 ///
 /// The rotation is re-orthonormalised (nearest rotation) so that rounded user input is
-/// accepted; `None` when the matrix is singular or far from a rotation (‖RᵀR − I‖ > 1e-3).
-pub fn pose_from_rows(position: [f64; 3], rows: [[f64; 3]; 3]) -> Option<Pose> {
+/// accepted.
+///
+/// # Errors
+/// [`Error::InvalidValue`] naming `position` or `rotation`: a non-finite value, rows that are
+/// not orthonormal (‖RᵀR − I‖ > 1e-3), or a reflection (determinant ≤ 0).
+///
+/// # Examples
+/// ```
+/// let p = kinematics::pose_from_rows([0.1, 0.2, 0.3], [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).unwrap();
+/// assert!((p.translation.vector.z - 0.3).abs() < 1e-15);
+/// assert!(kinematics::pose_from_rows([0.0; 3], [[1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]).is_err());
+/// ```
+pub fn pose_from_rows(position: [f64; 3], rows: [[f64; 3]; 3]) -> Result<Pose> {
+    let bad = |field: &str, reason: &str| {
+        Err(Error::InvalidValue {
+            field: field.into(),
+            reason: reason.into(),
+        })
+    };
     let m = Matrix3::from_fn(|r, c| rows[r][c]);
-    if !m.iter().all(|v| v.is_finite()) || !position.iter().all(|v| v.is_finite()) {
-        return None;
+    if !position.iter().all(|v| v.is_finite()) {
+        return bad("position", "not three finite numbers");
     }
-    if (m.transpose() * m - Matrix3::identity()).norm() > 1e-3 || m.determinant() <= 0.0 {
-        return None;
+    if !m.iter().all(|v| v.is_finite()) {
+        return bad("rotation", "not nine finite numbers");
+    }
+    if (m.transpose() * m - Matrix3::identity()).norm() > 1e-3 {
+        return bad(
+            "rotation",
+            "not a rotation matrix: the rows are not orthonormal",
+        );
+    }
+    if m.determinant() <= 0.0 {
+        return bad(
+            "rotation",
+            "not a rotation matrix: the determinant is not +1 (a reflection)",
+        );
     }
     let rot = Rotation3::from_matrix(&m);
-    Some(Pose::from_parts(
+    Ok(Pose::from_parts(
         Translation3::new(position[0], position[1], position[2]),
         rot,
     ))

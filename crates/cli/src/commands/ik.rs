@@ -64,11 +64,7 @@ pub(crate) fn run(args: &IkArgs) -> CliResult<()> {
         }
         None => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
     };
-    let target = pose_from_rows(position, rows).ok_or_else(|| {
-        CliError::input(
-            "--rotation: not a rotation matrix (rows must be orthonormal, determinant +1)",
-        )
-    })?;
+    let target = pose_from_rows(position, rows).map_err(|e| CliError::input(format!("--{e}")))?;
     let out = if args.all {
         closed_form(chain, &sel.label, &target)?
     } else {

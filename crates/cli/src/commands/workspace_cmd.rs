@@ -79,7 +79,7 @@ impl ArmArgs {
             [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]],
         )
         .map(|p| p.rotation)
-        .ok_or_else(|| CliError::input("--rotation: not a rotation matrix"))
+        .map_err(|e| CliError::input(format!("--{e}")))
     }
 
     fn index(&self) -> CliResult<MapIndex> {
