@@ -25,6 +25,8 @@ pub mod subject;
 
 pub use config::{ExerciseConfig, Mode, Phase};
 pub use error::{Error, Result};
+/// The nalgebra version of the public API ([`Vector3`]), so dependants need not pin their own.
+pub use nalgebra;
 pub use session::Sample;
 
 /// 3-vector, `f64`.

@@ -40,6 +40,7 @@ pub mod input;
 mod joint;
 #[cfg(feature = "presets")]
 pub mod preset;
+mod reach;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 

@@ -2,7 +2,7 @@
 //! gradient against central differences.
 
 use kinematics::{preset, Matrix6xX};
-use optimiser::numerics::toolbox_cost::{reach, PoseCost};
+use optimiser::numerics::toolbox_cost::PoseCost;
 
 /// `PoseCost::value_and_gradient` against central differences of `PoseCost::at_pose` through
 /// FK, on the thesis's UR5e and on the Panda (7 joints), at configurations away from the target.
@@ -12,7 +12,7 @@ fn toolbox_cost_gradient_matches_central_differences() {
         let chain = preset::load(name).unwrap();
         let n = chain.dof();
         let target_q: Vec<f64> = (0..n).map(|i| 0.3 - 0.17 * i as f64).collect();
-        let cost = PoseCost::new(chain.fk(&target_q).unwrap(), reach(&chain));
+        let cost = PoseCost::new(chain.fk(&target_q).unwrap(), chain.toolbox_reach());
         let mut jac = Matrix6xX::zeros(n);
         let mut grad = vec![0.0; n];
         for shift in [0.05, 0.4, 1.1] {

@@ -2,7 +2,7 @@
 
 use kinematics::human::{HumanArm, Side};
 use kinematics::{preset, Vector3};
-use optimiser::numerics::toolbox_cost::{reach, PoseCost};
+use optimiser::numerics::toolbox_cost::PoseCost;
 use optimiser::station::{cloud, postures, IkPolicy, Station, StationOptions};
 
 const TABLE12: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/thesis/table12.csv");
@@ -83,7 +83,7 @@ fn human_ik_reaches_what_the_thesis_reaches() {
         );
         if ["B", "E", "H", "B'", "H'"].contains(&hp.label) {
             assert!(own_gap > 0.01, "{} is out of reach in the thesis", hp.label);
-            let cost = PoseCost::new(hp.target, reach(&chain));
+            let cost = PoseCost::new(hp.target, chain.toolbox_reach());
             let (own_cost, thesis_cost) =
                 (cost.at_pose(&hp.hand), cost.at_pose(&chain.fk(tq).unwrap()));
             assert!(

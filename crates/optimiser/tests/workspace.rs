@@ -34,7 +34,7 @@ fn panda_urdf_written_from_franka_kinematics_equals_the_preset() {
 #[test]
 fn placement_search_recovers_a_synthetic_optimum() {
     let c = Vector3::new(0.23, -0.11, 0.4);
-    let traj = Trajectory::arc(0.2, 0.0, 330.0, 12).unwrap();
+    let traj = Trajectory::arc(0.2, 0.0, 330f64.to_radians(), 12).unwrap();
     let plane = SlicePlane {
         axis: Axis::Z,
         value: 0.4,
@@ -43,7 +43,7 @@ fn placement_search_recovers_a_synthetic_optimum() {
         a: (-0.5, 0.5),
         b: (-0.5, 0.5),
         step: 0.05,
-        beta_step_deg: 30.0,
+        beta_step: 30f64.to_radians(),
         refine: true,
     };
     let bump = |pts: &[Vector3], _: &[Vector3]| {

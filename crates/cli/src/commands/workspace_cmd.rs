@@ -8,7 +8,6 @@ use crate::robot::load_preset;
 use crate::values;
 use clap::Args;
 use kinematics::{pose_from_rows, urdf, Chain, Rotation3};
-use optimiser::station::reach_bound;
 use optimiser::workspace::placement::{self, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::workspace::{build_map, Axis, MapIndex, MapSpec, Redundancy};
 use serde::Serialize;
@@ -110,7 +109,7 @@ impl ArmArgs {
 }
 
 fn default_box(chain: &Chain) -> [f64; 6] {
-    let r = (reach_bound(chain) * 0.75).min(1.5);
+    let r = (chain.reach_bound() * 0.75).min(1.5);
     let b = chain.base().translation.vector;
     [b.x - r, b.x + r, b.y - r, b.y + r, b.z - 0.5 * r, b.z + r]
 }
@@ -324,7 +323,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     let traj = match (&args.arc, &args.waypoints) {
         (Some(t), None) => {
             let [r, s, e] = values::exactly::<3>("--arc", t)?;
-            Trajectory::arc(r, s, e, args.samples).map_err(as_flag)?
+            Trajectory::arc(r, s.to_radians(), e.to_radians(), args.samples).map_err(as_flag)?
         }
         (None, Some(path)) => {
             let text = crate::files::read_text(path)?;
@@ -374,17 +373,17 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
                 a: (v[0], v[1]),
                 b: (v[2], v[3]),
                 step: v[4],
-                beta_step_deg: v[5],
+                beta_step: v[5].to_radians(),
                 refine: true,
             }
         }
         None => {
-            let r = (reach_bound(&chain) * 0.75).min(1.5);
+            let r = (chain.reach_bound() * 0.75).min(1.5);
             PlacementSearch {
                 a: (-r, r),
                 b: (-r, r),
                 step: 0.05,
-                beta_step_deg: 15.0,
+                beta_step: 15f64.to_radians(),
                 refine: true,
             }
         }
@@ -399,7 +398,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     let describe = |e: &placement::EvaluatedPlacement| PlacementOut {
         a: e.scored.placement.a,
         b: e.scored.placement.b,
-        beta_deg: e.scored.placement.beta_deg,
+        beta_deg: e.scored.placement.beta.to_degrees(),
         m_min: e.scored.m_min,
         force_capacity_n: e.force_capacity_n,
     };
@@ -428,7 +427,8 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         let svg = grid_heat_map_svg(&GridPicture {
             title: format!(
                 "{}: m_min by placement (a, b) at the grid's best β = {:.0}° (grey: infeasible)",
-                out.robot, result.best_beta_deg
+                out.robot,
+                result.best_beta.to_degrees()
             ),
             xs: &result.a_values,
             ys: &result.b_values,

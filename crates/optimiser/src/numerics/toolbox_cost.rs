@@ -7,22 +7,6 @@
 
 use kinematics::{Chain, Matrix6xX, Pose, Vector3};
 
-/// The toolbox's `reach` of a chain: `Σ|a| + Σ|d|` of its DH table, or, for a chain not built
-/// from DH, the sum of its joint-origin and flange offsets.
-pub fn reach(chain: &Chain) -> f64 {
-    match chain.dh() {
-        Some(t) => t.rows.iter().map(|r| r.a.abs() + r.d.abs()).sum(),
-        None => {
-            chain
-                .joints()
-                .iter()
-                .map(|j| j.origin.translation.vector.norm())
-                .sum::<f64>()
-                + chain.flange().translation.vector.norm()
-        }
-    }
-}
-
 /// The cost for one target, with the weights fixed.
 #[derive(Debug, Clone, Copy)]
 pub struct PoseCost {

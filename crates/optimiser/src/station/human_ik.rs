@@ -1,6 +1,5 @@
 //! The patient's IK for the cloud (thesis: the toolbox's `ikcon`, docs/models.md §5.1).
 
-use crate::numerics::toolbox_cost::reach;
 use kinematics::nalgebra::{DMatrix, DVector};
 use kinematics::{Chain, Matrix3, Matrix6xX, Pose, Vector3};
 
@@ -62,7 +61,7 @@ pub fn solve_quasi_newton(
     seed: &[f64],
 ) -> kinematics::Result<HumanIkSolution> {
     chain.check_q(seed)?;
-    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, reach(chain));
+    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach());
     let n = chain.dof();
     let mut jac = Matrix6xX::zeros(n);
     let mut failed = None;
@@ -103,7 +102,8 @@ pub fn solve_quasi_newton(
     let pose = chain.fk(&q)?;
     let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
     Ok(HumanIkSolution {
-        cost: crate::numerics::toolbox_cost::PoseCost::new(*target, reach(chain)).at_pose(&pose),
+        cost: crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach())
+            .at_pose(&pose),
         q,
         position_error,
         orientation_error,
@@ -180,7 +180,7 @@ pub fn solve_with(
 ) -> kinematics::Result<HumanIkSolution> {
     chain.check_q(seed)?;
     let n = chain.dof();
-    let w = 3.0 / reach(chain);
+    let w = 3.0 / chain.toolbox_reach();
     let mut q = seed.to_vec();
     chain.clamp_to_limits(&mut q);
     let mut jac = Matrix6xX::zeros(n);
@@ -279,7 +279,7 @@ mod tests {
             .chain()
             .unwrap();
         let target = chain.fk(&[0.3, -0.2, 0.1, 1.2, 0.8, 0.1, -0.1]).unwrap();
-        let ikcon = IkconResidual::new(&target, 3.0 / reach(&chain));
+        let ikcon = IkconResidual::new(&target, 3.0 / chain.toolbox_reach());
         let mut jac = Matrix6xX::zeros(7);
         for q in [
             [0.0, 0.0, 0.0, 1.57, 1.57, 0.0, 0.0],

@@ -16,7 +16,6 @@ pub mod human_ik;
 pub mod postures;
 pub mod robot_ik;
 
-use crate::numerics::toolbox_cost::reach;
 use crate::{Error, Result};
 use kinematics::human::HumanArm;
 use kinematics::ik::ur::{Branch, UrSolver};
@@ -288,10 +287,10 @@ impl Station {
             });
         }
         Ok(Self {
-            robot_reach: reach(&robot),
+            robot_reach: robot.toolbox_reach(),
             // Distances are measured from the base position, the chain's own base (its
             // mounting) is one more fixed offset.
-            reach_bound: reach_bound(&robot) + robot.base().translation.vector.norm(),
+            reach_bound: robot.reach_bound() + robot.base().translation.vector.norm(),
             robot,
             solver,
             poses,
@@ -486,21 +485,6 @@ struct RobotAnswer {
     branch: Option<Branch>,
     /// Velocity and force indices, when the policy already computed them.
     indices: Option<(f64, f64)>,
-}
-
-/// An upper bound on the distance from the base origin to the tool: the sum of every fixed
-/// offset along the chain (a prismatic joint adds its largest travel, infinite if unlimited).
-pub fn reach_bound(chain: &Chain) -> f64 {
-    let mut r = chain.flange().translation.vector.norm() + chain.tool().translation.vector.norm();
-    for j in chain.joints() {
-        r += j.origin.translation.vector.norm();
-        if j.kind == kinematics::JointKind::Prismatic {
-            r += j.limits.map_or(f64::INFINITY, |l| {
-                l.lower.abs().max(l.upper.abs()) + j.offset.abs()
-            });
-        }
-    }
-    r
 }
 
 /// The robot's target for a hand pose: the hand's position, rotation columns `(−o, −n, −a)`.

@@ -1,7 +1,6 @@
 //! Manipulability maps of a robot's workspace for a fixed end-effector orientation (CAD&A 2023
 //! §2, docs/models.md §8): IK at every point of a 3-D grid, the index there, slices of the map.
 
-use crate::station::reach_bound;
 use crate::Result;
 use kinematics::ik::{self, ur::UrSolver, IkOptions};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
@@ -312,7 +311,7 @@ impl WorkspaceMap {
 pub struct PointSolver<'a> {
     chain: &'a Chain,
     closed_form: Option<UrSolver>,
-    /// Spheres `(centre, radius)` outside which the tool cannot be (see [`reach_spheres`]).
+    /// Spheres `(centre, radius)` outside which the tool cannot be (see [`Chain::reach_spheres`]).
     spheres: Vec<(Vector3, f64)>,
     options: IkOptions,
     default_seed: Vec<f64>,
@@ -330,7 +329,7 @@ impl<'a> PointSolver<'a> {
         Self {
             chain,
             closed_form: UrSolver::new(chain).ok(),
-            spheres: reach_spheres(chain),
+            spheres: chain.reach_spheres(),
             options: IkOptions::default()
                 .with_tolerances(1e-6, 1e-6)
                 .with_max_iterations(60)
@@ -373,50 +372,6 @@ impl<'a> PointSolver<'a> {
         let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
         s.converged.then_some(s.q)
     }
-}
-
-/// Spheres that bound the tool's position: around the base (radius [`reach_bound`]) and around
-/// each of the first joints' origins that no earlier joint moves (joint 2 of a Panda or a UR
-/// arm sits on joint 1's axis), with the sum of the offsets after it as radius.
-///
-/// A point outside any sphere is unreachable whatever the configuration; the map skips its IK.
-pub fn reach_spheres(chain: &Chain) -> Vec<(Vector3, f64)> {
-    let mut out = vec![(chain.base().translation.vector, reach_bound(chain))];
-    let n = chain.dof();
-    let tail = chain.flange().translation.vector.norm() + chain.tool().translation.vector.norm();
-    if chain
-        .joints()
-        .iter()
-        .any(|j| j.kind == kinematics::JointKind::Prismatic)
-    {
-        return out;
-    }
-    let configs: Vec<Vec<f64>> = (0..6)
-        .map(|k| {
-            (0..n)
-                .map(|i| ((k * 31 + i * 7) as f64 * 0.61).sin() * 2.5)
-                .collect()
-        })
-        .collect();
-    let frames: Vec<Vec<Pose>> = configs
-        .iter()
-        .filter_map(|q| chain.link_frames(q).ok())
-        .collect();
-    for k in 1..n.min(4) {
-        let c = frames[0][k + 1].translation.vector;
-        if frames
-            .iter()
-            .all(|f| (f[k + 1].translation.vector - c).norm() < 1e-12)
-        {
-            let r: f64 = chain.joints()[k + 1..]
-                .iter()
-                .map(|j| j.origin.translation.vector.norm())
-                .sum::<f64>()
-                + tail;
-            out.push((c, r + 1e-9));
-        }
-    }
-    out
 }
 
 fn dist2(a: &[f64], b: &[f64]) -> f64 {

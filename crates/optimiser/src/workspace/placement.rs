@@ -8,6 +8,7 @@ use crate::workspace::map::Axis;
 use crate::{Error, Result};
 use kinematics::Vector3;
 use serde::Serialize;
+use std::f64::consts::TAU;
 
 /// Most samples of one trajectory.
 pub const MAX_SAMPLES: usize = 10_000;
@@ -26,9 +27,9 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// The shoulder-abduction arc: centre at the origin, `radius` (the arm's length), from
-    /// `start_deg` to `end_deg` (degrees: the arc is described as a clinician states it),
-    /// `samples` points, 2–[`MAX_SAMPLES`].
+    /// The shoulder-abduction arc: centre at the origin, `radius` (the arm's length, m), from
+    /// angle `start` to `end` (radians, from the slice's first axis), `samples` points,
+    /// 2–[`MAX_SAMPLES`].
     ///
     /// # Errors
     /// [`Error::InvalidInput`] naming `arc` or `samples` for a radius that is not positive,
@@ -36,11 +37,12 @@ impl Trajectory {
     ///
     /// # Examples
     /// ```
-    /// let arc = optimiser::workspace::placement::Trajectory::arc(0.6, 0.0, 90.0, 19).unwrap();
+    /// use std::f64::consts::FRAC_PI_2;
+    /// let arc = optimiser::workspace::placement::Trajectory::arc(0.6, 0.0, FRAC_PI_2, 19).unwrap();
     /// assert_eq!(arc.points.len(), 19);
     /// assert!(optimiser::workspace::placement::Trajectory::arc(0.6, 0.0, 0.0, 19).is_err());
     /// ```
-    pub fn arc(radius: f64, start_deg: f64, end_deg: f64, samples: usize) -> Result<Self> {
+    pub fn arc(radius: f64, start: f64, end: f64, samples: usize) -> Result<Self> {
         let bad = |field: &str, reason: String| {
             Err(Error::InvalidInput {
                 field: field.into(),
@@ -50,20 +52,19 @@ impl Trajectory {
         if !(radius.is_finite() && radius > 0.0) {
             return bad("arc", format!("radius {radius} must be a positive number"));
         }
-        if !(start_deg.is_finite() && end_deg.is_finite() && start_deg != end_deg) {
+        if !(start.is_finite() && end.is_finite() && start != end) {
             return bad(
                 "arc",
-                format!("start {start_deg}° and end {end_deg}° must be finite and differ"),
+                format!("start {start} rad and end {end} rad must be finite and differ"),
             );
         }
         if !(2..=MAX_SAMPLES).contains(&samples) {
             return bad("samples", format!("{samples} is outside 2–{MAX_SAMPLES}"));
         }
-        let sign = (end_deg - start_deg).signum();
+        let sign = (end - start).signum();
         let (mut points, mut tangents) = (Vec::new(), Vec::new());
         for k in 0..samples {
-            let a =
-                (start_deg + (end_deg - start_deg) * k as f64 / (samples - 1) as f64).to_radians();
+            let a = start + (end - start) * k as f64 / (samples - 1) as f64;
             points.push([radius * a.cos(), radius * a.sin()]);
             tangents.push([-sign * a.sin(), sign * a.cos()]);
         }
@@ -196,14 +197,14 @@ pub struct Placement {
     pub a: f64,
     /// Second plane coordinate (m).
     pub b: f64,
-    /// Rotation (degrees).
-    pub beta_deg: f64,
+    /// Rotation about the slice's normal (rad), in [0, 2π).
+    pub beta: f64,
 }
 
 impl Placement {
     /// The placed samples and tangents in 3-D.
     pub fn apply(&self, traj: &Trajectory, plane: &SlicePlane) -> (Vec<Vector3>, Vec<Vector3>) {
-        let (s, c) = self.beta_deg.to_radians().sin_cos();
+        let (s, c) = self.beta.sin_cos();
         let rot = |p: [f64; 2]| [c * p[0] - s * p[1], s * p[0] + c * p[1]];
         let pts = traj.points.iter().map(|p| {
             let r = rot(*p);
@@ -226,8 +227,8 @@ pub struct PlacementSearch {
     pub b: (f64, f64),
     /// Step of `a` and `b` (m).
     pub step: f64,
-    /// Step of β (degrees), over [0, 360).
-    pub beta_step_deg: f64,
+    /// Step of β (rad), over [0, 2π).
+    pub beta_step: f64,
     /// Refine the best grid placement with Nelder–Mead.
     pub refine: bool,
 }
@@ -252,8 +253,8 @@ pub struct PlacementResult {
     pub feasible: usize,
     /// Grid placements tried.
     pub tried: usize,
-    /// The best grid placement's β (degrees), the β of `best_beta_map`.
-    pub best_beta_deg: f64,
+    /// The best grid placement's β (rad), the β of `best_beta_map`.
+    pub best_beta: f64,
     /// `m_min` over the `(a, b)` grid for the best β (row-major in `a`, `None` = infeasible).
     pub best_beta_map: Vec<Option<f64>>,
     /// `a` values of that map.
@@ -283,14 +284,14 @@ where
     F: Fn(&[Vector3], &[Vector3]) -> Option<f64> + Sync,
 {
     use rayon::prelude::*;
-    let b = spec.beta_step_deg;
-    if !(b.is_finite() && b > 0.0 && b <= 360.0) {
+    let b = spec.beta_step;
+    if !(b.is_finite() && b > 0.0 && b <= TAU) {
         return Err(Error::InvalidInput {
             field: "search beta step".into(),
-            reason: format!("{b}° must be in (0°, 360°]"),
+            reason: format!("{:?}° must be in (0°, 360°]", b.to_degrees()),
         });
     }
-    let nb = (360.0 / spec.beta_step_deg).round().max(1.0) as usize;
+    let nb = (TAU / spec.beta_step).round().max(1.0) as usize;
     let count = |field: &str, (lo, hi): (f64, f64)| {
         crate::numerics::steps::count((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
@@ -310,12 +311,12 @@ where
         crate::numerics::steps::axis((field, "search step"), lo, hi, spec.step, MAX_PLACEMENTS)
     };
     let (av, bv) = (axis("search a", spec.a)?, axis("search b", spec.b)?);
-    let betas: Vec<f64> = (0..nb).map(|k| k as f64 * spec.beta_step_deg).collect();
+    let betas: Vec<f64> = (0..nb).map(|k| k as f64 * spec.beta_step).collect();
     let mut all: Vec<Placement> = Vec::with_capacity(betas.len() * av.len() * bv.len());
-    for &beta_deg in &betas {
+    for &beta in &betas {
         for &a in &av {
             for &b in &bv {
-                all.push(Placement { a, b, beta_deg });
+                all.push(Placement { a, b, beta });
             }
         }
     }
@@ -354,11 +355,11 @@ where
             let p = Placement {
                 a: x[0],
                 b: x[1],
-                beta_deg: x[2],
+                beta: x[2],
             };
             eval(&p).map_or(f64::INFINITY, |m| -m)
         };
-        let start = [best.placement.a, best.placement.b, best.placement.beta_deg];
+        let start = [best.placement.a, best.placement.b, best.placement.beta];
         let opts = NelderMeadOptions {
             x_tolerance: 1e-4,
             f_tolerance: 1e-6,
@@ -370,7 +371,7 @@ where
                 placement: Placement {
                     a: r.x[0],
                     b: r.x[1],
-                    beta_deg: r.x[2].rem_euclid(360.0),
+                    beta: r.x[2].rem_euclid(TAU),
                 },
                 m_min: -r.f,
             };
@@ -379,7 +380,7 @@ where
     let kb = ib / (av.len() * bv.len());
     let best_beta_map = scores[kb * av.len() * bv.len()..(kb + 1) * av.len() * bv.len()].to_vec();
     Ok(Some(PlacementResult {
-        best_beta_deg: all[ib].beta_deg,
+        best_beta: all[ib].beta,
         best,
         worst: ScoredPlacement {
             placement: all[iw],
