@@ -23,7 +23,7 @@ pub use ellipsoid::{Convention, Ellipsoid, EllipsoidKind, EllipsoidPair, SINGULA
 pub use index::alignment_index;
 pub use measures::{
     force_capacity, force_capacity_general, inverse_condition_number, yoshikawa, yoshikawa_general,
-    yoshikawa_translational,
+    yoshikawa_translational, MeasureError,
 };
 
 pub use nalgebra;

@@ -39,21 +39,61 @@ pub fn inverse_condition_number(j: &Matrix6xX) -> f64 {
     }
 }
 
+/// Why a force capacity cannot be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum MeasureError {
+    /// The force direction is zero or not finite.
+    InvalidDirection,
+    /// One torque limit per joint (or one direction entry per task row) is needed.
+    LengthMismatch {
+        /// What the Jacobian needs.
+        expected: usize,
+        /// What was given.
+        got: usize,
+    },
+}
+
+impl std::fmt::Display for MeasureError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MeasureError::InvalidDirection => {
+                f.write_str("the force direction must be a non-zero finite vector")
+            }
+            MeasureError::LengthMismatch { expected, got } => {
+                write!(f, "expected {expected} values, got {got}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for MeasureError {}
+
 /// Static force capacity along a unit direction `d`: the largest force along `d` the arm can
 /// resist before a joint reaches its torque limit, `min_i τ_max,i / |(Jpᵀ d)_i|` (no gravity).
 ///
 /// # Arguments
 /// * `j` — 6 × n geometric Jacobian; its translational rows are used.
-/// * `d` — direction (normalised here; a zero vector gives 0).
+/// * `d` — direction (normalised here).
 /// * `tau_max` — one positive torque limit per joint (N·m).
 ///
 /// # Returns
 /// Newtons; `f64::INFINITY` when no joint feels a force along `d` (a singular direction in
-/// which the structure alone holds the load), 0 for a zero direction or a length mismatch.
-pub fn force_capacity(j: &Matrix6xX, d: &Vector3, tau_max: &[f64]) -> f64 {
+/// which the structure alone holds the load).
+///
+/// # Errors
+/// [`MeasureError::InvalidDirection`] for a zero or non-finite `d`,
+/// [`MeasureError::LengthMismatch`] unless `tau_max` has one entry per joint.
+pub fn force_capacity(j: &Matrix6xX, d: &Vector3, tau_max: &[f64]) -> Result<f64, MeasureError> {
     let n = d.norm();
-    if n.is_nan() || n <= 0.0 || tau_max.len() != j.ncols() {
-        return 0.0;
+    if !(n.is_finite() && n > 0.0) {
+        return Err(MeasureError::InvalidDirection);
+    }
+    if tau_max.len() != j.ncols() {
+        return Err(MeasureError::LengthMismatch {
+            expected: j.ncols(),
+            got: tau_max.len(),
+        });
     }
     let d = d / n;
     let mut best = f64::INFINITY;
@@ -63,7 +103,7 @@ pub fn force_capacity(j: &Matrix6xX, d: &Vector3, tau_max: &[f64]) -> f64 {
             best = best.min(t / load);
         }
     }
-    best
+    Ok(best)
 }
 
 /// Yoshikawa's index of any m × n Jacobian, `sqrt(det(J Jᵀ))` (0 when n < m).
@@ -77,21 +117,26 @@ pub fn yoshikawa_general(j: &nalgebra::DMatrix<f64>) -> f64 {
 }
 
 /// [`force_capacity`] for any Jacobian whose rows are the task directions (`d` has one entry
-/// per row): `min_i τ_max,i / |(Jᵀ d)_i|`.
+/// per row): `min_i τ_max,i / |(Jᵀ d)_i|`, with the same errors.
 pub fn force_capacity_general(
     j: &nalgebra::DMatrix<f64>,
     d: &nalgebra::DVector<f64>,
     tau_max: &[f64],
-) -> f64 {
+) -> Result<f64, MeasureError> {
     let n = d.norm();
-    if n.is_nan() || n <= 0.0 || tau_max.len() != j.ncols() || d.len() != j.nrows() {
-        return 0.0;
+    if !(n.is_finite() && n > 0.0) {
+        return Err(MeasureError::InvalidDirection);
+    }
+    for (expected, got) in [(j.ncols(), tau_max.len()), (j.nrows(), d.len())] {
+        if expected != got {
+            return Err(MeasureError::LengthMismatch { expected, got });
+        }
     }
     let load = j.transpose() * (d / n);
-    tau_max
+    Ok(tau_max
         .iter()
         .zip(load.iter())
         .filter(|(_, l)| l.abs() > 0.0)
         .map(|(t, l)| t / l.abs())
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min))
 }

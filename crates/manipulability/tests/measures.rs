@@ -34,8 +34,11 @@ fn force_capacity_of_a_two_link_arm_by_hand() {
     let (l1, l2) = (0.4, 0.3);
     let j = two_link(l1, l2, 0.0, std::f64::consts::FRAC_PI_2);
     let tau = [10.0, 4.0];
-    let fx = force_capacity_general(&j, &DVector::from_vec(vec![1.0, 0.0]), &tau);
+    let fx = force_capacity_general(&j, &DVector::from_vec(vec![1.0, 0.0]), &tau).unwrap();
     assert!((fx - 4.0 / l2).abs() < 1e-9, "{fx}");
-    let fy = force_capacity_general(&j, &DVector::from_vec(vec![0.0, 2.0]), &tau);
+    let fy = force_capacity_general(&j, &DVector::from_vec(vec![0.0, 2.0]), &tau).unwrap();
+    // A zero direction or a missing torque limit is an error, not a number.
+    assert!(force_capacity_general(&j, &DVector::from_vec(vec![0.0, 0.0]), &tau).is_err());
+    assert!(force_capacity_general(&j, &DVector::from_vec(vec![1.0, 0.0]), &tau[..1]).is_err());
     assert!((fy - 10.0 / l1).abs() < 1e-9, "{fy}");
 }

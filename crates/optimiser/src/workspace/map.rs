@@ -138,12 +138,14 @@ impl MapIndex {
                     .iter()
                     .map(|j| j.max_effort.unwrap_or(f64::INFINITY))
                     .collect();
-                let f = force_capacity(jac, &Vector3::from(*d), &tau);
-                if f.is_finite() {
-                    f
-                } else {
-                    f64::MAX
-                }
+                // +∞ where no joint carries the load (the structure holds it): an honest
+                // value, refused by the finite-only writers rather than written as a number.
+                force_capacity(jac, &Vector3::from(*d), &tau).map_err(|e| {
+                    crate::Error::InvalidInput {
+                        field: "direction".into(),
+                        reason: e.to_string(),
+                    }
+                })?
             }
         })
     }
@@ -561,6 +563,16 @@ pub fn path_indices(
 
 /// The smallest force capacity along the path's tangents (N), for configurations `qs`.
 pub fn path_force_capacity(chain: &Chain, qs: &[Vec<f64>], tangents: &[Vector3]) -> Result<f64> {
+    if qs.is_empty() || qs.len() != tangents.len() {
+        return Err(crate::Error::InvalidInput {
+            field: "path".into(),
+            reason: format!(
+                "{} configurations for {} tangents; one per sample, at least one",
+                qs.len(),
+                tangents.len()
+            ),
+        });
+    }
     let mut jac = Matrix6xX::zeros(chain.dof());
     let mut worst = f64::INFINITY;
     for (q, t) in qs.iter().zip(tangents) {
