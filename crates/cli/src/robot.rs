@@ -7,27 +7,66 @@ use kinematics::human::{HumanArm, SegmentLengths, Side};
 use kinematics::{preset, urdf, Chain, JointKind, Pose, Translation3};
 use std::path::PathBuf;
 
-/// Options that select a robot or the patient's arm.
+/// Where a robot chain comes from: a preset, or a URDF file between two links (shared by
+/// every command that takes a robot).
 #[derive(Debug, Args)]
-pub(crate) struct RobotArgs {
-    /// Preset name (see `rehab-layout robots`), or `human` for the patient's arm.
-    #[arg(long, default_value = "ur5e-thesis")]
-    pub robot: String,
+pub(crate) struct ChainArgs {
+    /// Preset name (see `rehab-layout robots`; fk and ik also take `human`, the patient's
+    /// arm). Default: ur5e-thesis for fk and ik, panda for map and place.
+    #[arg(long)]
+    pub(crate) robot: Option<String>,
     /// Load the chain from a URDF file instead of a preset (needs --base-link and --tip-link).
     #[arg(long, value_name = "FILE", conflicts_with = "robot")]
-    pub urdf: Option<PathBuf>,
+    pub(crate) urdf: Option<PathBuf>,
     /// Root link of the chain in the URDF file.
     #[arg(long, requires = "urdf")]
-    pub base_link: Option<String>,
+    pub(crate) base_link: Option<String>,
     /// Tip link of the chain in the URDF file.
     #[arg(long, requires = "urdf")]
-    pub tip_link: Option<String>,
+    pub(crate) tip_link: Option<String>,
+}
+
+impl ChainArgs {
+    /// The preset name asked for, or `default`.
+    pub(crate) fn preset_name<'a>(&'a self, default: &'a str) -> &'a str {
+        self.robot.as_deref().unwrap_or(default)
+    }
+
+    /// The URDF chain when `--urdf` is given.
+    pub(crate) fn urdf_chain(&self) -> CliResult<Option<(Chain, String)>> {
+        let Some(path) = &self.urdf else {
+            return Ok(None);
+        };
+        let (Some(root), Some(tip)) = (&self.base_link, &self.tip_link) else {
+            return Err(CliError::input("--urdf needs --base-link and --tip-link"));
+        };
+        let chain = urdf::load_file(path, root, tip)?;
+        Ok(Some((chain, format!("{} ({tip})", path.display()))))
+    }
+
+    /// The chain: the URDF file's, or the preset (`default` when --robot is omitted).
+    pub(crate) fn chain(&self, default: &str) -> CliResult<Chain> {
+        match self.urdf_chain()? {
+            Some((chain, _)) => Ok(chain),
+            None => load_preset(self.preset_name(default)),
+        }
+    }
+}
+
+/// Options that select a robot or the patient's arm (fk, ik).
+#[derive(Debug, Args)]
+pub(crate) struct RobotArgs {
     #[command(flatten)]
-    pub patient: PatientArgs,
+    pub(crate) source: ChainArgs,
+    #[command(flatten)]
+    pub(crate) patient: PatientArgs,
     /// Base position X,Y,Z in metres (world frame); the preset's mounting rotation is kept.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    pub base: Option<String>,
+    pub(crate) base: Option<String>,
 }
+
+/// The preset fk and ik use without --robot.
+const FK_IK_DEFAULT_ROBOT: &str = "ur5e-thesis";
 
 /// Options that describe the patient.
 #[derive(Debug, Args)]
@@ -118,27 +157,24 @@ pub(crate) struct Selected {
 impl RobotArgs {
     /// Builds the chain the options describe.
     pub(crate) fn select(&self) -> CliResult<Selected> {
-        let (mut chain, label) = if let Some(path) = &self.urdf {
-            let (Some(root), Some(tip)) = (&self.base_link, &self.tip_link) else {
-                return Err(CliError::input("--urdf needs --base-link and --tip-link"));
-            };
-            let chain = urdf::load_file(path, root, tip)?;
-            (chain, format!("{} ({})", path.display(), tip))
-        } else if self.robot == "human" {
+        let name = self.source.preset_name(FK_IK_DEFAULT_ROBOT);
+        let human = self.source.urdf.is_none() && name == "human";
+        let (mut chain, label) = if let Some(found) = self.source.urdf_chain()? {
+            found
+        } else if human {
             let arm = self.patient.arm()?;
             (
                 arm.chain()?,
                 format!("human ({:?} arm)", arm.side).to_lowercase(),
             )
         } else {
-            (load_preset(&self.robot)?, self.robot.clone())
+            (load_preset(name)?, name.to_string())
         };
         if let Some(text) = &self.base {
             let [x, y, z] = values::exactly::<3>("--base", text)?;
             let rot = chain.base().rotation;
             chain.set_base(Pose::from_parts(Translation3::new(x, y, z), rot));
         }
-        let human = self.urdf.is_none() && self.robot == "human";
         Ok(Selected {
             chain,
             label,

@@ -4,10 +4,10 @@
 use crate::error::{as_flag, CliError, CliResult};
 use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{grid_heat_map_svg, GridPicture};
-use crate::robot::load_preset;
+use crate::robot::ChainArgs;
 use crate::values;
 use clap::Args;
-use kinematics::{pose_from_rows, urdf, Chain, Rotation3};
+use kinematics::{pose_from_rows, Chain, Rotation3};
 use optimiser::workspace::placement::{self, PlacementSearch, SlicePlane, Trajectory};
 use optimiser::workspace::{build_map, Axis, MapIndex, MapSpec, Redundancy};
 use serde::Serialize;
@@ -16,18 +16,9 @@ use std::path::PathBuf;
 /// Robot selection and the fixed orientation, shared by `map` and `place`.
 #[derive(Debug, Args)]
 pub(crate) struct ArmArgs {
-    /// Robot preset.
-    #[arg(long, default_value = "panda")]
-    robot: String,
-    /// Load the robot from a URDF file instead (with --base-link and --tip-link).
-    #[arg(long, value_name = "FILE")]
-    urdf: Option<PathBuf>,
-    /// Root link in the URDF.
-    #[arg(long, requires = "urdf")]
-    base_link: Option<String>,
-    /// Tip link in the URDF.
-    #[arg(long, requires = "urdf")]
-    tip_link: Option<String>,
+    /// The robot (default preset: panda).
+    #[command(flatten)]
+    source: ChainArgs,
     /// Fixed end-effector rotation, row by row (default: CAD&A 2023's rows (0,0,1), (0,1,0), (-1,0,0)).
     #[arg(long, value_name = "R11,...,R33", allow_hyphen_values = true)]
     rotation: Option<String>,
@@ -57,15 +48,7 @@ pub(crate) struct ArmArgs {
 
 impl ArmArgs {
     fn chain(&self) -> CliResult<Chain> {
-        match &self.urdf {
-            Some(path) => {
-                let (Some(b), Some(t)) = (&self.base_link, &self.tip_link) else {
-                    return Err(CliError::input("--urdf needs --base-link and --tip-link"));
-                };
-                Ok(urdf::load_file(path, b, t)?)
-            }
-            None => load_preset(&self.robot),
-        }
+        self.source.chain("panda")
     }
 
     fn rotation(&self) -> CliResult<Rotation3> {
