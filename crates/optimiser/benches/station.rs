@@ -7,7 +7,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use kinematics::human::{HumanArm, Side};
 use kinematics::{preset, Vector3};
-use optimiser::station::{IkPolicy, Station, StationOptions};
+use optimiser::station::{HumanIkMethod, IkPolicy, Station, StationOptions};
 
 fn bench(c: &mut Criterion) {
     let arm = HumanArm::from_height(1.70, Side::Right).unwrap();
@@ -31,16 +31,23 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
-    c.bench_function("human_ik_cloud_h170", |b| {
-        b.iter(|| {
-            Station::new(
-                &arm,
-                robot.clone(),
-                StationOptions::default().with_policy(IkPolicy::Best),
-            )
-            .unwrap()
+    // The patient's IK for the 18 poses, by method (a station with the `best` policy, so the
+    // robot side costs nothing).
+    for method in [HumanIkMethod::Reach, HumanIkMethod::Thesis] {
+        c.bench_function(&format!("human_ik_cloud_h170_{}", method.as_str()), |b| {
+            b.iter(|| {
+                Station::new(
+                    &arm,
+                    robot.clone(),
+                    StationOptions {
+                        human_ik: method,
+                        ..StationOptions::default().with_policy(IkPolicy::Best)
+                    },
+                )
+                .unwrap()
+            });
         });
-    });
+    }
 }
 
 criterion_group!(benches, bench);

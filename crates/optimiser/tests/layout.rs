@@ -18,12 +18,14 @@ fn objective<'a>(
     plane: &str,
     name: &str,
 ) -> &'a optimiser::layout::ObjectiveResult {
+    let objective = match name {
+        "velocity" => optimiser::station::Objective::Velocity,
+        _ => optimiser::station::Objective::Force,
+    };
     r.iter()
         .find(|p| p.map.plane.name == plane)
         .unwrap()
-        .objectives
-        .iter()
-        .find(|o| o.name == name)
+        .objective(objective)
         .unwrap()
 }
 

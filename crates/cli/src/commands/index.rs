@@ -6,7 +6,7 @@ use crate::values;
 use clap::Args;
 use kinematics::Vector3;
 use manipulability::Convention;
-use optimiser::station::{postures, IkPolicy, Station, StationOptions};
+use optimiser::station::{postures, HumanIkMethod, IkPolicy, Station, StationOptions};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -25,6 +25,11 @@ pub(crate) struct IndexArgs {
     /// for example data/thesis/table12.csv; default: solve the patient's IK.
     #[arg(long, value_name = "FILE.csv")]
     human_q: Option<PathBuf>,
+    /// How the patient's IK is solved (docs/models.md §5.1): reach (quasi-Newton and
+    /// Levenberg–Marquardt with retries: closes more poses) or thesis (bounded SQP from q0, the
+    /// thesis's kind of solver: its postures at 15 of 18 poses). Ignored with --human-q.
+    #[arg(long, value_parser = values::named::<HumanIkMethod>, default_value = "reach")]
+    human_ik: HumanIkMethod,
     /// Robot branch policy (docs/models.md §5.3): seeded (the thesis's local solve from
     /// q0_ur = [0,-90,0,0,-90,0] deg, fminunc-like), nearest (the closed-form branch nearest
     /// q0_ur), best (the branch that maximises the pose's mean index), limits (best among the
@@ -58,6 +63,8 @@ struct IndexOut {
     force: f64,
     convention: &'static str,
     ik_policy: &'static str,
+    /// `thesis`, `reach`, or `postures` (read from --human-q).
+    human_ik: &'static str,
     base: [f64; 3],
     poses: Vec<PoseOut>,
 }
@@ -67,9 +74,12 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let [x, y, z] = values::exactly::<3>("--base", &args.base)?;
     let arm = args.patient.arm()?;
     let robot = load_preset(&args.robot)?;
-    let options = StationOptions::default()
-        .with_policy(args.ik_policy)
-        .with_convention(args.convention);
+    let options = StationOptions {
+        human_ik: args.human_ik,
+        ..StationOptions::default()
+            .with_policy(args.ik_policy)
+            .with_convention(args.convention)
+    };
     let station = match &args.human_q {
         Some(path) => {
             let q = postures::read_csv(path, &arm.chain()?)
@@ -87,6 +97,11 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         force: eval.scores.force,
         convention: options.convention.as_str(),
         ik_policy: options.ik_policy.as_str(),
+        human_ik: if args.human_q.is_some() {
+            "postures"
+        } else {
+            options.human_ik.as_str()
+        },
         base: [x, y, z],
         poses: eval
             .poses
@@ -108,12 +123,13 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         return crate::output::print_json(&out);
     }
     println!(
-        "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; policy {}; convention {}",
+        "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; patient IK {}; policy {}; convention {}",
         args.robot,
         format!("{:?}", arm.side).to_lowercase(),
         arm.lengths.arm(),
         arm.lengths.forearm(),
         arm.lengths.hand(),
+        out.human_ik,
         out.ik_policy,
         out.convention
     );

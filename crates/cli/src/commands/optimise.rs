@@ -8,6 +8,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::scenario::Scenario;
 use optimiser::layout::{self, LayoutProblem, Optimum, PlaneResult};
+use optimiser::station::Objective;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -25,6 +26,10 @@ pub(crate) struct OptimiseArgs {
     /// Override the robot preset.
     #[arg(long)]
     robot: Option<String>,
+    /// Override how the patient's IK is solved: reach (the default; closes more poses) or
+    /// thesis (bounded SQP from q0, the thesis's kind of solver).
+    #[arg(long, value_parser = crate::values::named::<optimiser::station::HumanIkMethod>)]
+    human_ik: Option<optimiser::station::HumanIkMethod>,
     /// Override the robot branch policy.
     #[arg(long, value_parser = crate::values::named::<optimiser::station::IkPolicy>)]
     ik_policy: Option<optimiser::station::IkPolicy>,
@@ -91,6 +96,9 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     }
     if let Some(r) = &args.robot {
         scenario.robot.preset = r.clone();
+    }
+    if let Some(m) = args.human_ik {
+        scenario.station.human_ik = m;
     }
     if let Some(p) = args.ik_policy {
         scenario.station.ik_policy = p;
@@ -164,11 +172,12 @@ fn plane_out(p: &PlaneResult) -> PlaneOut {
 
 fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
     println!(
-        "scenario {}: patient {:.2} m ({} arm), robot {}, policy {}, convention {}",
+        "scenario {}: patient {:.2} m ({} arm), robot {}, patient IK {}, policy {}, convention {}",
         scenario.name,
         scenario.patient.height,
         format!("{:?}", scenario.patient.side).to_lowercase(),
         scenario.robot.preset,
+        scenario.station.human_ik.as_str(),
         scenario.station.ik_policy.as_str(),
         scenario.station.convention.as_str()
     );
@@ -216,8 +225,11 @@ fn write_outputs(
             .to_csv()
             .map_err(|e| CliError::failure(format!("{name}: {e}; nothing written")))?;
         out.write(&name, csv.as_bytes())?;
-        for index in ["velocity", "force"] {
-            let opt = p.objectives.iter().find(|o| o.name == index);
+        for (index, objective) in [
+            ("velocity", Objective::Velocity),
+            ("force", Objective::Force),
+        ] {
+            let opt = p.objective(objective);
             let picture = MapPicture {
                 map: &p.map,
                 index,

@@ -7,7 +7,7 @@
 use crate::layout::grid::{ExclusionBox, GridSpec, Plane};
 use crate::layout::search::{Bounds, LayoutProblem, NamedObjective, RefineOptions};
 use crate::numerics::nelder_mead::NelderMeadOptions;
-use crate::station::{postures, IkPolicy, Objective, Station, StationOptions};
+use crate::station::{postures, HumanIkMethod, IkPolicy, Objective, Station, StationOptions};
 use crate::{Error, Result};
 use kinematics::human::{HumanArm, SegmentLengths, Side};
 use manipulability::Convention;
@@ -80,6 +80,9 @@ pub struct StationSpec {
     pub closure_tolerance_m: f64,
     /// Arm postures from a CSV file (relative to the scenario file), instead of solving the IK.
     pub human_q: Option<PathBuf>,
+    /// How the patient's IK is solved: `reach` (default) or `thesis` (bounded SQP from q0, the
+    /// thesis's kind of solver).
+    pub human_ik: HumanIkMethod,
 }
 
 /// The grid.
@@ -240,6 +243,7 @@ impl Default for StationSpec {
             convention: Convention::Thesis,
             closure_tolerance_m: crate::station::CLOSURE_TOLERANCE,
             human_q: None,
+            human_ik: HumanIkMethod::default(),
         }
     }
 }
@@ -453,6 +457,7 @@ impl Scenario {
             convention: self.station.convention,
             ik_policy: self.station.ik_policy,
             closure_tolerance: self.station.closure_tolerance_m,
+            human_ik: self.station.human_ik,
             ..StationOptions::default()
         }
     }

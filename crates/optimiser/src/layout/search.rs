@@ -210,6 +210,8 @@ pub struct Optimum {
 pub struct ObjectiveResult {
     /// The objective's report key.
     pub name: String,
+    /// The objective itself (look results up by it: [`PlaneResult::objective`]).
+    pub objective: Objective,
     /// Best grid cell.
     pub grid: Optimum,
     /// Best refined point (when refinement ran).
@@ -223,6 +225,24 @@ pub struct PlaneResult {
     pub map: PlaneMap,
     /// One entry per objective, in the problem's order.
     pub objectives: Vec<ObjectiveResult>,
+}
+
+impl PlaneResult {
+    /// The result for `objective` (the first one, if the problem lists it twice).
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::layout::{self, Scenario};
+    /// use optimiser::station::Objective;
+    /// let scenario = Scenario::thesis();
+    /// let station = scenario.station().unwrap();
+    /// let planes = layout::optimise(&scenario.problem(&station)).unwrap();
+    /// let force = planes[0].objective(Objective::Force).unwrap();
+    /// assert!(force.grid.value > 0.8);
+    /// ```
+    pub fn objective(&self, objective: Objective) -> Option<&ObjectiveResult> {
+        self.objectives.iter().find(|o| o.objective == objective)
+    }
 }
 
 /// Runs the grid on every plane, then the refinements, all in rayon's current pool.
@@ -304,6 +324,7 @@ fn optimise_plane(
                 });
             ObjectiveResult {
                 name: o.name.clone(),
+                objective: o.objective,
                 grid: Optimum {
                     base: c.base,
                     value: o.objective.of(c.scores.velocity, c.scores.force),

@@ -49,6 +49,78 @@ pub fn solve(chain: &Chain, target: &Pose, seed: &[f64]) -> kinematics::Result<H
     solve_with(chain, target, seed, &HumanIkOptions::default())
 }
 
+/// The thesis's patient IK (`ikcon`: Matlab's `fmincon` on the toolbox cost within the joint
+/// limits): the bounded SQP method SLSQP (Kraft 1988, through the `slsqp` crate) on the same
+/// cost `C(q)` with its exact gradient, from `seed`, within the joint limits. Stops when the
+/// cost changes by less than [`SQP_FTOL`] (SciPy's default `ftol` for this method) or after
+/// [`SQP_MAX_EVALUATIONS`] evaluations; a target out of reach returns the bounded posture where
+/// the method stops, with its residual — as the thesis's runs did (its Table 12's I′ stops with
+/// q5 at its 90° bound, 3 mm short).
+///
+/// # Errors
+/// A seed with the wrong number of values.
+pub fn solve_sqp(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+) -> kinematics::Result<HumanIkSolution> {
+    chain.check_q(seed)?;
+    let n = chain.dof();
+    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach());
+    let bounds: Vec<(f64, f64)> = chain
+        .joints()
+        .iter()
+        .map(|j| j.limits.map_or((-1e3, 1e3), |l| (l.lower, l.upper)))
+        .collect();
+    let mut x0 = seed.to_vec();
+    chain.clamp_to_limits(&mut x0);
+    let evaluations = std::cell::Cell::new(0usize);
+    let f = |q: &[f64], grad: Option<&mut [f64]>, _: &mut ()| -> f64 {
+        evaluations.set(evaluations.get() + 1);
+        let mut jac = Matrix6xX::zeros(n);
+        let mut g = vec![0.0; n];
+        let value = cost
+            .value_and_gradient(chain, q, &mut jac, &mut g)
+            .unwrap_or(f64::INFINITY);
+        if let Some(out) = grad {
+            out.copy_from_slice(&g);
+        }
+        value
+    };
+    let no_constraints: Vec<&dyn slsqp::Func<()>> = Vec::new();
+    let tolerances = slsqp::StopTols {
+        ftol_abs: SQP_FTOL,
+        ..slsqp::StopTols::default()
+    };
+    let x = match slsqp::minimize(
+        f,
+        &x0,
+        &bounds,
+        &no_constraints,
+        (),
+        SQP_MAX_EVALUATIONS,
+        Some(tolerances),
+    ) {
+        Ok((_, x, _)) | Err((_, x, _)) => x,
+    };
+    let mut q = x;
+    chain.clamp_to_limits(&mut q);
+    let pose = chain.fk(&q)?;
+    let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
+    Ok(HumanIkSolution {
+        cost: cost.at_pose(&pose),
+        q,
+        position_error,
+        orientation_error,
+        iterations: evaluations.get(),
+    })
+}
+
+/// The cost change below which [`solve_sqp`] stops (SciPy's SLSQP default `ftol`).
+pub const SQP_FTOL: f64 = 1e-6;
+/// The most cost evaluations of one [`solve_sqp`] run.
+pub const SQP_MAX_EVALUATIONS: usize = 1000;
+
 /// A posture counts as reaching its target within this (m and rad).
 pub const REACHED: f64 = 1e-6;
 

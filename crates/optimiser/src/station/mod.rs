@@ -71,6 +71,36 @@ pub struct StationOptions {
     pub closure_tolerance: f64,
     /// Seed of the `Seeded` and `Nearest` policies (rad).
     pub robot_seed: [f64; 6],
+    /// How the patient's IK is solved.
+    pub human_ik: HumanIkMethod,
+}
+
+/// How the patient's IK for the cloud is solved (docs/models.md §5.1).
+///
+/// `Reach` is the default until `Thesis` reproduces all of the thesis's Table 12: SLSQP from
+/// q0 stops in the arm's symmetric posture plane at A′, B′ and C′ (q2 = q3 = q6 = 0, where the
+/// cost's gradient across the plane vanishes), which the thesis's `fmincon` left
+/// (docs/reproduction.md, "Patient IK methods").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HumanIkMethod {
+    /// The thesis's kind of solver: bounded SQP (SLSQP) on the `ikcon` cost from q0, no retries
+    /// ([`human_ik::solve_sqp`]); the thesis's postures at 15 of the 18 poses.
+    Thesis,
+    /// Bounded quasi-Newton then Levenberg–Marquardt, retried from the other poses' postures
+    /// when a pose stalls short of its target ([`human_ik::solve`]): closes more poses.
+    #[default]
+    Reach,
+}
+
+impl HumanIkMethod {
+    /// Lower-case name for output.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            HumanIkMethod::Thesis => "thesis",
+            HumanIkMethod::Reach => "reach",
+        }
+    }
 }
 
 impl Default for StationOptions {
@@ -81,6 +111,7 @@ impl Default for StationOptions {
             objective: Objective::default(),
             closure_tolerance: CLOSURE_TOLERANCE,
             robot_seed: robot_ik::Q0_UR_DEG.map(f64::to_radians),
+            human_ik: HumanIkMethod::default(),
         }
     }
 }
@@ -181,6 +212,19 @@ impl Station {
         let chain = arm.chain()?;
         let seed = human_ik::Q0_DEG.map(f64::to_radians);
         let targets = cloud::hand_targets(&arm.lengths, arm.side);
+        if options.human_ik == HumanIkMethod::Thesis {
+            use rayon::prelude::*;
+            let answers: Vec<human_ik::HumanIkSolution> = targets
+                .par_iter()
+                .map(|t| human_ik::solve_sqp(&chain, &t.pose, &seed))
+                .collect::<kinematics::Result<_>>()?;
+            let solved = targets
+                .iter()
+                .zip(answers)
+                .map(|(t, a)| (t.label, t.pose, a.q.clone(), Some(a)))
+                .collect();
+            return Self::assemble(&chain, solved, robot, options);
+        }
         // The 18 solves are independent: in parallel, collected in order.
         let first: Vec<human_ik::HumanIkSolution> = {
             use rayon::prelude::*;

@@ -1,0 +1,76 @@
+//! The `thesis` patient-IK method (bounded SQP on the `ikcon` cost from q0) against the
+//! thesis's Table 12 postures and Table 13 grid maxima (docs/models.md §5.1, §7;
+//! docs/reproduction.md, "Patient IK methods").
+
+use kinematics::human::{HumanArm, Side};
+use optimiser::layout::{optimise, Scenario};
+use optimiser::station::{cloud, human_ik, postures, HumanIkMethod, Objective};
+
+/// Where the thesis's posture reaches its target and SLSQP from q0 does not stop in the arm's
+/// symmetric posture plane, the posture agrees with Table 12 within 1° (the table's rounding)
+/// — except D, F, G and I, where the redundant arm settles 1.4–4.2° away on q3 and q5. I′
+/// stops as the
+/// thesis's run did: q5 at its 90° bound, about 4 mm short of the target.
+#[test]
+fn sqp_postures_match_table_12() {
+    let arm = HumanArm::from_height(1.70, Side::Right).unwrap();
+    let chain = arm.chain().unwrap();
+    let table = postures::parse_csv(postures::THESIS_TABLE_12, "table12.csv", &chain).unwrap();
+    let seed = human_ik::Q0_DEG.map(f64::to_radians);
+    let within_1_deg = ["A", "B", "C", "E", "H", "D'", "F'", "G'", "H'", "I'"];
+    let within_5_deg = ["D", "F", "G", "I"];
+    for t in cloud::hand_targets(&arm.lengths, arm.side) {
+        let s = human_ik::solve_sqp(&chain, &t.pose, &seed).unwrap();
+        let (_, want) = table.iter().find(|(l, _)| l == t.label).unwrap();
+        let worst =
+            s.q.iter()
+                .zip(want)
+                .map(|(a, b)| (a - b).to_degrees().abs())
+                .fold(0.0f64, f64::max);
+        if within_1_deg.contains(&t.label) {
+            assert!(worst < 1.0, "{}: {worst:.2}°", t.label);
+        }
+        if within_5_deg.contains(&t.label) {
+            assert!(worst < 5.0, "{}: {worst:.2}°", t.label);
+        }
+        if t.label == "I'" {
+            assert!(
+                (s.q[4].to_degrees() - 90.0).abs() < 1e-6,
+                "I′ q5 at its bound"
+            );
+            assert!(s.position_error > 0.002 && s.position_error < 0.006);
+        }
+    }
+}
+
+/// With the `thesis` method every grid maximum of Table 13 lands in the thesis's cell; the
+/// values differ by 0.003–0.007 (the postures above, A′ and B′ not closing here while they
+/// close in the thesis: docs/reproduction.md), so the tolerance is 0.008.
+#[test]
+fn sqp_puts_every_table_13_maximum_in_the_thesis_cell() {
+    let mut scenario = Scenario::thesis();
+    scenario.station.human_ik = HumanIkMethod::Thesis;
+    scenario.refine.enabled = false;
+    let station = scenario.station().unwrap();
+    let planes = optimise(&scenario.problem(&station)).unwrap();
+    let published = [
+        ("I", Objective::Velocity, [-0.2, 1.1], 0.7367),
+        ("I", Objective::Force, [-0.2, 1.1], 0.8342),
+        ("II", Objective::Velocity, [0.0, 1.1], 0.7038),
+        ("II", Objective::Force, [0.0, 1.1], 0.7857),
+    ];
+    for (plane, objective, cell, value) in published {
+        let p = planes.iter().find(|p| p.map.plane.name == plane).unwrap();
+        let o = p.objective(objective).unwrap();
+        let [x, y, _] = o.grid.base;
+        assert!(
+            (x - cell[0]).abs() < 1e-9 && (y - cell[1]).abs() < 1e-9,
+            "plane {plane} {objective:?}: ({x}, {y}) instead of {cell:?}"
+        );
+        assert!(
+            (o.grid.value - value).abs() < 0.008,
+            "plane {plane} {objective:?}: {} vs {value}",
+            o.grid.value
+        );
+    }
+}
