@@ -7,7 +7,7 @@
 mod numerical;
 pub mod ur;
 
-pub use numerical::{solve, IkMode, IkOptions, IkSolution};
+pub use numerical::{solve, IkMode, IkOptions, IkSolution, MAX_IK_ITERATIONS, MAX_IK_RESTARTS};
 
 use crate::{Pose, Vector3};
 

@@ -86,7 +86,74 @@ impl IkOptions {
         self.max_iterations = n;
         self
     }
+
+    /// The same options with other error weights (1/m and m/rad).
+    pub fn with_weights(mut self, position: f64, orientation: f64) -> Self {
+        self.position_weight = position;
+        self.orientation_weight = orientation;
+        self
+    }
+
+    /// The same options with another smallest damping.
+    pub fn with_min_damping(mut self, damping: f64) -> Self {
+        self.min_damping = damping;
+        self
+    }
+
+    /// The same options, respecting the joint limits or not.
+    pub fn with_limits_respected(mut self, respect: bool) -> Self {
+        self.respect_limits = respect;
+        self
+    }
+
+    /// Checks every setting ([`solve`] does first); the error names the field.
+    ///
+    /// Weights and tolerances must be finite and non-negative (tolerances positive), the
+    /// iteration cap 1–[`MAX_IK_ITERATIONS`], restarts at most [`MAX_IK_RESTARTS`].
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, reason: String| {
+            Err(Error::InvalidValue {
+                field: format!("ik options: {field}"),
+                reason,
+            })
+        };
+        for (name, v, positive) in [
+            ("position_weight", self.position_weight, false),
+            ("orientation_weight", self.orientation_weight, false),
+            ("position_tolerance", self.position_tolerance, true),
+            ("orientation_tolerance", self.orientation_tolerance, true),
+            ("min_damping", self.min_damping, false),
+        ] {
+            if !(v.is_finite() && v >= 0.0 && (!positive || v > 0.0)) {
+                return bad(
+                    name,
+                    format!("{v} must be a finite number ≥ 0 (> 0 for tolerances)"),
+                );
+            }
+        }
+        if self.position_weight == 0.0 && self.orientation_weight == 0.0 {
+            return bad("weights", "at least one weight must be positive".into());
+        }
+        if !(1..=MAX_IK_ITERATIONS).contains(&self.max_iterations) {
+            return bad(
+                "max_iterations",
+                format!("{} is outside 1–{MAX_IK_ITERATIONS}", self.max_iterations),
+            );
+        }
+        if self.restarts > MAX_IK_RESTARTS {
+            return bad(
+                "restarts",
+                format!("{} is more than {MAX_IK_RESTARTS}", self.restarts),
+            );
+        }
+        Ok(())
+    }
 }
+
+/// The largest iteration cap of one [`solve`].
+pub const MAX_IK_ITERATIONS: usize = 100_000;
+/// The most restarts of one [`solve`].
+pub const MAX_IK_RESTARTS: usize = 10_000;
 
 /// The answer of [`solve`]: always the best configuration found, converged or not.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,6 +205,7 @@ pub fn solve(
     seed: &[f64],
     options: &IkOptions,
 ) -> Result<IkSolution> {
+    options.validate()?;
     chain.check_q(seed)?;
     if !target.translation.vector.iter().all(|v| v.is_finite())
         || !target.rotation.matrix().iter().all(|v| v.is_finite())

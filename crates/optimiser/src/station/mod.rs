@@ -128,6 +128,54 @@ impl StationOptions {
         self.convention = convention;
         self
     }
+
+    /// With another objective for the `best` and `limits` policies.
+    pub fn with_objective(mut self, objective: Objective) -> Self {
+        self.objective = objective;
+        self
+    }
+
+    /// With another closure tolerance (m).
+    pub fn with_closure_tolerance(mut self, metres: f64) -> Self {
+        self.closure_tolerance = metres;
+        self
+    }
+
+    /// With another seed for the `seeded` and `nearest` policies (rad).
+    pub fn with_robot_seed(mut self, seed: [f64; 6]) -> Self {
+        self.robot_seed = seed;
+        self
+    }
+
+    /// With another patient-IK method.
+    pub fn with_human_ik(mut self, method: HumanIkMethod) -> Self {
+        self.human_ik = method;
+        self
+    }
+
+    /// Checks the settings ([`Station::new`] and [`Station::with_postures`] do first): a closure
+    /// tolerance in (0, 0.1] m, a finite robot seed, a weight in [0, 1].
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, reason: String| {
+            Err(Error::InvalidInput {
+                field: field.into(),
+                reason,
+            })
+        };
+        let c = self.closure_tolerance;
+        if !(c.is_finite() && c > 0.0 && c <= 0.1) {
+            return bad("closure_tolerance", format!("{c} m is not in (0, 0.1] m"));
+        }
+        if !self.robot_seed.iter().all(|v| v.is_finite()) {
+            return bad("robot_seed", "must be six finite angles".into());
+        }
+        if let Objective::Weighted(w) = self.objective {
+            if !(0.0..=1.0).contains(&w) {
+                return bad("objective", format!("weight {w} is outside [0, 1]"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The patient at one hand pose (independent of the robot).
@@ -209,6 +257,7 @@ pub struct Station {
 impl Station {
     /// Builds a station, solving the patient's IK for the cloud from the thesis's seed.
     pub fn new(arm: &HumanArm, robot: Chain, options: StationOptions) -> Result<Self> {
+        options.validate()?;
         let chain = arm.chain()?;
         let seed = human_ik::Q0_DEG.map(f64::to_radians);
         let targets = cloud::hand_targets(&arm.lengths, arm.side);
@@ -264,6 +313,7 @@ impl Station {
         robot: Chain,
         options: StationOptions,
     ) -> Result<Self> {
+        options.validate()?;
         let chain = arm.chain()?;
         let targets = cloud::hand_targets(&arm.lengths, arm.side);
         let mut solved = Vec::with_capacity(targets.len());
