@@ -17,10 +17,12 @@ fn sqp_postures_match_table_12() {
     let chain = arm.chain().unwrap();
     let table = postures::parse_csv(postures::THESIS_TABLE_12, "table12.csv", &chain).unwrap();
     let seed = human_ik::Q0_DEG.map(f64::to_radians);
-    let within_1_deg = ["A", "B", "C", "E", "H", "D'", "F'", "G'", "H'", "I'"];
+    let within_1_deg = [
+        "A", "B", "C", "E", "H", "A'", "B'", "D'", "F'", "G'", "H'", "I'",
+    ];
     let within_5_deg = ["D", "F", "G", "I"];
     for t in cloud::hand_targets(&arm.lengths, arm.side) {
-        let s = human_ik::solve_sqp(&chain, &t.pose, &seed).unwrap();
+        let s = human_ik::solve_thesis(&chain, &t.pose, &seed).unwrap();
         let (_, want) = table.iter().find(|(l, _)| l == t.label).unwrap();
         let worst =
             s.q.iter()
@@ -34,22 +36,29 @@ fn sqp_postures_match_table_12() {
             assert!(worst < 5.0, "{}: {worst:.2}°", t.label);
         }
         if t.label == "I'" {
+            // Table 12 prints q5 = 90 (its bound), a few mm short: here q5 ends within the
+            // printed degree of the bound and the hand short by the same few millimetres.
+            assert!(s.q[4].to_degrees() > 89.5, "I′ q5 {}", s.q[4].to_degrees());
             assert!(
-                (s.q[4].to_degrees() - 90.0).abs() < 1e-6,
-                "I′ q5 at its bound"
+                s.position_error > 0.002 && s.position_error < 0.006,
+                "I′ gap {}",
+                s.position_error
             );
-            assert!(s.position_error > 0.002 && s.position_error < 0.006);
         }
     }
 }
 
-/// With the `thesis` method every grid maximum of Table 13 lands in the thesis's cell; the
-/// values differ by 0.003–0.007 (the postures above, A′ and B′ not closing here while they
-/// close in the thesis: docs/reproduction.md), so the tolerance is 0.008.
+/// With the `thesis` method every grid maximum of Table 13 lands in the thesis's cell, within
+/// 0.0025 of the printed I_av (0.0009–0.0021 measured; C′, D, F, G and I carry other postures:
+/// docs/reproduction.md).
 #[test]
 fn sqp_puts_every_table_13_maximum_in_the_thesis_cell() {
     let mut scenario = Scenario::thesis();
-    scenario.station.human_ik = HumanIkMethod::Thesis;
+    assert_eq!(
+        scenario.station.human_ik,
+        HumanIkMethod::Thesis,
+        "the default"
+    );
     scenario.refine.enabled = false;
     let station = scenario.station().unwrap();
     let planes = optimise(&scenario.problem(&station)).unwrap();
@@ -68,7 +77,7 @@ fn sqp_puts_every_table_13_maximum_in_the_thesis_cell() {
             "plane {plane} {objective:?}: ({x}, {y}) instead of {cell:?}"
         );
         assert!(
-            (o.grid.value - value).abs() < 0.008,
+            (o.grid.value - value).abs() < 0.0025,
             "plane {plane} {objective:?}: {} vs {value}",
             o.grid.value
         );

@@ -43,11 +43,10 @@ fn results_do_not_depend_on_the_thread_count() {
 /// plane II velocity at (0, 1.1, −0.2737): 0.7038; force at the same cell: 0.7857.
 ///
 /// Expected (docs/models.md §7): the same cell or a neighbour, I_av within a few hundredths.
-/// Reached with this crate's human IK: the same cell for three of the four, values 0.003–0.007
-/// below the thesis (docs/reproduction.md explains the arm postures behind it); the plane-II
-/// force optimum moves two cells in x to (−0.2, 1.0), where it scores 0.7841 — within 0.002 of
-/// the thesis's value, on a plateau where the thesis's own cell scores 0.7839 here.
-/// Tolerances: one cell (0.1 m) for the three, two cells for plane-II force; 0.01 in value.
+/// Reached with the default (`thesis`) patient IK: all four in the thesis's cells, within
+/// 0.0021 (`human_ik_thesis.rs` asserts that tightly; docs/reproduction.md explains the rest).
+/// With the `reach` method the plane-II force optimum moves two cells (a plateau), so the
+/// tolerances here stay method-neutral: one cell for three, two cells for plane-II force, 0.01.
 #[test]
 fn grid_optima_match_thesis_table_13() {
     let r = run(&Scenario::thesis(), 2);
@@ -83,11 +82,11 @@ fn grid_optima_match_thesis_table_13() {
 /// (0.001, 1.1471, −0.1036) 0.8127.
 ///
 /// docs/models.md §7: the refined optima sit on cliffs of the 1 cm closure rule, so ±0.01 in I_av and a
-/// few cm are the best to expect. Reached: plane I within 0.007 in value and 1 cm; plane II
-/// velocity within 0.004 and 1.3 cm in y, 1.4 cm in z; plane II force starts from the other
-/// grid cell (see Table 13) and climbs to a higher optimum (0.837 at z ≈ −0.03 m, 20 cm to the
-/// patient's left of the thesis's). Tolerances: 0.01 in value and 5 cm for the three; for
-/// plane II force only "at least the thesis's value − 0.01".
+/// few cm are the best to expect. Reached with the default patient IK: within 0.0023–0.0043
+/// in value; plane I force 1.4 cm away, plane I velocity 3.8 cm (in z: a cliff), plane II
+/// force 2.3 cm and velocity 3.0 cm (in z). Tolerances: 0.01 in value and 5 cm for three; for
+/// plane II force only "at least the thesis's value − 0.01" (with `reach` it climbs to another
+/// optimum from its other grid cell).
 #[test]
 fn refined_optima_match_thesis_table_14() {
     let r = run(&Scenario::thesis(), 2);
@@ -128,8 +127,10 @@ fn refined_optima_match_thesis_table_14() {
     }
 }
 
-/// "Height matters little" (thesis §4): the plane-I velocity optimum for 1.60 m and 1.80 m
-/// patients stays in front of the patient, within one grid cell of the 1.70 m one.
+/// "Height matters little" (thesis §4): for 1.60 m and 1.80 m patients the plane-I velocity
+/// optimum stays in front of the patient within two grid cells of the 1.70 m one, and the
+/// 1.70 m optimum's base scores within 0.005 of the new optimum (the grid is a plateau there:
+/// at 1.60 m the maximum moves from (−0.2, 1.1) to (0, 1.1), 0.0009 higher).
 #[test]
 fn optimum_moves_little_with_height() {
     let mut sc = Scenario::thesis();
@@ -138,10 +139,27 @@ fn optimum_moves_little_with_height() {
     let base_170 = objective(&run(&sc, 2), "I", "velocity").grid.base;
     for h in [1.60, 1.80] {
         sc.patient.height = h;
-        let b = objective(&run(&sc, 2), "I", "velocity").grid.base;
+        let r = run(&sc, 2);
+        let best = objective(&r, "I", "velocity").grid;
+        let b = best.base;
         assert!(
-            (b[0] - base_170[0]).abs() <= 0.1 + 1e-9 && (b[1] - base_170[1]).abs() <= 0.1 + 1e-9,
+            (b[0] - base_170[0]).abs() <= 0.2 + 1e-9 && (b[1] - base_170[1]).abs() <= 0.2 + 1e-9,
             "{h}: {b:?}"
+        );
+        let at_170 = r[0]
+            .map
+            .cells
+            .iter()
+            .find(|c| {
+                (c.base[0] - base_170[0]).abs() < 1e-9 && (c.base[1] - base_170[1]).abs() < 1e-9
+            })
+            .unwrap()
+            .scores
+            .velocity;
+        assert!(
+            best.value - at_170 < 0.005,
+            "{h}: {} vs {at_170}",
+            best.value
         );
     }
 }

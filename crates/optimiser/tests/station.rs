@@ -46,10 +46,11 @@ fn cloud_equals_thesis_table_11() {
     );
 }
 
-/// The patient's IK against Table 12. Prints the differences; asserts that every pose the
-/// thesis reaches (its posture lands within 1 cm of the target — Table 12 is rounded to 1°)
-/// is reached here to 1 mm, and that at the thesis's five poses out of reach (B, E, H, B', H')
-/// the `ikcon` cost here is no higher than that of the thesis's (rounded) posture.
+/// The `reach` patient-IK method against Table 12. Prints the differences; asserts that every
+/// pose the thesis reaches (its posture lands within 1 cm of the target — Table 12 is rounded
+/// to 1°) is reached here to 1 mm, and that at the thesis's five poses out of reach (B, E, H,
+/// B', H') the `ikcon` cost here is no higher than that of the thesis's (rounded) posture.
+/// (The `thesis` method is tested against the postures themselves in `human_ik_thesis.rs`.)
 #[test]
 fn human_ik_reaches_what_the_thesis_reaches() {
     let arm = arm();
@@ -58,7 +59,7 @@ fn human_ik_reaches_what_the_thesis_reaches() {
     let st = Station::new(
         &arm,
         preset::load("ur5e-thesis").unwrap(),
-        StationOptions::default(),
+        StationOptions::default().with_human_ik(optimiser::station::HumanIkMethod::Reach),
     )
     .unwrap();
     println!("pose  own posture (deg)                  Table 12 (deg)                    own gap   thesis gap");
@@ -105,10 +106,10 @@ fn human_ik_reaches_what_the_thesis_reaches() {
 /// The thesis's grid maxima (Table 13) evaluated with the `seeded` policy, with this crate's
 /// human IK and with Table 12's postures.
 ///
-/// Tolerance 0.01 on I_av: with its own IK the station lands 0.002–0.007 below the thesis at
-/// these bases, because the redundant arm's posture at G and I' differs from the one
-/// `fmincon` chose (15–23° on some joints, same hand pose); with Table 12's postures the gap is
-/// 0.001–0.008, the 1° rounding of the table (docs/models.md §7). See docs/reproduction.md.
+/// Tolerance 0.01 on I_av: with its own (`thesis`) IK the station lands within 0.0021 of the
+/// thesis at these bases (C′, D, F, G, I carry other postures of the redundant arm:
+/// docs/reproduction.md); with Table 12's postures the gap is 0.001–0.008, the 1° rounding of
+/// the table (docs/models.md §7).
 #[test]
 fn thesis_grid_maxima_are_reproduced_within_0_01() {
     let arm = arm();

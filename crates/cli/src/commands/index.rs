@@ -25,10 +25,10 @@ pub(crate) struct IndexArgs {
     /// for example data/thesis/table12.csv; default: solve the patient's IK.
     #[arg(long, value_name = "FILE.csv")]
     human_q: Option<PathBuf>,
-    /// How the patient's IK is solved (docs/models.md §5.1): reach (quasi-Newton and
-    /// Levenberg–Marquardt with retries: closes more poses) or thesis (bounded SQP from q0, the
-    /// thesis's kind of solver: its postures at 15 of 18 poses). Ignored with --human-q.
-    #[arg(long, value_parser = values::named::<HumanIkMethod>, default_value = "reach")]
+    /// How the patient's IK is solved (docs/models.md §5.1): thesis (bounded SQP from q0, the
+    /// thesis's kind of solver) or reach (quasi-Newton and Levenberg–Marquardt with retries:
+    /// closes more poses). Ignored with --human-q.
+    #[arg(long, value_parser = values::named::<HumanIkMethod>, default_value = "thesis")]
     human_ik: HumanIkMethod,
     /// Robot branch policy (docs/models.md §5.3): seeded (the thesis's local solve from
     /// q0_ur = [0,-90,0,0,-90,0] deg, fminunc-like), nearest (the closed-form branch nearest

@@ -80,8 +80,8 @@ pub struct StationSpec {
     pub closure_tolerance_m: f64,
     /// Arm postures from a CSV file (relative to the scenario file), instead of solving the IK.
     pub human_q: Option<PathBuf>,
-    /// How the patient's IK is solved: `reach` (default) or `thesis` (bounded SQP from q0, the
-    /// thesis's kind of solver).
+    /// How the patient's IK is solved: `thesis` (default: bounded SQP from q0, the thesis's
+    /// kind of solver) or `reach` (closes more poses).
     pub human_ik: HumanIkMethod,
 }
 

@@ -116,6 +116,56 @@ pub fn solve_sqp(
     })
 }
 
+/// The thesis's patient IK as this crate reproduces it: [`solve_sqp`] from `seed`; where that
+/// stops more than [`RETRY_GAP`] short of the target, [`solve_sqp`] again from `seed` with
+/// every joint that starts on a bound moved [`INTERIOR_SHIFT_DEG`] inside it, keeping the answer
+/// of lower cost.
+///
+/// # Behavior
+/// The thesis's `fmincon` is an interior-point method, which moves a start lying on a bound
+/// into the interior; q0's q5 = 90° lies on its upper bound. Started exactly there, SLSQP
+/// (SciPy's as well as this one) stays at A′, B′ and C′ in the arm's symmetric posture plane
+/// (q2 = q3 = q6 = 0), where the cost's gradient across the plane is zero, 54, 102 and 4 mm
+/// short; moved 1° inside, it leaves the plane and finds the thesis's A′ and B′ to the degree
+/// (0.1° is not enough at A′). Only a run that stops short is repeated, so the poses the
+/// first run reaches keep the posture of a start exactly at q0.
+///
+/// # Errors
+/// A seed with the wrong number of values.
+pub fn solve_thesis(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+) -> kinematics::Result<HumanIkSolution> {
+    let first = solve_sqp(chain, target, seed)?;
+    if first.position_error <= RETRY_GAP {
+        return Ok(first);
+    }
+    let shift = INTERIOR_SHIFT_DEG.to_radians();
+    let inside: Vec<f64> = chain
+        .joints()
+        .iter()
+        .zip(seed)
+        .map(|(j, &v)| match j.limits {
+            Some(l) if v >= l.upper => l.upper - shift,
+            Some(l) if v <= l.lower => l.lower + shift,
+            _ => v,
+        })
+        .collect();
+    if inside.as_slice() == seed {
+        return Ok(first);
+    }
+    let second = solve_sqp(chain, target, &inside)?;
+    Ok(if second.cost < first.cost {
+        second
+    } else {
+        first
+    })
+}
+
+/// How far [`solve_thesis`] moves a start lying on a bound inside it (degrees).
+pub const INTERIOR_SHIFT_DEG: f64 = 1.0;
+
 /// The cost change below which [`solve_sqp`] stops (SciPy's SLSQP default `ftol`).
 pub const SQP_FTOL: f64 = 1e-6;
 /// The most cost evaluations of one [`solve_sqp`] run.

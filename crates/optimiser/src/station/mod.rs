@@ -75,21 +75,19 @@ pub struct StationOptions {
     pub human_ik: HumanIkMethod,
 }
 
-/// How the patient's IK for the cloud is solved (docs/models.md §5.1).
-///
-/// `Reach` is the default until `Thesis` reproduces all of the thesis's Table 12: SLSQP from
-/// q0 stops in the arm's symmetric posture plane at A′, B′ and C′ (q2 = q3 = q6 = 0, where the
-/// cost's gradient across the plane vanishes), which the thesis's `fmincon` left
-/// (docs/reproduction.md, "Patient IK methods").
+/// How the patient's IK for the cloud is solved (docs/models.md §5.1, docs/reproduction.md
+/// "Patient IK methods").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HumanIkMethod {
-    /// The thesis's kind of solver: bounded SQP (SLSQP) on the `ikcon` cost from q0, no retries
-    /// ([`human_ik::solve_sqp`]); the thesis's postures at 15 of the 18 poses.
+    /// The thesis's kind of solver: bounded SQP (SLSQP) on the `ikcon` cost from q0, each pose
+    /// on its own ([`human_ik::solve_thesis`]); the thesis's postures at 14 of the 18 poses
+    /// within 1°, and every Table 13 maximum in its cell.
+    #[default]
     Thesis,
     /// Bounded quasi-Newton then Levenberg–Marquardt, retried from the other poses' postures
-    /// when a pose stalls short of its target ([`human_ik::solve`]): closes more poses.
-    #[default]
+    /// when a pose stalls short of its target ([`human_ik::solve`]): closes more poses, for
+    /// layouts that are not reproductions.
     Reach,
 }
 
@@ -265,7 +263,7 @@ impl Station {
             use rayon::prelude::*;
             let answers: Vec<human_ik::HumanIkSolution> = targets
                 .par_iter()
-                .map(|t| human_ik::solve_sqp(&chain, &t.pose, &seed))
+                .map(|t| human_ik::solve_thesis(&chain, &t.pose, &seed))
                 .collect::<kinematics::Result<_>>()?;
             let solved = targets
                 .iter()
