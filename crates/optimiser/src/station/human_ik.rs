@@ -103,16 +103,27 @@ pub fn solve_sqp(
     ) {
         Ok((_, x, _)) | Err((_, x, _)) => x,
     };
-    let mut q = x;
+    finish(chain, target, x, evaluations.get())
+}
+
+/// The solution for the end point `q` of a descent (clamped into the limits), with its
+/// residuals and `ikcon` cost.
+fn finish(
+    chain: &Chain,
+    target: &Pose,
+    mut q: Vec<f64>,
+    iterations: usize,
+) -> kinematics::Result<HumanIkSolution> {
     chain.clamp_to_limits(&mut q);
     let pose = chain.fk(&q)?;
     let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
     Ok(HumanIkSolution {
-        cost: cost.at_pose(&pose),
+        cost: crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach())
+            .at_pose(&pose),
         q,
         position_error,
         orientation_error,
-        iterations: evaluations.get(),
+        iterations,
     })
 }
 
@@ -219,18 +230,7 @@ pub fn solve_quasi_newton(
     if let Some(e) = failed {
         return Err(e);
     }
-    let mut q = r.x;
-    chain.clamp_to_limits(&mut q);
-    let pose = chain.fk(&q)?;
-    let (position_error, orientation_error) = kinematics::ik::pose_error(target, &pose);
-    Ok(HumanIkSolution {
-        cost: crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach())
-            .at_pose(&pose),
-        q,
-        position_error,
-        orientation_error,
-        iterations: r.iterations,
-    })
+    finish(chain, target, r.x, r.iterations)
 }
 
 /// Settings of the bounded Levenberg–Marquardt descent.
