@@ -225,3 +225,59 @@ fn table_12_postures_move_the_plane_ii_velocity_maximum_as_the_models_say() {
     );
     assert!((o.grid.value - 0.724).abs() < 0.002, "{}", o.grid.value);
 }
+
+/// The journal's own scenario (Machines 2022: the measured lengths of a 1.75 m subject) against
+/// its Tables 5–6, velocity index, printed to two decimals: grid (−0.2, 1.1, 0) 0.74 and
+/// (0, 1.1, −0.3) 0.70; refined (−0.118, 1.157, 0.001) 0.75 and (0.001, 1.158, −0.113) 0.74.
+///
+/// Those refined bases are the thesis's Table 14 (1.70 m, lengths scaled from height) to the
+/// printed digits, and this run with the measured lengths lands 0.01–0.016 below two of the
+/// printed values: the journal's tables come from the thesis's 1.70 m run, not from these
+/// lengths (docs/reproduction.md). Asserted: the same grid cells; values within 0.02 (two
+/// decimals plus that difference); refined bases within 3 cm in x and y.
+#[test]
+fn journal_scenario_against_machines_2022_tables_5_and_6() {
+    let sc = Scenario::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/scenarios/journal-h175.toml"
+    ))
+    .unwrap();
+    assert_eq!(sc.arm().unwrap().lengths.arm(), 0.280);
+    let r = run(&sc, 2);
+    let published = [
+        ("I", [-0.2, 1.1], 0.74, [-0.118, 1.157], 0.75),
+        ("II", [0.0, 1.1], 0.70, [0.001, 1.158], 0.74),
+    ];
+    for (plane, cell, grid_value, refined_xy, refined_value) in published {
+        let o = objective(&r, plane, "velocity");
+        assert!(
+            (o.grid.base[0] - cell[0]).abs() < 1e-9 && (o.grid.base[1] - cell[1]).abs() < 1e-9,
+            "plane {plane}: {:?}",
+            o.grid.base
+        );
+        assert!(
+            (o.grid.value - grid_value).abs() < 0.02,
+            "plane {plane}: {}",
+            o.grid.value
+        );
+        let refined = o.refined.unwrap();
+        assert!(
+            (refined.value - refined_value).abs() < 0.02,
+            "plane {plane}: {}",
+            refined.value
+        );
+        for (got, want) in refined.base.iter().zip(refined_xy) {
+            assert!(
+                (got - want).abs() < 0.03,
+                "plane {plane}: {:?}",
+                refined.base
+            );
+        }
+    }
+    // The journal's refined bases are the thesis's Table 14 velocity optima, rounded.
+    let thesis_14: [[f64; 2]; 2] = [[-0.1184, 1.1572], [0.001, 1.1579]];
+    let journal_6: [[f64; 2]; 2] = [[-0.118, 1.157], [0.001, 1.158]];
+    for (j, t) in journal_6.iter().zip(thesis_14) {
+        assert!((j[0] - t[0]).abs() <= 0.0005 && (j[1] - t[1]).abs() <= 0.0005);
+    }
+}
