@@ -5,11 +5,36 @@ use crate::log::SessionLog;
 use crate::{Mode, Phase};
 use serde::Serialize;
 
+/// How a repetition's guided phase ended, as the log shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RepetitionEnd {
+    /// The tip reached `P_f` (within the logged arrival tolerance).
+    Completed,
+    /// The guided phase ran for the logged `max_guided_s` without reaching `P_f`.
+    Timeout,
+    /// It ended otherwise short of `P_f`, or the log ends during it.
+    Aborted,
+}
+
+impl RepetitionEnd {
+    /// Lower-case name for output.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RepetitionEnd::Completed => "completed",
+            RepetitionEnd::Timeout => "timeout",
+            RepetitionEnd::Aborted => "aborted",
+        }
+    }
+}
+
 /// Metrics of one repetition (its guided phase).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RepetitionMetrics {
     /// 1-based.
     pub repetition: u32,
+    /// How the guided phase ended.
+    pub end: RepetitionEnd,
     /// Duration of the guided phase (s).
     pub duration_s: f64,
     /// Mean distance of the tip from line `r` (m): the trajectory error of Table 2.
@@ -86,9 +111,25 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
             }
         }
         let mean = |v: f64| if w_sum > 0.0 { v / w_sum } else { 0.0 };
+        let duration_s = end_t - seg[0].t;
+        // The first sample after the guided phase is where the tip was when it ended.
+        let end = match s.get(i) {
+            None => RepetitionEnd::Aborted,
+            Some(next) => {
+                let to_target = (next.position - log.config.target()).norm();
+                if to_target < log.config.arrival_tolerance_m + 1e-9 {
+                    RepetitionEnd::Completed
+                } else if duration_s >= log.config.max_guided_s - 1e-9 {
+                    RepetitionEnd::Timeout
+                } else {
+                    RepetitionEnd::Aborted
+                }
+            }
+        };
         reps.push(RepetitionMetrics {
             repetition: rep,
-            duration_s: end_t - seg[0].t,
+            end,
+            duration_s,
             mean_error_m: mean(err_sum),
             max_error_m: err_max,
             force_parallel_mean_n: mean(f_sum),

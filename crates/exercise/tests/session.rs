@@ -279,3 +279,30 @@ fn rtde_recording_replays_into_the_same_report_shape() {
     .to_string();
     assert!(e.contains("missing column 'actual_TCP_force_2'"), "{e}");
 }
+
+/// The report's reading of how each repetition ended agrees with the simulation's own record
+/// (an independent path: the session knows, the report infers it from the logged positions and
+/// the logged configuration): a 1 s cap times the reaches out, the default lets them complete.
+#[test]
+fn report_says_how_each_repetition_ended() {
+    use exercise::report::RepetitionEnd;
+    for (max_guided_s, expected) in [
+        (1.0, RepetitionEnd::Timeout),
+        (60.0, RepetitionEnd::Completed),
+    ] {
+        let cfg = ExerciseConfig {
+            repetitions: 2,
+            max_guided_s,
+            ..Default::default()
+        };
+        let mut collect = Collect::default();
+        let outcome = simulate(&cfg, &SubjectParams::control(), 4, &mut collect).unwrap();
+        let bytes = log_bytes(&cfg, &SubjectParams::control(), 4);
+        let m = session_metrics(&read_session(&bytes, "s.mcap").unwrap());
+        assert_eq!(m.repetitions.len(), 2);
+        for (r, o) in m.repetitions.iter().zip(&outcome.repetitions) {
+            assert_eq!(r.end, expected, "cap {max_guided_s}");
+            assert_eq!(r.end == RepetitionEnd::Completed, o.completed);
+        }
+    }
+}

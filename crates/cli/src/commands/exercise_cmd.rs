@@ -184,6 +184,8 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
 
 #[derive(Serialize)]
 struct RepOut {
+    /// `completed`, `timeout` or `aborted`.
+    end: &'static str,
     duration_s: f64,
     mean_error_m: f64,
     max_error_m: f64,
@@ -210,6 +212,7 @@ fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
             .repetitions
             .iter()
             .map(|r| RepOut {
+                end: r.end.as_str(),
                 duration_s: r.duration_s,
                 mean_error_m: r.mean_error_m,
                 max_error_m: r.max_error_m,
@@ -225,11 +228,16 @@ fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
 }
 
 fn print_repetitions(m: &SessionMetrics) {
-    println!("rep  duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
+    if m.repetitions.is_empty() {
+        println!("no repetition in this log: the guided phase never started");
+        return;
+    }
+    println!("rep  end        duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
     for r in &m.repetitions {
         println!(
-            "{:>3}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
+            "{:>3}  {:<9}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
             r.repetition,
+            r.end.as_str(),
             r.duration_s,
             r.mean_error_m * 1e3,
             r.max_error_m * 1e3,
@@ -378,13 +386,13 @@ pub(crate) fn report(args: &ReportArgs) -> CliResult<()> {
         println!("{f}: {} mode", m.mode.as_str());
         print_repetitions(m);
     }
-    println!("per mode (each file counts as one subject):");
+    println!("per mode (each file with at least one repetition counts as one subject):");
     let mut summaries = Vec::new();
     for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
         let of: Vec<&SessionMetrics> = all
             .iter()
             .map(|(_, m)| m)
-            .filter(|m| m.mode == mode)
+            .filter(|m| m.mode == mode && !m.repetitions.is_empty())
             .collect();
         if !of.is_empty() {
             summaries.push(mode_summary(mode, &of));
