@@ -15,6 +15,18 @@ pub fn subject_seed(seed: u64, index: usize) -> u64 {
     seed.wrapping_mul(1_000_003).wrapping_add(index as u64)
 }
 
+/// The seed of a subject's session in `mode`: `3·subject_seed + m` with m = 0, 1, 2 for EASY,
+/// MEDIUM, HARD — fixed by the mode, so a mode's results do not depend on which other modes
+/// a cohort runs.
+pub fn session_seed(subject_seed: u64, mode: Mode) -> u64 {
+    let m = match mode {
+        Mode::Easy => 0,
+        Mode::Medium => 1,
+        Mode::Hard => 2,
+    };
+    subject_seed.wrapping_mul(3).wrapping_add(m)
+}
+
 /// Most subjects in one cohort.
 pub const MAX_SUBJECTS: usize = 100_000;
 /// Most control steps a cohort may take in the worst case (subjects × modes × the session's
@@ -38,8 +50,11 @@ pub fn log_name(index: usize, mode: Mode) -> String {
 ///
 /// # Behavior
 /// Subject `i` gets parameters [`SubjectParams::individual`] drawn with
-/// [`subject_seed`]`(seed, i)`, and in mode `m` the session seed `3·subject_seed + m`.
-/// Results are collected in subject order: the same for any number of threads.
+/// [`subject_seed`]`(seed, i)`, and in each mode the session seed [`session_seed`] (fixed by
+/// the mode, whatever other modes run). The statistics are computed from exactly the samples
+/// an MCAP log decimated by `log` keeps (whether or not logs are written), so `report` on the
+/// logs gives the same figures. Results are collected in subject order: the same for any
+/// number of threads.
 pub fn run(
     n: usize,
     preset: &SubjectParams,
@@ -82,14 +97,13 @@ pub fn run(
             let person = preset.individual(&mut rng);
             modes
                 .iter()
-                .enumerate()
-                .map(|(k, &mode)| {
+                .map(|&mode| {
                     let cfg = ExerciseConfig {
                         mode,
                         ..base.clone()
                     };
-                    let session_seed = s.wrapping_mul(3).wrapping_add(k as u64);
-                    let mut metrics = MetricsSink::default();
+                    let session_seed = session_seed(s, mode);
+                    let mut metrics = MetricsSink::decimated(log.decimation());
                     match out {
                         Some(dir) => {
                             let path = dir.join(log_name(i, mode));

@@ -241,14 +241,35 @@ pub fn published(group: &str, mode: Mode) -> Option<Published> {
     }
 }
 
-/// A sink that keeps the samples needed for [`session_metrics`], without any file.
-#[derive(Debug, Default)]
+/// A sink that keeps the samples needed for [`session_metrics`], without any file: every
+/// control step, or every `n`-th as an MCAP log decimated the same way keeps them
+/// ([`MetricsSink::decimated`]), so that the metrics equal `report`'s on that log.
+#[derive(Debug)]
 pub struct MetricsSink {
     config: Option<crate::ExerciseConfig>,
     samples: Vec<crate::log::LoggedSample>,
+    every: u64,
+    step: u64,
+}
+
+impl Default for MetricsSink {
+    fn default() -> Self {
+        Self::decimated(1)
+    }
 }
 
 impl MetricsSink {
+    /// Keeps every `every`-th control step (and the last one), the rule of
+    /// [`crate::log::LogOptions::every`]; `every` = 0 counts as 1.
+    pub fn decimated(every: u32) -> Self {
+        Self {
+            config: None,
+            samples: Vec::new(),
+            every: u64::from(every.max(1)),
+            step: 0,
+        }
+    }
+
     /// The metrics of the session simulated into this sink.
     pub fn metrics(self) -> SessionMetrics {
         let log = SessionLog {
@@ -271,6 +292,11 @@ impl crate::session::SampleSink for MetricsSink {
         Ok(())
     }
     fn sample(&mut self, s: &crate::Sample) -> crate::Result<()> {
+        let keep = self.step % self.every == 0 || s.phase == Phase::Done;
+        self.step += 1;
+        if !keep {
+            return Ok(());
+        }
         self.samples.push(crate::log::LoggedSample {
             t: s.t,
             position: s.position,

@@ -88,3 +88,52 @@ fn cohort_is_deterministic_across_threads() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// A mode's cohort figures do not depend on which other modes run (bit for bit), and they are
+/// what `report` computes from the cohort's own logs (the statistics use the logged samples;
+/// to 1e-12 relative, the logs storing times in whole nanoseconds).
+#[test]
+fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
+    use exercise::log::read_session;
+    use exercise::report::{mode_summary, session_metrics};
+    let cfg = ExerciseConfig {
+        repetitions: 2,
+        ..ExerciseConfig::default()
+    };
+    let log = LogOptions::default().every(5).unwrap();
+    let subject = SubjectParams::control();
+    let dir = tempfile::tempdir().unwrap();
+    let all = cohort::run(
+        4,
+        &subject,
+        &[Mode::Easy, Mode::Medium, Mode::Hard],
+        &cfg,
+        9,
+        Some(dir.path()),
+        log,
+    )
+    .unwrap();
+    let hard_alone = cohort::run(4, &subject, &[Mode::Hard], &cfg, 9, None, log).unwrap();
+    assert_eq!(all[2], hard_alone[0]);
+    let from_logs: Vec<_> = (0..4)
+        .map(|i| {
+            let path = dir.path().join(cohort::log_name(i, Mode::Hard));
+            session_metrics(&read_session(&std::fs::read(path).unwrap(), "log").unwrap())
+        })
+        .collect();
+    let refs: Vec<_> = from_logs.iter().collect();
+    let (a, b) = (mode_summary(Mode::Hard, &refs), &all[2]);
+    let pairs = [
+        (a.error_m, b.error_m),
+        (a.force_mean_n, b.force_mean_n),
+        (a.force_min_n, b.force_min_n),
+        (a.force_max_n, b.force_max_n),
+        (a.duration_s, b.duration_s),
+    ];
+    for ((m1, s1), (m2, s2)) in pairs {
+        for (x, y) in [(m1, m2), (s1, s2)] {
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{x} vs {y}");
+        }
+    }
+    assert_eq!(a.subjects, b.subjects);
+}
