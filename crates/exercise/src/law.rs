@@ -66,6 +66,24 @@ pub struct LawOutput {
     pub saturated: bool,
 }
 
+impl LawOutput {
+    /// The law's quantities outside the guided phase, where the law does not act: the
+    /// geometry of the tip relative to `r` (`dist`, `d`) as in every phase, no stiffness, and
+    /// the force the robot applies otherwise (`force`: holding the handle, or zero).
+    pub fn inactive(line: &Line, tip: &Vector3, force: Vector3) -> Self {
+        let (dist, d, _) = line.locate(tip);
+        Self {
+            dist,
+            d,
+            k: 0.0,
+            f_parallel: 0.0,
+            f_perp: 0.0,
+            force,
+            saturated: false,
+        }
+    }
+}
+
 /// Stiffness of the cone (eqs. 2–3): `k = k_max·dist²/ρ²·(3 − 2·dist/ρ)` inside the cone
 /// (`dist ≤ ρ = σ·d`), `k_max` outside.
 ///

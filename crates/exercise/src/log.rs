@@ -10,6 +10,11 @@
 //! | `/exercise/events` | `rehab.ExerciseEvent` | phase transitions |
 //! | `/exercise/config` | `rehab.ExerciseConfig` | the configuration, subject and seed, once at the start |
 //!
+//! `dist_m` (the tip's distance from `r`) and `d_m` (from `P_f` to its projection on `r`) hold
+//! the geometry in every phase; `k_n_per_m`, `f_parallel_n` and `f_perp_n` are the force law's
+//! and are 0 outside the guided phase; `phase` is one of `hold`, `guided`, `return`, `done`.
+//! Events are phase transitions only: the first is `hold → guided`.
+//!
 //! Every message is stamped with simulation time (log and publish time, and the `timestamp`
 //! field). Nothing depends on the wall clock, so the same session gives the same bytes.
 

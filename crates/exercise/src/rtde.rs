@@ -187,7 +187,6 @@ pub fn replay(
     let mut phase = Phase::Hold;
     let mut rep = 1;
     let mut completed = 0;
-    sink.event(rows[0].t, Phase::Done, Phase::Hold, rep)?;
     for (k, r) in rows.iter().enumerate() {
         let last = k + 1 == rows.len();
         let next = match phase {
@@ -225,15 +224,7 @@ pub fn replay(
             f_robot,
             phase: shown,
             repetition: rep,
-            law: out.unwrap_or(law::LawOutput {
-                dist: line.locate(&r.position).0,
-                d: line.locate(&r.position).1,
-                k: 0.0,
-                f_parallel: 0.0,
-                f_perp: 0.0,
-                force: f_robot,
-                saturated: false,
-            }),
+            law: out.unwrap_or_else(|| law::LawOutput::inactive(&line, &r.position, f_robot)),
         })?;
     }
     Ok(completed)

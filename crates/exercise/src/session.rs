@@ -92,16 +92,6 @@ pub struct SessionOutcome {
     pub steps: u64,
 }
 
-const ZERO_LAW: LawOutput = LawOutput {
-    dist: 0.0,
-    d: 0.0,
-    k: 0.0,
-    f_parallel: 0.0,
-    f_perp: 0.0,
-    force: Vector3::new(0.0, 0.0, 0.0),
-    saturated: false,
-};
-
 /// Simulates one session and streams it to `sink`.
 ///
 /// # Behavior
@@ -137,17 +127,19 @@ pub fn simulate(
     let mut return_from = line.start;
     let mut outcomes = Vec::new();
     person.begin_hold(0.0, rep);
-    sink.event(0.0, Phase::Done, Phase::Hold, rep)?;
     loop {
         let t = step as f64 * dt;
         let fp = person.force(t, dt, &x, &v, phase);
         let (f_robot, out) = match phase {
-            Phase::Hold => (-fp, ZERO_LAW),
+            Phase::Hold => (-fp, LawOutput::inactive(&line, &x, -fp)),
             Phase::Guided => {
                 let out = law::robot_force(&x, &fp, &line, mode, config);
                 (out.force, out)
             }
-            Phase::Return | Phase::Done => (Vector3::zeros(), ZERO_LAW),
+            Phase::Return | Phase::Done => (
+                Vector3::zeros(),
+                LawOutput::inactive(&line, &x, Vector3::zeros()),
+            ),
         };
         sink.sample(&Sample {
             t,

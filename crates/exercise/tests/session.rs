@@ -41,7 +41,8 @@ fn phases_follow_the_published_sequence() {
         "{out:?}"
     );
     let seq: Vec<(Phase, Phase, u32)> = c.events.iter().map(|e| (e.1, e.2, e.3)).collect();
-    let mut expected = vec![(Phase::Done, Phase::Hold, 1)];
+    // Events are transitions only: the session starts in HOLD without one.
+    let mut expected = Vec::new();
     for r in 1..=3 {
         expected.push((Phase::Hold, Phase::Guided, r));
         expected.push((Phase::Guided, Phase::Return, r));
@@ -62,6 +63,11 @@ fn phases_follow_the_published_sequence() {
         .iter()
         .all(|s| (s.position - cfg.start()).norm() < 1e-12));
     assert!(c.samples[first_guided - 1].f_patient.norm() > SubjectParams::control().threshold_n);
+    // The tip's geometry relative to r is logged in every phase (at P_i: on r, d = |P_f − P_i|).
+    let length = (cfg.target() - cfg.start()).norm();
+    assert!(c.samples[..first_guided]
+        .iter()
+        .all(|s| s.law.dist < 1e-12 && (s.law.d - length).abs() < 1e-12 && s.law.k == 0.0));
     // Every repetition ends within the arrival tolerance of P_f; the robot force never exceeds 50 N.
     assert!(c
         .samples
