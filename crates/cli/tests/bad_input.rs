@@ -418,6 +418,20 @@ fn scalar_cases() -> Vec<Case> {
             vec!["nope", "HUMAN"],
         ),
         (
+            vec![
+                "import-rtde",
+                "keep.csv",
+                "--start",
+                "0.4,-0.15,0.2",
+                "--target",
+                "0.4,0.15,0.2",
+                "--out",
+                "new.mcap",
+            ],
+            "--tare",
+            vec!["1", "abc", "5,1", "nan,1", "0,1,2"],
+        ),
+        (
             vec!["fk", "--robot", "human", "--q", "50,0,0,33,90,0,-6"],
             "--side",
             vec!["middle"],

@@ -139,6 +139,77 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
     Ok(rows)
 }
 
+/// How the force sensor's offset is removed before a replay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tare {
+    /// The mean reading over the first [`AUTO_TARE_S`] of the recording, which must be still
+    /// (the TCP within 1 mm of its first position): the sensor before the patient pushes.
+    Auto,
+    /// The mean reading over the rows with `start ≤ t ≤ end` (s from the first row).
+    Window(f64, f64),
+    /// No offset removed.
+    None,
+}
+
+/// The length of the automatic tare window (s).
+pub const AUTO_TARE_S: f64 = 0.05;
+
+/// The sensor offset that [`remove_offset`] subtracts: the mean force over the rows `tare`
+/// selects (zero for [`Tare::None`]).
+///
+/// # Errors
+/// [`Error::BadInput`] when the window holds no row, or for [`Tare::Auto`] when the TCP moves
+/// more than 1 mm within it (the recording does not start still: give a window).
+pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<Vector3> {
+    let bad = |reason: String| Error::BadInput {
+        origin: "--tare".into(),
+        reason,
+    };
+    let (start, end) = match tare {
+        Tare::None => return Ok(Vector3::zeros()),
+        Tare::Auto => (0.0, AUTO_TARE_S),
+        Tare::Window(a, b) => {
+            if !(a.is_finite() && b.is_finite() && a <= b) {
+                return Err(bad(format!(
+                    "window [{a}, {b}] s must be finite with start <= end"
+                )));
+            }
+            (a, b)
+        }
+    };
+    let window: Vec<&RtdeRow> = rows.iter().filter(|r| r.t >= start && r.t <= end).collect();
+    if window.is_empty() {
+        return Err(bad(format!(
+            "no recorded row between {start} s and {end} s"
+        )));
+    }
+    if tare == Tare::Auto {
+        let first = window[0].position;
+        if window.iter().any(|r| (r.position - first).norm() > 1e-3) {
+            return Err(bad(format!(
+                "the TCP moves within the first {AUTO_TARE_S} s, so the sensor cannot be tared there; give --tare START,END (a still stretch, s) or --tare none"
+            )));
+        }
+    }
+    Ok(window.iter().map(|r| r.force).sum::<Vector3>() / window.len() as f64)
+}
+
+/// `rows` with the sensor offset of `tare` subtracted from every force.
+///
+/// # Errors
+/// [`sensor_offset`]'s.
+pub fn remove_offset(rows: &[RtdeRow], tare: Tare) -> Result<(Vec<RtdeRow>, Vector3)> {
+    let offset = sensor_offset(rows, tare)?;
+    let out = rows
+        .iter()
+        .map(|r| RtdeRow {
+            force: r.force - offset,
+            ..*r
+        })
+        .collect();
+    Ok((out, offset))
+}
+
 /// Replays recorded rows as a session into `sink` (phases recovered, the law's force computed).
 ///
 /// `threshold_n` is the start threshold `F_t`. Returns the number of completed repetitions.

@@ -312,3 +312,35 @@ fn report_says_how_each_repetition_ended() {
         }
     }
 }
+
+/// A still recording with a 28 N sensor offset: tared automatically it holds no repetition
+/// (before, it read as one guided repetition pushing 28 N); untared, the offset is the force.
+#[test]
+fn rtde_tare_removes_the_sensor_offset() {
+    let rows: Vec<rtde::RtdeRow> = (0..2600)
+        .map(|k| rtde::RtdeRow {
+            t: k as f64 * 0.008,
+            position: exercise::Vector3::new(0.4, -0.15, 0.2),
+            force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
+        })
+        .collect();
+    let (tared, offset) = rtde::remove_offset(&rows, rtde::Tare::Auto).unwrap();
+    assert!((offset.y - 28.0).abs() < 0.1, "{offset:?}");
+    assert!(tared.iter().all(|r| r.force.norm() < 0.3));
+    let cfg = ExerciseConfig::default();
+    let count = |rows: &[rtde::RtdeRow]| {
+        let mut c = Collect::default();
+        rtde::replay(rows, &cfg, 5.0, &mut c).unwrap();
+        c.samples
+            .iter()
+            .filter(|s| s.phase == Phase::Guided)
+            .count()
+    };
+    assert_eq!(count(&tared), 0);
+    assert!(count(&rows) > 0);
+    // A window must hold rows; the automatic tare needs a still start.
+    assert!(rtde::sensor_offset(&rows, rtde::Tare::Window(100.0, 101.0)).is_err());
+    let mut moving = rows.clone();
+    moving[1].position.x += 0.01;
+    assert!(rtde::sensor_offset(&moving, rtde::Tare::Auto).is_err());
+}

@@ -416,6 +416,11 @@ pub(crate) struct ImportArgs {
     /// Mode the session was run in.
     #[arg(long, value_parser = values::named::<Mode>, default_value = "easy")]
     mode: Mode,
+    /// How the force sensor's offset is removed: auto (the mean reading over the first 0.05 s,
+    /// which must be still), START,END (the mean over that stretch, s from the first row), or
+    /// none.
+    #[arg(long, value_name = "auto|START,END|none", default_value = "auto")]
+    tare: String,
     /// Start threshold F_t (N).
     #[arg(long, default_value_t = 5.0)]
     threshold: f64,
@@ -438,17 +443,35 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         return Err(CliError::input("--threshold: must be a positive number"));
     }
     check_output_file(&args.out)?;
+    let tare = match args.tare.as_str() {
+        "auto" => rtde::Tare::Auto,
+        "none" => rtde::Tare::None,
+        window => {
+            let [a, b] = values::exactly::<2>("--tare", window)?;
+            if a > b {
+                return Err(CliError::input(format!(
+                    "--tare: the window {a},{b} ends before it starts"
+                )));
+            }
+            rtde::Tare::Window(a, b)
+        }
+    };
     let text = crate::files::read_text(&args.file)?;
     let rows = rtde::parse_csv(&text, &args.file.display().to_string())
         .map_err(|e| CliError::input(e.to_string()))?;
+    let (rows, offset) = rtde::remove_offset(&rows, tare)
+        .map_err(|e| CliError::input(format!("{}: {e}", args.file.display())))?;
     let completed = write_log(&args.out, LogOptions::default(), |sink| {
         rtde::replay(&rows, &cfg, args.threshold, sink)
     })?;
     println!(
-        "imported {} rows ({:.1} s) from {}: {completed} completed repetition(s); wrote {}",
+        "imported {} rows ({:.1} s) from {} (force sensor offset removed: {:.2}, {:.2}, {:.2} N): {completed} completed repetition(s); wrote {}",
         rows.len(),
         rows[rows.len() - 1].t,
         args.file.display(),
+        offset.x,
+        offset.y,
+        offset.z,
         args.out.display()
     );
     Ok(())
