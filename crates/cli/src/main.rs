@@ -42,7 +42,7 @@ use std::process::ExitCode;
     name = "rehab-layout",
     version,
     about = "Design cobot stations for upper-limb rehabilitation.",
-    after_help = "Units: metres and degrees at the command line and in data files (radians only inside the library crates). World frame = patient frame: origin at the shoulder centre, +y forward, +z up. Bad input exits with code 2."
+    after_help = "Units: metres and degrees at the command line and in data files (radians only inside the library crates). World frame = patient frame: origin at the shoulder centre, +y forward, +z up. Exit codes: 0 done; 1 no solution or a failure outside the input (a full disk); 2 bad input; 130 interrupted; 141 standard output closed."
 )]
 struct Cli {
     #[command(subcommand)]
