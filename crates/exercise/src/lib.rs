@@ -31,3 +31,5 @@ pub use session::Sample;
 
 /// 3-vector, `f64`.
 pub type Vector3 = nalgebra::Vector3<f64>;
+/// Unit quaternion, `f64` (the handle's orientation).
+pub type UnitQuaternion = nalgebra::UnitQuaternion<f64>;

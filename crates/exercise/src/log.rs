@@ -3,7 +3,7 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/handle/pose` | `foxglove.PoseInFrame` | tip position, identity orientation, frame `robot` |
+//! | `/handle/pose` | `foxglove.PoseInFrame` | tip position and orientation (identity in simulations, the recorded TCP's in RTDE replays), frame `robot` |
 //! | `/patient/force` | `rehab.Vector3Stamped` | patient force on the handle (N) |
 //! | `/robot/force` | `rehab.Vector3Stamped` | robot force on the handle (N) |
 //! | `/exercise/state` | `rehab.ExerciseState` | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
@@ -203,6 +203,7 @@ fn sample_is_finite(s: &Sample) -> bool {
     let l = &s.law;
     s.t.is_finite()
         && s.position.iter().all(|v| v.is_finite())
+        && s.orientation.coords.iter().all(|v| v.is_finite())
         && s.f_patient.iter().all(|v| v.is_finite())
         && s.f_robot.iter().all(|v| v.is_finite())
         && [l.dist, l.d, l.k, l.f_parallel, l.f_perp]
@@ -243,10 +244,11 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
         b.push(b'{');
         stamp(b, s.t);
         let p = s.position;
+        let o = s.orientation.quaternion();
         let _ = write!(
             b,
-            r#","frame_id":"robot","pose":{{"position":{{"x":{},"y":{},"z":{}}},"orientation":{{"x":0,"y":0,"z":0,"w":1}}}}}}"#,
-            p.x, p.y, p.z
+            r#","frame_id":"robot","pose":{{"position":{{"x":{},"y":{},"z":{}}},"orientation":{{"x":{},"y":{},"z":{},"w":{}}}}}}}"#,
+            p.x, p.y, p.z, o.i, o.j, o.k, o.w
         );
         self.put(0, s.t)?;
         vector(&mut self.buf, s.t, &s.f_patient);

@@ -1,8 +1,8 @@
 //! Import of a recorded session from the cobot's RTDE CSV log.
 //!
 //! Columns used (others are ignored; the delimiter — comma, semicolon or blank — is detected
-//! from the header): `timestamp` (s), `actual_TCP_pose_0..2` (tip position, m; `_3..5`, the
-//! rotation vector, must be present but is not used), `actual_TCP_force_0..2` (the force on the
+//! from the header): `timestamp` (s), `actual_TCP_pose_0..2` (tip position, m) and `_3..5` (its
+//! orientation as a rotation vector, logged as the handle's orientation), `actual_TCP_force_0..2` (the force on the
 //! tool, taken as the patient's force, N; `_3..5` torques unused).
 //!
 //! The phases are recovered with the exercise's own rules: HOLD until `|F_p| > F_t`, GUIDED until
@@ -47,6 +47,8 @@ pub struct RtdeRow {
     pub t: f64,
     /// Tip position (m).
     pub position: Vector3,
+    /// Tip orientation as UR's rotation vector (axis × angle, rad; `actual_TCP_pose_3..5`).
+    pub rotation: Vector3,
     /// Force on the tool (N).
     pub force: Vector3,
 }
@@ -118,9 +120,10 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
         rows.push(RtdeRow {
             t: t - start,
             position: Vector3::new(get(1)?, get(2)?, get(3)?),
+            rotation: Vector3::new(get(4)?, get(5)?, get(6)?),
             force: Vector3::new(get(7)?, get(8)?, get(9)?),
         });
-        for k in [4, 5, 6, 10, 11, 12] {
+        for k in [10, 11, 12] {
             get(k)?;
         }
         if rows.len() > 1 && rows[rows.len() - 1].t <= rows[rows.len() - 2].t {
@@ -240,6 +243,7 @@ pub fn replay(
     for (k, r) in rows.iter().enumerate() {
         let finite = r.t.is_finite()
             && r.position.iter().all(|v| v.is_finite())
+            && r.rotation.iter().all(|v| v.is_finite())
             && r.force.iter().all(|v| v.is_finite());
         if !finite {
             return Err(bad(format!("row {k}: non-finite value")));
@@ -290,6 +294,7 @@ pub fn replay(
         sink.sample(&Sample {
             t: r.t,
             position: r.position,
+            orientation: crate::UnitQuaternion::from_scaled_axis(r.rotation),
             velocity: Vector3::zeros(),
             f_patient: r.force,
             f_robot,

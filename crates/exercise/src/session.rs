@@ -11,6 +11,9 @@ pub struct Sample {
     pub t: f64,
     /// Handle tip position (m).
     pub position: Vector3,
+    /// Handle orientation (identity in a simulation, whose handle model does not turn; the
+    /// recorded TCP orientation in an RTDE replay).
+    pub orientation: crate::UnitQuaternion,
     /// Handle velocity (m/s).
     pub velocity: Vector3,
     /// Force of the patient on the handle (N).
@@ -144,6 +147,7 @@ pub fn simulate(
         sink.sample(&Sample {
             t,
             position: x,
+            orientation: crate::UnitQuaternion::identity(),
             velocity: v,
             f_patient: fp,
             f_robot,

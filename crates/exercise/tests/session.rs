@@ -321,6 +321,7 @@ fn rtde_tare_removes_the_sensor_offset() {
         .map(|k| rtde::RtdeRow {
             t: k as f64 * 0.008,
             position: exercise::Vector3::new(0.4, -0.15, 0.2),
+            rotation: exercise::Vector3::zeros(),
             force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
         })
         .collect();
@@ -343,4 +344,26 @@ fn rtde_tare_removes_the_sensor_offset() {
     let mut moving = rows.clone();
     moving[1].position.x += 0.01;
     assert!(rtde::sensor_offset(&moving, rtde::Tare::Auto).is_err());
+}
+
+/// The recorded TCP orientation (UR's rotation vector) is the logged handle orientation: the
+/// sample recording holds the tool pointing down, a half turn about y.
+#[test]
+fn rtde_replay_keeps_the_tcp_orientation() {
+    let rows = rtde::parse_csv(rtde::SAMPLE_SESSION, "sample").unwrap();
+    // The file prints the half turn to six decimals.
+    assert!(
+        (rows[0].rotation - exercise::Vector3::new(0.0, std::f64::consts::PI, 0.0)).norm() < 1e-6
+    );
+    let mut c = Collect::default();
+    rtde::replay(&rows, &ExerciseConfig::default(), 5.0, &mut c).unwrap();
+    let o = c.samples[0].orientation;
+    assert!((o.angle() - std::f64::consts::PI).abs() < 1e-5);
+    let down = o * exercise::Vector3::z();
+    assert!((down + exercise::Vector3::z()).norm() < 1e-5, "{down:?}");
+    // And it reaches the MCAP message.
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    rtde::replay(&rows, &ExerciseConfig::default(), 5.0, &mut sink).unwrap();
+    let bytes = sink.finish().unwrap().into_inner();
+    assert!(read_session(&bytes, "replay").is_ok());
 }
