@@ -154,6 +154,26 @@ pub enum Tare {
     None,
 }
 
+impl Tare {
+    /// The stretch of recording time (s from the first row) the tare averages over; `None`
+    /// for [`Tare::None`].
+    ///
+    /// # Errors
+    /// [`Error::BadInput`] naming `--tare` for a window that is not finite or ends before it
+    /// starts.
+    pub fn window(&self) -> Result<Option<(f64, f64)>> {
+        match *self {
+            Tare::None => Ok(None),
+            Tare::Auto => Ok(Some((0.0, AUTO_TARE_S))),
+            Tare::Window(a, b) if a.is_finite() && b.is_finite() && a <= b => Ok(Some((a, b))),
+            Tare::Window(a, b) => Err(Error::BadInput {
+                origin: "--tare".into(),
+                reason: format!("window [{a}, {b}] s must be finite with start <= end"),
+            }),
+        }
+    }
+}
+
 /// The length of the automatic tare window (s).
 pub const AUTO_TARE_S: f64 = 0.05;
 
@@ -168,17 +188,8 @@ pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<Vector3> {
         origin: "--tare".into(),
         reason,
     };
-    let (start, end) = match tare {
-        Tare::None => return Ok(Vector3::zeros()),
-        Tare::Auto => (0.0, AUTO_TARE_S),
-        Tare::Window(a, b) => {
-            if !(a.is_finite() && b.is_finite() && a <= b) {
-                return Err(bad(format!(
-                    "window [{a}, {b}] s must be finite with start <= end"
-                )));
-            }
-            (a, b)
-        }
+    let Some((start, end)) = tare.window()? else {
+        return Ok(Vector3::zeros());
     };
     let window: Vec<&RtdeRow> = rows.iter().filter(|r| r.t >= start && r.t <= end).collect();
     if window.is_empty() {

@@ -93,12 +93,17 @@ fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
                 return CliError::input(format!("{flag}: {reason}"));
             }
         }
-        CliError::input(match &args.config {
-            Some(path) => format!("{}: {e}", path.display()),
-            None => e.to_string(),
-        })
+        config_error(args, &e)
     })?;
     Ok(cfg)
+}
+
+/// A configuration error, named by the --config file when one was given.
+fn config_error(args: &SimulateArgs, e: &exercise::Error) -> CliError {
+    CliError::input(match &args.config {
+        Some(path) => format!("{}: {e}", path.display()),
+        None => e.to_string(),
+    })
 }
 
 /// The log options of `--log-every` (default `default_every`).
@@ -131,12 +136,8 @@ fn write_log<T>(
 pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
     let cfg = config_of(args)?;
     let subject = args.subject.clone();
-    cfg.check_stability(&subject).map_err(|e| {
-        CliError::input(match &args.config {
-            Some(path) => format!("{}: {e}", path.display()),
-            None => e.to_string(),
-        })
-    })?;
+    cfg.check_stability(&subject)
+        .map_err(|e| config_error(args, &e))?;
     if let Some(n) = args.cohort {
         return simulate_cohort(args, &cfg, &subject, n);
     }
@@ -307,12 +308,13 @@ fn simulate_cohort(
         modes: &summary,
     };
     // Refused before anything is published: a NaN in the summary is a wrong answer.
-    crate::output::to_json(&cohort_json, "cohort summary")?;
+    let json = crate::output::to_json(&cohort_json, "cohort summary")?;
     if let Some(dir) = staging {
         dir.publish()?;
     }
     if args.json {
-        return crate::output::print_json(&cohort_json);
+        println!("{json}");
+        return Ok(());
     }
     println!(
         "cohort: {n} simulated {} subjects × {} mode(s) × {} repetitions, seed {} ({:.2} s)",
@@ -448,14 +450,11 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         "none" => rtde::Tare::None,
         window => {
             let [a, b] = values::exactly::<2>("--tare", window)?;
-            if a > b {
-                return Err(CliError::input(format!(
-                    "--tare: the window {a},{b} ends before it starts"
-                )));
-            }
             rtde::Tare::Window(a, b)
         }
     };
+    // Checked before the file is read.
+    tare.window().map_err(|e| CliError::input(e.to_string()))?;
     let text = crate::files::read_text(&args.file)?;
     let rows = rtde::parse_csv(&text, &args.file.display().to_string())
         .map_err(|e| CliError::input(e.to_string()))?;

@@ -165,7 +165,7 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     let best_slice = map.best_slice(Axis::Z, 0.5);
     let out = MapOut {
         robot: chain.name().to_string(),
-        index: args.arm.index()?.name(),
+        index: spec.index.name(),
         points: map.points.len(),
         reachable: map.reachable(),
         best: map.best().map(|p| BestOut {
@@ -387,7 +387,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     };
     let out = PlaceOut {
         robot: chain.name().to_string(),
-        index: args.arm.index()?.name(),
+        index: index.name(),
         slice: plane,
         m_opt: result.best.m_min,
         best: describe(&study.best),
