@@ -1,6 +1,7 @@
 //! The serial [`Chain`]: plain data, and forward kinematics and Jacobians as pure functions of it.
 
 use crate::dh::{rot_x, rot_z, trans};
+use crate::geometry::{LinkSolid, Point3, Shape, Solid};
 use crate::{
     DhConvention, DhTable, Error, Joint, JointKind, JointLimits, Matrix3, Matrix6xX, Pose, Result,
     Rotation3, Translation3, Vector3,
@@ -30,6 +31,8 @@ pub struct Chain {
     /// `base · origin_1`, kept in step by every setter (one product less per FK).
     root: Pose,
     dh: Option<DhTable>,
+    /// Collision solids attached to the link frames (empty unless set).
+    geometry: Vec<LinkSolid>,
 }
 
 impl Chain {
@@ -77,6 +80,7 @@ impl Chain {
             root: joints[0].origin,
             joints,
             dh: None,
+            geometry: Vec::new(),
         })
     }
 
@@ -409,7 +413,42 @@ impl Chain {
             tool,
             tip: flange * tool,
             dh: None,
+            geometry: self
+                .geometry
+                .iter()
+                .map(|g| LinkSolid {
+                    link: g.link,
+                    hand_contact: g.hand_contact,
+                    solid: Solid {
+                        name: g.solid.name.clone(),
+                        pose: mirror(&g.solid.pose),
+                        shape: mirror_shape(&g.solid.shape, &s),
+                    },
+                })
+                .collect(),
         }
+    }
+
+    /// The collision solids attached to the links (see [`crate::geometry`]).
+    pub fn geometry(&self) -> &[LinkSolid] {
+        &self.geometry
+    }
+
+    /// Sets the collision solids.
+    ///
+    /// # Returns
+    /// [`Error::InvalidChain`] when a solid's `link` is not an index of
+    /// [`Chain::link_frames`] (0 ..= dof + 1).
+    pub fn set_geometry(&mut self, geometry: Vec<LinkSolid>) -> Result<()> {
+        let last = self.joints.len() + 1;
+        if let Some(g) = geometry.iter().find(|g| g.link > last) {
+            return Err(Error::InvalidChain(format!(
+                "{}: solid '{}' is on link {}, the chain's frames run 0..={last}",
+                self.name, g.solid.name, g.link
+            )));
+        }
+        self.geometry = geometry;
+        Ok(())
     }
 
     fn check_len(&self, q: &[f64]) -> Result<()> {
@@ -443,6 +482,23 @@ fn turn(t: &mut Pose, j: &Joint, v: f64) {
         }
         JointKind::Revolute => t.rotation *= Rotation3::from_axis_angle(&axis, a),
         JointKind::Prismatic => t.translation.vector += t.rotation * (axis.into_inner() * a),
+    }
+}
+
+/// A shape seen in a mirror `s` (`diag(−1, 1, 1)`): the points of capsules and hulls flip; balls,
+/// z-axis cylinders and centred boxes are their own mirror images.
+fn mirror_shape(shape: &Shape, s: &Matrix3) -> Shape {
+    let flip = |p: &Point3| Point3::from(s * p.coords);
+    match shape {
+        Shape::Capsule { a, b, radius } => Shape::Capsule {
+            a: flip(a),
+            b: flip(b),
+            radius: *radius,
+        },
+        Shape::ConvexHull { points } => Shape::ConvexHull {
+            points: points.iter().map(flip).collect(),
+        },
+        other => other.clone(),
     }
 }
 

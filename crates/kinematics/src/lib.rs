@@ -34,6 +34,7 @@ pub use nalgebra;
 mod chain;
 pub mod dh;
 mod error;
+pub mod geometry;
 pub mod human;
 pub mod ik;
 pub mod input;

@@ -156,6 +156,12 @@ struct PresetFile {
     #[serde(default)]
     tool: FixedTransform,
     joint: Vec<PresetJoint>,
+    /// Collision solids, each on a DH frame (`link`: 0 the base, `i` DH frame `i`).
+    #[serde(default)]
+    collision: Vec<crate::geometry::ShapeSpec>,
+    /// The DH frames whose solids the patient's hand may touch (the wrist carrying the
+    /// handle); default: the last frame.
+    hand_contact_links: Option<Vec<usize>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -172,7 +178,78 @@ struct PresetJoint {
     max_torque_nm: Option<f64>,
 }
 
+/// The fixed transform after each joint's motion, from the joint's moving frame (the chain's
+/// link frame `i`) to the table's own frame `i`: `Tz(d) Tx(a) Rx(α)` for standard DH, `Tz(d)`
+/// for modified DH.
+fn table_rows(chain: &Chain) -> Vec<Pose> {
+    use crate::dh::{rot_x, trans};
+    let table = chain
+        .dh()
+        .expect("a preset chain is built from its DH table");
+    table
+        .rows
+        .iter()
+        .map(|r| match table.convention {
+            DhConvention::Standard => trans(0.0, 0.0, r.d) * trans(r.a, 0.0, 0.0) * rot_x(r.alpha),
+            DhConvention::Modified => trans(0.0, 0.0, r.d),
+        })
+        .collect()
+}
+
 impl PresetFile {
+    /// The `[[collision]]` entries as solids on the chain's link frames: a pose given in DH
+    /// frame `i` becomes `post_i · pose` in link frame `i` (see [`table_rows`]).
+    fn collision_solids(
+        &self,
+        post: &[Pose],
+        origin: &str,
+    ) -> Result<Vec<crate::geometry::LinkSolid>> {
+        if let Some(&l) = self
+            .hand_contact_links
+            .iter()
+            .flatten()
+            .find(|&&l| l > post.len())
+        {
+            return Err(Error::Preset {
+                origin: origin.to_string(),
+                reason: format!("hand_contact_links: {l} is past the last DH frame"),
+            });
+        }
+        let mut solids = Vec::with_capacity(self.collision.len());
+        for (k, c) in self.collision.iter().enumerate() {
+            let bad = |field: &str, reason: String| Error::Preset {
+                origin: origin.to_string(),
+                reason: format!("collision[{k}] ('{}').{field}: {reason}", c.name),
+            };
+            let link = c
+                .link
+                .ok_or_else(|| bad("link", "every collision solid names its link".into()))?;
+            if link > post.len() {
+                return Err(bad(
+                    "link",
+                    format!("{link} is past the last DH frame ({})", post.len()),
+                ));
+            }
+            if c.frame.is_some() {
+                return Err(bad("frame", "robot solids are placed by 'link'".into()));
+            }
+            let mut solid = c.to_solid().map_err(|(f, r)| bad(f, r))?;
+            if link > 0 {
+                solid.pose = post[link - 1] * solid.pose;
+            }
+            let hand = self
+                .hand_contact_links
+                .as_ref()
+                .map_or(link == post.len(), |l| l.contains(&link));
+            solids.push(crate::geometry::LinkSolid {
+                link,
+                hand_contact: hand,
+                solid,
+            });
+        }
+        Ok(solids)
+    }
+
     fn into_preset(self, origin: &str) -> Result<Preset> {
         let bad = |field: String, reason: &str| Error::Preset {
             origin: origin.to_string(),
@@ -234,6 +311,10 @@ impl PresetFile {
         }
         chain.set_base(self.base.pose());
         chain.set_tool(self.tool.pose());
+        let solids = self.collision_solids(&table_rows(&chain), origin)?;
+        chain
+            .set_geometry(solids)
+            .map_err(|e| bad("collision".into(), &e.to_string()))?;
         Ok(Preset {
             name: self.name,
             description: self.description,

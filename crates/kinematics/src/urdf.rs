@@ -13,7 +13,16 @@
 //!   `lower == upper`, which is what a missing element reads as, means no position limit);
 //!   continuous joints have none. `effort` becomes [`crate::Joint::max_effort`] when positive.
 //! * Floating, planar and spherical joints on the path are errors.
+//! * With [`load_file_with_geometry`], the `<collision>` elements of the links on the path become
+//!   the chain's [`geometry`](crate::Chain::geometry), each on the link frame its URDF link is
+//!   rigidly attached to: `box`, `cylinder` (axis z, as in URDF), `sphere`, `capsule` (the
+//!   `urdf-rs` extension, axis z) and STL `mesh` (its vertices, scaled, as a convex hull). Mesh
+//!   paths: relative to the URDF's folder, `file://` absolute, or `package://NAME/…` found as a
+//!   folder `NAME` in the URDF's folder or one of its parents. A missing, unreadable or non-STL
+//!   mesh is an error naming the file. The solids of the last link (the tip's) are the ones the
+//!   patient's hand may touch ([`LinkSolid::hand_contact`](crate::geometry::LinkSolid)).
 
+use crate::geometry::{Point3, Shape};
 use crate::{
     rotation_from_rpy, Chain, Error, Joint, JointKind, JointLimits, Pose, Result, Translation3,
     UnitVector3, Vector3,
@@ -31,6 +40,32 @@ pub fn load_file(path: impl AsRef<Path>, root_link: &str, tip_link: &str) -> Res
     let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES)?;
     parse(&text, &path.display().to_string(), root_link, tip_link)
 }
+
+/// [`load_file`] with the links' `<collision>` geometry (see the module docs for the shapes
+/// and mesh paths).
+///
+/// # Returns
+/// The chain with [`Chain::geometry`] set; an [`Error::Urdf`] naming the file, the link and the
+/// problem for bad geometry (a non-positive size, a missing or unreadable mesh).
+pub fn load_file_with_geometry(
+    path: impl AsRef<Path>,
+    root_link: &str,
+    tip_link: &str,
+) -> Result<Chain> {
+    let path = path.as_ref();
+    let text = crate::input::read_text(path, crate::input::MAX_TEXT_BYTES)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    parse_inner(
+        &text,
+        &path.display().to_string(),
+        root_link,
+        tip_link,
+        Some(dir),
+    )
+}
+
+/// The largest mesh file read for a collision shape (bytes).
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
 
 /// The deepest element nesting a URDF may have (real files have 4–6 levels).
 pub const MAX_XML_DEPTH: usize = 64;
@@ -79,6 +114,17 @@ fn nesting_depth(xml: &str) -> usize {
 
 /// Parses a URDF document held in memory; `origin` names it in error messages.
 pub fn parse(xml: &str, origin: &str, root_link: &str, tip_link: &str) -> Result<Chain> {
+    parse_inner(xml, origin, root_link, tip_link, None)
+}
+
+/// Parses the chain; with `mesh_dir`, also the `<collision>` geometry (meshes resolved there).
+fn parse_inner(
+    xml: &str,
+    origin: &str,
+    root_link: &str,
+    tip_link: &str,
+    mesh_dir: Option<&Path>,
+) -> Result<Chain> {
     let err = |reason: String| Error::Urdf {
         origin: origin.to_string(),
         reason,
@@ -127,12 +173,15 @@ pub fn parse(xml: &str, origin: &str, root_link: &str, tip_link: &str) -> Result
 
     let mut joints = Vec::new();
     let mut carry = Pose::identity();
+    // Each link on the path and where it sits: (name, link-frame index, pose in that frame).
+    let mut placed: Vec<(&str, usize, Pose)> = vec![(root_link, 0, Pose::identity())];
     for j in path {
         let origin = urdf_pose(&j.origin);
         let field = |what: &str| format!("joint '{}': {what}", j.name);
         let kind = match j.joint_type {
             urdf_rs::JointType::Fixed => {
                 carry *= origin;
+                placed.push((j.child.link.as_str(), joints.len(), carry));
                 continue;
             }
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute,
@@ -166,8 +215,102 @@ pub fn parse(xml: &str, origin: &str, root_link: &str, tip_link: &str) -> Result
             max_effort: (lim.effort > 0.0).then_some(lim.effort),
         });
         carry = Pose::identity();
+        placed.push((j.child.link.as_str(), joints.len(), Pose::identity()));
     }
-    Chain::from_joints(robot.name.clone(), joints, carry).map_err(|e| err(e.to_string()))
+    let mut chain =
+        Chain::from_joints(robot.name.clone(), joints, carry).map_err(|e| err(e.to_string()))?;
+    if let Some(dir) = mesh_dir {
+        let n_joints = chain.dof();
+        let mut solids = Vec::new();
+        for (name, index, at) in placed {
+            let Some(link) = robot.links.iter().find(|l| l.name == name) else {
+                continue;
+            };
+            for (k, c) in link.collision.iter().enumerate() {
+                let label = c.name.clone().unwrap_or_else(|| format!("{name}#{k}"));
+                let shape = collision_shape(&c.geometry, dir)
+                    .map_err(|r| err(format!("link '{name}' collision {k}: {r}")))?;
+                let solid = crate::geometry::Solid::new(label, at * urdf_pose(&c.origin), shape)
+                    .map_err(|(f, r)| err(format!("link '{name}' collision {k}: {f}: {r}")))?;
+                solids.push(crate::geometry::LinkSolid {
+                    link: index,
+                    // The handle is held at the tip: the last link's solids may touch the hand.
+                    hand_contact: index == n_joints,
+                    solid,
+                });
+            }
+        }
+        chain.set_geometry(solids).map_err(|e| err(e.to_string()))?;
+    }
+    Ok(chain)
+}
+
+/// The shape of one `<collision>` geometry; meshes are read from `dir`.
+fn collision_shape(g: &urdf_rs::Geometry, dir: &Path) -> std::result::Result<Shape, String> {
+    Ok(match g {
+        urdf_rs::Geometry::Box { size } => Shape::Cuboid {
+            size: Vector3::from(**size),
+        },
+        urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+            a: Point3::new(0.0, 0.0, -length / 2.0),
+            b: Point3::new(0.0, 0.0, length / 2.0),
+            radius: *radius,
+        },
+        urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let path = mesh_path(filename, dir)?;
+            let s = scale.map_or(Vector3::new(1.0, 1.0, 1.0), |v| Vector3::from(*v));
+            if !s.iter().all(|v| v.is_finite() && *v != 0.0) {
+                return Err(format!(
+                    "mesh '{filename}': scale must be finite and non-zero"
+                ));
+            }
+            let bytes = crate::input::read_bytes(&path, MAX_MESH_BYTES)
+                .map_err(|e| format!("mesh '{filename}': {e}"))?;
+            let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).map_err(|e| {
+                format!(
+                    "mesh '{}': not a readable STL file ({e}); only STL meshes are supported",
+                    path.display()
+                )
+            })?;
+            let points = mesh
+                .vertices
+                .iter()
+                .map(|v| {
+                    Point3::new(
+                        f64::from(v[0]) * s.x,
+                        f64::from(v[1]) * s.y,
+                        f64::from(v[2]) * s.z,
+                    )
+                })
+                .collect();
+            Shape::ConvexHull { points }
+        }
+    })
+}
+
+/// Where a mesh `filename` of a URDF in `dir` lives (see the module docs).
+fn mesh_path(filename: &str, dir: &Path) -> std::result::Result<std::path::PathBuf, String> {
+    if let Some(rest) = filename.strip_prefix("package://") {
+        let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
+        return dir
+            .ancestors()
+            .map(|a| a.join(package))
+            .find(|p| p.is_dir())
+            .map(|p| p.join(inner))
+            .ok_or_else(|| {
+                format!(
+                    "mesh '{filename}': no folder '{package}' in {} or its parents",
+                    dir.display()
+                )
+            });
+    }
+    let plain = filename.strip_prefix("file://").unwrap_or(filename);
+    Ok(dir.join(plain))
 }
 
 fn urdf_pose(p: &urdf_rs::Pose) -> Pose {

@@ -10,6 +10,8 @@
 //!   Nelder–Mead refinement ([`layout::search`]) and scenario files ([`layout::scenario`]).
 //! * [`workspace`] — manipulability maps of a robot's workspace ([`workspace::map`]) and the
 //!   best placement of an exercise trajectory in them ([`workspace::placement`]).
+//! * [`collision`] — robot, patient and furniture geometry (parry3d): the clearance at every
+//!   closed pose, and the feasibility that scores an infeasible pose 0.
 //! * [`numerics`] — `fminunc`- and `fminsearch`-compatible minimisers, the Robotics Toolbox's
 //!   IK cost, grid axes.
 //!
@@ -29,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod collision;
 mod error;
 pub mod layout;
 pub mod numerics;

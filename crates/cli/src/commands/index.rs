@@ -6,6 +6,8 @@ use crate::values;
 use clap::Args;
 use kinematics::Vector3;
 use manipulability::Convention;
+use optimiser::collision::PatientBody;
+use optimiser::layout::scenario::CollisionMode;
 use optimiser::station::{postures, HumanIkMethod, IkPolicy, Station, StationOptions};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -40,6 +42,17 @@ pub(crate) struct IndexArgs {
     /// sqrt(mu)) or textbook (Yoshikawa's: velocity sqrt(mu), force 1/sqrt(mu)).
     #[arg(long, value_parser = values::named::<Convention>, default_value = "thesis")]
     convention: Convention,
+    /// Check collisions (docs/models.md §8): off, or check the robot against the seated
+    /// patient and itself at every closed pose (an infeasible pose scores 0).
+    #[arg(long, value_parser = values::named::<CollisionMode>, default_value = "off")]
+    collision: CollisionMode,
+    /// Length of the straight handle on the flange the patient holds (m; 0: the grip at the
+    /// flange, as in the thesis).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    handle: f64,
+    /// Clearance margin for --collision check (m).
+    #[arg(long, default_value_t = optimiser::collision::DEFAULT_CLEARANCE_M, allow_hyphen_values = true)]
+    clearance: f64,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -55,6 +68,17 @@ struct PoseOut {
     human_q_deg: Vec<f64>,
     robot_q_deg: Vec<f64>,
     branch: Option<String>,
+    /// Whether the pose keeps the margin (true without a collision check).
+    feasible: bool,
+    /// Distance of the nearest checked pair (m), when collisions are checked and the pose closes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clearance_m: Option<f64>,
+    /// The nearest pair: robot solid, patient segment or obstacle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nearest: Option<[String; 2]>,
+    /// Overlapping non-adjacent robot solids, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    self_collision: Option<[String; 2]>,
 }
 
 #[derive(Serialize)]
@@ -66,6 +90,17 @@ struct IndexOut {
     /// `thesis`, `reach`, or `postures` (read from --human-q).
     human_ik: &'static str,
     base: [f64; 3],
+    /// `off` or `check`.
+    collision: &'static str,
+    /// The margin, when checked (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clearance_margin_m: Option<f64>,
+    /// Closed poses keeping the margin, when checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    feasible_poses: Option<usize>,
+    /// The smallest clearance over the closed poses (m), when checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_clearance_m: Option<f64>,
     poses: Vec<PoseOut>,
 }
 
@@ -73,7 +108,8 @@ struct IndexOut {
 pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let [x, y, z] = values::exactly::<3>("--base", &args.base)?;
     let arm = args.patient.arm()?;
-    let robot = load_preset(&args.robot)?;
+    let robot = optimiser::collision::with_handle(load_preset(&args.robot)?, args.handle)
+        .map_err(|e| CliError::input(format!("--handle: {e}")))?;
     let options = StationOptions {
         human_ik: args.human_ik,
         ..StationOptions::default()
@@ -89,6 +125,19 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         None => Station::new(&arm, robot, options),
     }
     .map_err(|e| CliError::input(e.to_string()))?;
+    let checked = args.collision == CollisionMode::Check;
+    let station = if checked {
+        let spec = optimiser::collision::CollisionSpec {
+            body: PatientBody::seated(args.patient.height, &arm.lengths, arm.side),
+            obstacles: Vec::new(),
+            clearance_m: args.clearance,
+        };
+        station
+            .with_collisions(&spec)
+            .map_err(|e| CliError::input(format!("--collision: {e}")))?
+    } else {
+        station
+    };
     let eval = station
         .evaluate(&Vector3::new(x, y, z))
         .map_err(|e| CliError::input(e.to_string()))?;
@@ -103,6 +152,10 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             options.human_ik.as_str()
         },
         base: [x, y, z],
+        collision: if checked { "check" } else { "off" },
+        clearance_margin_m: checked.then_some(args.clearance),
+        feasible_poses: checked.then(|| eval.feasible_poses()),
+        min_clearance_m: eval.min_clearance(),
         poses: eval
             .poses
             .iter()
@@ -116,6 +169,17 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
                 human_q_deg: h.q.iter().map(|v| v.to_degrees()).collect(),
                 robot_q_deg: p.robot_q.iter().map(|v| v.to_degrees()).collect(),
                 branch: p.branch.map(|b| b.to_string()),
+                feasible: p.feasible,
+                clearance_m: p.clearance.as_ref().map(|c| c.clearance_m),
+                nearest: p
+                    .clearance
+                    .as_ref()
+                    .map(|c| [c.robot.clone(), c.other.clone()]),
+                self_collision: p
+                    .clearance
+                    .as_ref()
+                    .and_then(|c| c.self_collision.clone())
+                    .map(|(a, b)| [a, b]),
             })
             .collect(),
     };
@@ -133,9 +197,13 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         out.ik_policy,
         out.convention
     );
-    println!("pose  closed  gap (mm)  branch             velocity   force");
+    if checked {
+        println!("pose  closed  gap (mm)  branch             velocity   force  feasible  clearance (mm)  nearest pair");
+    } else {
+        println!("pose  closed  gap (mm)  branch             velocity   force");
+    }
     for p in &out.poses {
-        println!(
+        let mut line = format!(
             "{:<4}  {:<6}  {:>8.2}  {:<17}  {:>8.4}  {:>6.4}",
             p.label,
             if p.closed { "yes" } else { "no" },
@@ -143,6 +211,29 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             p.branch.as_deref().unwrap_or("-"),
             p.velocity,
             p.force
+        );
+        if checked {
+            let pair = match (&p.nearest, &p.self_collision) {
+                (_, Some([a, b])) => format!("self: {a} / {b}"),
+                (Some([a, b]), None) => format!("{a} / {b}"),
+                _ => "-".into(),
+            };
+            line.push_str(&format!(
+                "  {:<8}  {:>14}  {pair}",
+                if p.feasible { "yes" } else { "no" },
+                p.clearance_m
+                    .map_or("-".into(), |c| format!("{:.1}", c * 1000.0)),
+            ));
+        }
+        println!("{line}");
+    }
+    if let (Some(n), Some(m)) = (out.feasible_poses, out.clearance_margin_m) {
+        println!(
+            "collisions: {n} of {} closed poses keep the {:.0} mm margin; smallest clearance {}",
+            out.poses.iter().filter(|p| p.closed).count(),
+            m * 1000.0,
+            out.min_clearance_m
+                .map_or("-".into(), |c| format!("{:.1} mm", c * 1000.0))
         );
     }
     println!(

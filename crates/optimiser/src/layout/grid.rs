@@ -108,6 +108,8 @@ pub struct Cell {
     pub scores: Scores,
     /// Whether the cell lies in an exclusion zone.
     pub excluded: bool,
+    /// Feasibility figures, when the station checks collisions (and the cell is not excluded).
+    pub clearance: Option<crate::station::CellClearance>,
 }
 
 /// I_av over one plane, cells in the thesis's order (x outer, y inner).
@@ -151,16 +153,34 @@ impl PlaneMap {
     ///
     /// # Errors
     /// [`crate::Error::NonFinite`] for a non-finite value.
+    ///
+    /// When collisions are checked (any cell has figures), two more columns:
+    /// `feasible_poses` (closed poses that keep the margin) and `min_clearance_m` (the smallest
+    /// clearance over the closed poses; empty when none closes or the cell is excluded).
     pub fn to_csv(&self) -> Result<String> {
-        let mut csv = String::from("x,y,z,velocity,force\n");
+        let checked = self.cells.iter().any(|c| c.clearance.is_some());
+        let mut csv = String::from(if checked {
+            "x,y,z,velocity,force,feasible_poses,min_clearance_m\n"
+        } else {
+            "x,y,z,velocity,force\n"
+        });
         for (k, c) in self.cells.iter().enumerate() {
             let [x, y, z] = c.base;
             let row = [x, y, z, c.scores.velocity, c.scores.force];
-            crate::numerics::csv::push_row(
-                &mut csv,
-                &row,
-                &format!("plane {} cell {k}", self.plane.name),
-            )?;
+            let what = format!("plane {} cell {k}", self.plane.name);
+            if !checked {
+                crate::numerics::csv::push_row(&mut csv, &row, &what)?;
+                continue;
+            }
+            let mut line = String::new();
+            crate::numerics::csv::push_row(&mut line, &row, &what)?;
+            line.pop();
+            let feasible = c.clearance.map_or(0, |f| f.feasible_poses);
+            let min = c
+                .clearance
+                .and_then(|f| f.min_clearance_m)
+                .map_or(String::new(), |m| format!("{m}"));
+            csv.push_str(&format!("{line},{feasible},{min}\n"));
         }
         Ok(csv)
     }
@@ -182,6 +202,29 @@ pub fn scores_at(
         ));
     }
     Ok((station.scores(base)?, false))
+}
+
+/// One grid cell at `base`: [`scores_at`] with the station's feasibility figures.
+pub fn cell_at(station: &Station, base: &Vector3, exclusions: &[ExclusionBox]) -> Result<Cell> {
+    let b = [base.x, base.y, base.z];
+    if exclusions.iter().any(|e| e.contains(base)) {
+        return Ok(Cell {
+            base: b,
+            scores: Scores {
+                velocity: 0.0,
+                force: 0.0,
+            },
+            excluded: true,
+            clearance: None,
+        });
+    }
+    let (scores, clearance) = station.cell(base)?;
+    Ok(Cell {
+        base: b,
+        scores,
+        excluded: false,
+        clearance,
+    })
 }
 
 /// Evaluates every cell of a plane in parallel (rayon's current pool).
@@ -206,13 +249,9 @@ pub fn map_plane(
     let cells = bases
         .par_iter()
         .map(|b| {
-            let (scores, excluded) = scores_at(station, b, exclusions)?;
+            let cell = cell_at(station, b, exclusions)?;
             progress();
-            Ok(Cell {
-                base: [b.x, b.y, b.z],
-                scores,
-                excluded,
-            })
+            Ok(cell)
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(PlaneMap {

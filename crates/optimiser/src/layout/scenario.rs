@@ -41,6 +41,9 @@ pub struct Scenario {
     /// Zones where the base may not stand.
     #[serde(rename = "exclusion")]
     pub exclusions: Vec<BoxSpec>,
+    /// Furniture, checked when `station.collision = "check"`.
+    #[serde(rename = "obstacle")]
+    pub obstacles: Vec<kinematics::geometry::ShapeSpec>,
     /// What is maximised.
     pub objectives: Vec<ObjectiveSpec>,
     /// Nelder–Mead refinement.
@@ -66,6 +69,9 @@ pub struct PatientSpec {
 pub struct RobotSpec {
     /// Preset name (see `rehab-layout robots`).
     pub preset: String,
+    /// Length of the straight handle on the flange the patient holds (m; 0, the thesis: the
+    /// grip at the flange). See [`crate::collision::with_handle`].
+    pub handle_length_m: f64,
 }
 
 /// Station settings.
@@ -83,6 +89,21 @@ pub struct StationSpec {
     /// How the patient's IK is solved: `thesis` (default: bounded SQP from q0, the thesis's
     /// kind of solver) or `reach` (closes more poses).
     pub human_ik: HumanIkMethod,
+    /// `off` (default, the thesis) or `check`: robot against patient, furniture and itself.
+    pub collision: CollisionMode,
+    /// The clearance margin when collisions are checked (m).
+    pub clearance_m: f64,
+}
+
+/// Whether a scenario checks collisions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CollisionMode {
+    /// Geometry is not checked (the thesis: only the exclusion rectangle).
+    #[default]
+    Off,
+    /// Every closed pose is checked (docs/models.md §8).
+    Check,
 }
 
 /// The grid.
@@ -203,6 +224,7 @@ impl Default for Scenario {
                 y: [f64::NEG_INFINITY, 0.4],
                 z: unbounded(),
             }],
+            obstacles: Vec::new(),
             objectives: vec![
                 ObjectiveSpec {
                     kind: "velocity".into(),
@@ -232,6 +254,7 @@ impl Default for RobotSpec {
     fn default() -> Self {
         Self {
             preset: "ur5e-thesis".into(),
+            handle_length_m: 0.0,
         }
     }
 }
@@ -244,6 +267,8 @@ impl Default for StationSpec {
             closure_tolerance_m: crate::station::CLOSURE_TOLERANCE,
             human_q: None,
             human_ik: HumanIkMethod::default(),
+            collision: CollisionMode::Off,
+            clearance_m: crate::collision::DEFAULT_CLEARANCE_M,
         }
     }
 }
@@ -350,6 +375,13 @@ impl Scenario {
                 }
             }
         }
+        self.collision_spec().map_err(|e| match e {
+            Error::InvalidInput { field, reason } => Error::InvalidInput {
+                field: format!("{origin}: {field}"),
+                reason,
+            },
+            other => other,
+        })?;
         if self.objectives.is_empty() {
             return bad("objectives", "at least one objective is needed".into());
         }
@@ -376,6 +408,16 @@ impl Scenario {
                     )
                 }
             }
+        }
+        let l = self.robot.handle_length_m;
+        if !(l.is_finite() && (0.0..=crate::collision::MAX_HANDLE_LENGTH_M).contains(&l)) {
+            return bad(
+                "robot.handle_length_m",
+                format!(
+                    "{l} must be a length in [0, {}] m",
+                    crate::collision::MAX_HANDLE_LENGTH_M
+                ),
+            );
         }
         let c = self.station.closure_tolerance_m;
         if !(c.is_finite() && c > 0.0 && c <= MAX_CLOSURE_TOLERANCE_M) {
@@ -429,14 +471,59 @@ impl Scenario {
     /// here or read from `station.human_q`.
     pub fn station(&self) -> Result<Station> {
         let arm = self.arm()?;
-        let robot = kinematics::preset::load(&self.robot.preset)?;
-        match &self.station.human_q {
+        let robot = crate::collision::with_handle(
+            kinematics::preset::load(&self.robot.preset)?,
+            self.robot.handle_length_m,
+        )?;
+        let station = match &self.station.human_q {
             Some(path) => {
                 let q = postures::read_csv(path, &arm.chain()?)?;
-                Station::with_postures(&arm, &q, robot, self.station_options())
+                Station::with_postures(&arm, &q, robot, self.station_options())?
             }
-            None => Station::new(&arm, robot, self.station_options()),
+            None => Station::new(&arm, robot, self.station_options())?,
+        };
+        match self.station.collision {
+            CollisionMode::Off => Ok(station),
+            CollisionMode::Check => station.with_collisions(&self.collision_spec()?),
         }
+    }
+
+    /// The collision setting: the seated patient, the obstacles and the margin (checked also
+    /// when the scenario does not check collisions, so that a bad entry is never silent).
+    pub fn collision_spec(&self) -> Result<crate::collision::CollisionSpec> {
+        use crate::collision::{CollisionSpec, Obstacle, ObstacleFrame, PatientBody};
+        let arm = self.arm()?;
+        let m = self.station.clearance_m;
+        if !(m.is_finite() && (0.0..=1.0).contains(&m)) {
+            return Err(Error::InvalidInput {
+                field: "station.clearance_m".into(),
+                reason: format!("{m} must be a margin in [0, 1] m"),
+            });
+        }
+        let mut obstacles = Vec::with_capacity(self.obstacles.len());
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let bad = |field: &str, reason: String| Error::InvalidInput {
+                field: format!("obstacle[{i}] ('{}').{field}", o.name),
+                reason,
+            };
+            let frame = match o.frame.as_deref() {
+                None | Some("patient") => ObstacleFrame::Patient,
+                Some("base") => ObstacleFrame::Base,
+                Some(other) => {
+                    return Err(bad("frame", format!("'{other}' is not patient or base")))
+                }
+            };
+            if o.link.is_some() {
+                return Err(bad("link", "obstacles are placed by 'frame'".into()));
+            }
+            let solid = o.to_solid().map_err(|(f, r)| bad(f, r))?;
+            obstacles.push(Obstacle { solid, frame });
+        }
+        Ok(CollisionSpec {
+            body: PatientBody::seated(self.patient.height, &arm.lengths, arm.side),
+            obstacles,
+            clearance_m: m,
+        })
     }
 
     /// The layout problem of the scenario for a station built from it.

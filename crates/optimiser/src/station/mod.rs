@@ -195,6 +195,8 @@ pub struct HumanPose {
     pub force: Ellipsoid,
     /// Residuals of the human IK, when it was solved here.
     pub ik: Option<human_ik::HumanIkSolution>,
+    /// The arm's link frames at `q` (for the collision check).
+    pub frames: Vec<Pose>,
 }
 
 /// The robot's result at one hand pose.
@@ -215,6 +217,14 @@ pub struct PoseScore {
     pub robot_q: Vec<f64>,
     /// The closed-form branch the configuration lies on, when labelled and matched.
     pub branch: Option<Branch>,
+    /// Whether the pose keeps the clearance margin (always true without a collision check;
+    /// false also scores the pose 0).
+    pub feasible: bool,
+    /// The nearest robot–patient or robot–furniture pair, when collisions are checked and the
+    /// chain closes. From [`Station::scores`] (the grid search) it may be the first pair found
+    /// inside the margin rather than the nearest; [`Station::evaluate`] gives the nearest.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<crate::collision::Clearance>,
 }
 
 /// `I_av` of both kinds at one base.
@@ -226,6 +236,17 @@ pub struct Scores {
     pub force: f64,
 }
 
+/// The collision figures of one base (see [`Station::cell`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CellClearance {
+    /// Closed poses that keep the margin.
+    pub feasible_poses: usize,
+    /// Closed poses that do not (scored 0).
+    pub infeasible_poses: usize,
+    /// The smallest clearance over the closed poses (m); `None` when no pose closes.
+    pub min_clearance_m: Option<f64>,
+}
+
 /// The full evaluation at one base.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Evaluation {
@@ -233,6 +254,21 @@ pub struct Evaluation {
     pub scores: Scores,
     /// Per-pose results, in cloud order.
     pub poses: Vec<PoseScore>,
+}
+
+impl Evaluation {
+    /// Closed poses that keep the clearance margin.
+    pub fn feasible_poses(&self) -> usize {
+        self.poses.iter().filter(|p| p.closed && p.feasible).count()
+    }
+
+    /// The smallest clearance over the closed poses (m), when collisions are checked.
+    pub fn min_clearance(&self) -> Option<f64> {
+        self.poses
+            .iter()
+            .filter_map(|p| p.clearance.as_ref().map(|c| c.clearance_m))
+            .reduce(f64::min)
+    }
 }
 
 /// A station: the patient's arm with its solved postures and a robot preset.
@@ -250,6 +286,7 @@ pub struct Station {
     reach_bound: f64,
     poses: Vec<HumanPose>,
     options: StationOptions,
+    collisions: Option<crate::collision::Collisions>,
 }
 
 impl Station {
@@ -368,6 +405,7 @@ impl Station {
             let hand = human.jacobian_into(&q, &mut jac)?;
             let pair = EllipsoidPair::from_jacobian(&jac, options.convention);
             poses.push(HumanPose {
+                frames: human.link_frames(&q)?,
                 label,
                 target,
                 robot_target: robot_target(&hand),
@@ -387,7 +425,24 @@ impl Station {
             solver,
             poses,
             options,
+            collisions: None,
         })
+    }
+
+    /// With the collision check of `spec` (docs/models.md §8): a closed pose whose robot comes
+    /// closer than the margin to the patient or the furniture, or overlaps itself, is
+    /// infeasible and scores 0.
+    ///
+    /// # Returns
+    /// [`Error::InvalidInput`] when the robot has no collision solids or the margin is bad.
+    pub fn with_collisions(mut self, spec: &crate::collision::CollisionSpec) -> Result<Self> {
+        self.collisions = Some(crate::collision::Collisions::new(&self.robot, spec)?);
+        Ok(self)
+    }
+
+    /// The collision check in force, if any.
+    pub fn collisions(&self) -> Option<&crate::collision::Collisions> {
+        self.collisions.as_ref()
     }
 
     /// The patient's postures and hand ellipsoids.
@@ -411,15 +466,28 @@ impl Station {
     /// Measured with `cargo bench -p optimiser` (see the README): 18 robot IK solves, 18
     /// Jacobians and 18 eigen-decompositions.
     pub fn scores(&self, base: &Vector3) -> Result<Scores> {
-        Ok(self.evaluate_inner(base, false)?.scores)
+        Ok(self.evaluate_inner(base, false, false)?.scores)
     }
 
-    /// The full evaluation for a base position, with every pose's branch labelled.
+    /// The full evaluation for a base position, with every pose's branch labelled and, when
+    /// collisions are checked, every closed pose's nearest pair.
     pub fn evaluate(&self, base: &Vector3) -> Result<Evaluation> {
-        self.evaluate_inner(base, true)
+        self.evaluate_inner(base, true, true)
     }
 
-    fn evaluate_inner(&self, base: &Vector3, label: bool) -> Result<Evaluation> {
+    /// `I_av` and, when collisions are checked, the feasibility figures (the nearest pair at
+    /// every closed pose, exact): what a grid cell records.
+    pub fn cell(&self, base: &Vector3) -> Result<(Scores, Option<CellClearance>)> {
+        let e = self.evaluate_inner(base, false, true)?;
+        let clearance = self.collisions.as_ref().map(|_| CellClearance {
+            feasible_poses: e.feasible_poses(),
+            infeasible_poses: e.poses.iter().filter(|p| p.closed && !p.feasible).count(),
+            min_clearance_m: e.min_clearance(),
+        });
+        Ok((e.scores, clearance))
+    }
+
+    fn evaluate_inner(&self, base: &Vector3, label: bool, exact: bool) -> Result<Evaluation> {
         if !base.iter().all(|v| v.is_finite()) {
             return Err(Error::InvalidInput {
                 field: "base".into(),
@@ -435,12 +503,12 @@ impl Station {
         let poses: Vec<PoseScore> = if self.options.ik_policy == IkPolicy::Seeded {
             self.poses
                 .par_iter()
-                .map(|hp| self.pose_score(hp, &shift, label))
+                .map(|hp| self.pose_score(hp, &shift, label, exact))
                 .collect::<Result<_>>()?
         } else {
             self.poses
                 .iter()
-                .map(|hp| self.pose_score(hp, &shift, label))
+                .map(|hp| self.pose_score(hp, &shift, label, exact))
                 .collect::<Result<_>>()?
         };
         let sum_v: f64 = poses.iter().map(|p| p.velocity).sum();
@@ -456,7 +524,13 @@ impl Station {
     }
 
     /// The robot's result at one hand pose, for the base at `-shift`.
-    fn pose_score(&self, hp: &HumanPose, shift: &Translation3, label: bool) -> Result<PoseScore> {
+    fn pose_score(
+        &self,
+        hp: &HumanPose,
+        shift: &Translation3,
+        label: bool,
+        exact: bool,
+    ) -> Result<PoseScore> {
         // The target in a frame at the base position (the robot chain sits at the origin).
         let target = shift * hp.robot_target;
         // Beyond the chain's total link length (plus the closure tolerance) no configuration
@@ -470,6 +544,8 @@ impl Station {
                 force: 0.0,
                 robot_q: self.options.robot_seed.to_vec(),
                 branch: None,
+                feasible: true,
+                clearance: None,
             });
         }
         let mut jac = Matrix6xX::zeros(self.robot.dof());
@@ -481,7 +557,22 @@ impl Station {
         };
         let gap = (tool.translation.vector - target.translation.vector).norm();
         let closed = gap < self.options.closure_tolerance;
-        let (velocity, force) = if closed { (v, f) } else { (0.0, 0.0) };
+        let clearance = match &self.collisions {
+            Some(c) if closed => {
+                let frames = self.robot.link_frames(&q)?;
+                Some(c.check(&frames, &shift.inverse(), &hp.frames, exact))
+            }
+            _ => None,
+        };
+        let feasible = match (&clearance, &self.collisions) {
+            (Some(cl), Some(c)) => cl.feasible(c.clearance_m()),
+            _ => true,
+        };
+        let (velocity, force) = if closed && feasible {
+            (v, f)
+        } else {
+            (0.0, 0.0)
+        };
         let branch = match (branch, label, &self.solver) {
             (Some(b), _, _) => Some(b),
             (None, true, Some(s)) if closed => robot_ik::label(s, &target, &q, 1e-3),
@@ -495,6 +586,8 @@ impl Station {
             force,
             robot_q: q,
             branch,
+            feasible,
+            clearance,
         })
     }
 

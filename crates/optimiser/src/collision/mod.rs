@@ -1,0 +1,351 @@
+//! Collision checking of a station (docs/models.md §8): the robot's link solids against the
+//! seated patient, the furniture and the robot's own non-adjacent links, at every closed pose.
+//!
+//! * [`collider`] — solids prepared for parry3d distance queries, with bounding balls;
+//! * [`body`] — the seated patient scaled from height.
+//!
+//! **Pairs checked** at a pose, each against its threshold:
+//! * every robot solid against every patient solid and every obstacle: ≥ the clearance margin;
+//! * robot solids on links at least two frames apart (non-adjacent): > 0 (no overlap; the
+//!   robot's envelopes are generous, its own links are not the patient);
+//!
+//! and the **allowed contacts**, not checked: the patient's *hand* against the robot solids
+//! marked [`hand_contact`](kinematics::geometry::LinkSolid::hand_contact) (the link that
+//! carries the handle the patient holds); the handle (a `hand_contact` solid on the tool frame,
+//! [`with_handle`]) against the hand and the *forearm* (the forearm ends at the wrist, 0.54 of
+//! a hand length from the grip: closer to the handle's axis than any margin whatever the
+//! station, so checking it would only declare every pose infeasible); the robot's base solids (link 0) against obstacles
+//! fixed to the base (`frame = "base"`: the table or pedestal it is bolted to). The patient's
+//! own segments and the furniture are not checked against each other (the patient's posture
+//! is the arm model's, not this check's).
+
+pub mod body;
+pub mod collider;
+
+pub use body::PatientBody;
+pub use collider::{Collider, Placed};
+
+use crate::{Error, Result};
+use kinematics::geometry::Solid;
+use kinematics::{Chain, Pose, Translation3};
+use serde::Serialize;
+
+/// The default clearance margin (m): 5 cm between the robot and the patient or furniture.
+///
+/// Chosen as the width of a hand between a moving link and the body: ISO/TS 15066 treats
+/// quasi-static clamping against the body as the contact to avoid, and the envelopes already
+/// include the links' housings, so the margin is the gap a hand or a sleeve needs, not a
+/// braking distance (the robot moves slowly in guided exercise).
+pub const DEFAULT_CLEARANCE_M: f64 = 0.05;
+
+/// Radius of the handle the patient holds (m): a 4 cm grip.
+pub const HANDLE_RADIUS_M: f64 = 0.02;
+
+/// The longest handle a station may have (m).
+pub const MAX_HANDLE_LENGTH_M: f64 = 0.5;
+
+/// `robot` holding a straight handle of `length` (m) on its flange: the tool frame moves
+/// `length` along the flange's z axis (so the robot's target, the patient's grip point, is the
+/// handle's end) and the handle becomes a capsule solid the hand may touch. A length of 0
+/// leaves the chain as it is (the thesis: the grip at the flange).
+///
+/// # Returns
+/// [`Error::InvalidInput`] for a length outside [0, [`MAX_HANDLE_LENGTH_M`]].
+///
+/// # Examples
+/// ```
+/// let ur = kinematics::preset::load("ur5e").unwrap();
+/// let held = optimiser::collision::with_handle(ur, 0.12).unwrap();
+/// assert!(held.geometry().iter().any(|g| g.solid.name == "handle" && g.hand_contact));
+/// ```
+pub fn with_handle(mut robot: Chain, length: f64) -> Result<Chain> {
+    if !(length.is_finite() && (0.0..=MAX_HANDLE_LENGTH_M).contains(&length)) {
+        return Err(Error::InvalidInput {
+            field: "robot.handle_length_m".into(),
+            reason: format!("{length} m is not in [0, {MAX_HANDLE_LENGTH_M}] m"),
+        });
+    }
+    if length == 0.0 {
+        return Ok(robot);
+    }
+    let tool = *robot.tool() * Translation3::new(0.0, 0.0, length);
+    robot.set_tool(tool);
+    let mut geometry = robot.geometry().to_vec();
+    geometry.push(kinematics::geometry::LinkSolid {
+        link: robot.dof() + 1,
+        hand_contact: true,
+        solid: Solid {
+            name: "handle".into(),
+            pose: Pose::identity(),
+            shape: kinematics::geometry::Shape::Capsule {
+                // The back cap ends on the flange face.
+                a: kinematics::geometry::Point3::new(0.0, 0.0, (HANDLE_RADIUS_M - length).min(0.0)),
+                b: kinematics::geometry::Point3::origin(),
+                radius: HANDLE_RADIUS_M,
+            },
+        },
+    });
+    robot.set_geometry(geometry)?;
+    Ok(robot)
+}
+
+/// Where an obstacle's pose is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObstacleFrame {
+    /// The patient frame (the desk, the chair, the wheelchair's back).
+    Patient,
+    /// The robot's base position, axes of the patient frame: moves with the base (the table
+    /// or pedestal the robot stands on); the robot's base may touch it.
+    Base,
+}
+
+/// A piece of furniture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Its shape and pose (in `frame`).
+    pub solid: Solid,
+    /// The frame of the pose.
+    pub frame: ObstacleFrame,
+}
+
+/// A station's collision setting: the patient's body, the furniture, the margin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CollisionSpec {
+    /// The seated patient.
+    pub body: PatientBody,
+    /// The furniture.
+    pub obstacles: Vec<Obstacle>,
+    /// The margin robot–patient and robot–furniture distances must keep (m).
+    pub clearance_m: f64,
+}
+
+/// The nearest checked pair at a pose.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Clearance {
+    /// Distance of the nearest checked robot–patient or robot–furniture pair (m; 0 when they
+    /// touch or overlap).
+    pub clearance_m: f64,
+    /// The robot solid of that pair.
+    pub robot: String,
+    /// The patient segment or obstacle of that pair.
+    pub other: String,
+    /// The first overlapping pair of non-adjacent robot solids, if any.
+    pub self_collision: Option<(String, String)>,
+}
+
+impl Clearance {
+    /// Whether the pose keeps `margin` and the robot does not overlap itself.
+    pub fn feasible(&self, margin: f64) -> bool {
+        self.clearance_m >= margin && self.self_collision.is_none()
+    }
+}
+
+/// A station's geometry, prepared once and checked at any number of poses (`&self` only).
+#[derive(Debug, Clone)]
+pub struct Collisions {
+    /// Robot solids: link index, collider, what of the arm may touch it.
+    robot: Vec<(usize, Collider, Touch)>,
+    /// Pairs of robot solids (indices into `robot`) on non-adjacent links.
+    self_pairs: Vec<(usize, usize)>,
+    /// Patient solids and furniture fixed in the patient frame.
+    fixed: Vec<Collider>,
+    /// Furniture fixed to the base position.
+    mounted: Vec<Collider>,
+    body: PatientBody,
+    clearance_m: f64,
+}
+
+impl Collisions {
+    /// Prepares the geometry of `robot` (its [`Chain::geometry`]) and `spec`.
+    ///
+    /// # Returns
+    /// [`Error::InvalidInput`] when the robot has no collision solids, the margin is not in
+    /// [0, 1] m, or a mesh has no 3-D hull.
+    pub fn new(robot: &Chain, spec: &CollisionSpec) -> Result<Self> {
+        let bad = |field: &str, reason: String| Error::InvalidInput {
+            field: field.into(),
+            reason,
+        };
+        let m = spec.clearance_m;
+        if !(m.is_finite() && (0.0..=1.0).contains(&m)) {
+            return Err(bad(
+                "clearance_m",
+                format!("{m} m is not a margin in [0, 1] m"),
+            ));
+        }
+        if robot.geometry().is_empty() {
+            return Err(bad(
+                "robot",
+                format!(
+                    "'{}' has no collision solids (a preset's [[collision]], a URDF's <collision>)",
+                    robot.name()
+                ),
+            ));
+        }
+        let prepare = |s: &Solid, field: &str| Collider::new(s).map_err(|r| bad(field, r));
+        let mut solids = Vec::with_capacity(robot.geometry().len());
+        for g in robot.geometry() {
+            let touch = match (g.hand_contact, g.link > robot.dof()) {
+                (false, _) => Touch::Nothing,
+                (true, false) => Touch::Hand,
+                (true, true) => Touch::HandAndForearm,
+            };
+            solids.push((g.link, prepare(&g.solid, "robot")?, touch));
+        }
+        // The tool frame (dof + 1) is rigid with the last link: one link for adjacency.
+        let rigid = |link: usize| link.min(robot.dof());
+        let mut self_pairs = Vec::new();
+        for i in 0..solids.len() {
+            for j in i + 1..solids.len() {
+                if rigid(solids[i].0).abs_diff(rigid(solids[j].0)) >= 2 {
+                    self_pairs.push((i, j));
+                }
+            }
+        }
+        let mut fixed: Vec<Collider> = spec
+            .body
+            .fixed
+            .iter()
+            .map(|s| prepare(s, "patient"))
+            .collect::<Result<_>>()?;
+        let mut mounted = Vec::new();
+        for o in &spec.obstacles {
+            let c = prepare(&o.solid, "obstacle")?;
+            match o.frame {
+                ObstacleFrame::Patient => fixed.push(c),
+                ObstacleFrame::Base => mounted.push(c),
+            }
+        }
+        Ok(Self {
+            robot: solids,
+            self_pairs,
+            fixed,
+            mounted,
+            body: spec.body.clone(),
+            clearance_m: m,
+        })
+    }
+
+    /// The margin in force (m).
+    pub fn clearance_m(&self) -> f64 {
+        self.clearance_m
+    }
+
+    /// The patient's body.
+    pub fn body(&self) -> &PatientBody {
+        &self.body
+    }
+
+    /// The nearest checked pair at one pose.
+    ///
+    /// # Arguments
+    /// * `robot_frames` — the robot's [`Chain::link_frames`] for the base at the origin;
+    /// * `base` — the base position (patient frame);
+    /// * `arm_frames` — the patient arm's link frames at its posture;
+    /// * `exact` — `false` stops at the first pair closer than the margin (enough to tell
+    ///   feasibility; the reported clearance is then that pair's, an upper bound of the
+    ///   minimum), `true` finds the minimum.
+    pub fn check(
+        &self,
+        robot_frames: &[Pose],
+        base: &Translation3,
+        arm_frames: &[Pose],
+        exact: bool,
+    ) -> Clearance {
+        let robot: Vec<Placed<'_>> = self
+            .robot
+            .iter()
+            .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
+            .collect();
+        let arm_solids = self.body.arm_solids(arm_frames);
+        let arm: Vec<Collider> = arm_solids
+            .iter()
+            .map(|s| Collider::new(s).expect("capsules always prepare"))
+            .collect();
+        let id = Pose::identity();
+        let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
+        // Others: the arm's upper arm, forearm and hand, the fixed solids, the mounted
+        // furniture; with the kind saying which robot solids may touch them.
+        let mut others: Vec<(Placed<'_>, &str, Other)> = Vec::new();
+        for (c, kind) in arm.iter().zip([Other::Plain, Other::Forearm, Other::Hand]) {
+            others.push((c.placed(&id), &c.name, kind));
+        }
+        for c in &self.fixed {
+            others.push((c.placed(&id), &c.name, Other::Plain));
+        }
+        for c in &self.mounted {
+            others.push((c.placed(&base_pose), &c.name, Other::Mount));
+        }
+        let mut best = Clearance {
+            clearance_m: f64::INFINITY,
+            robot: String::new(),
+            other: String::new(),
+            self_collision: None,
+        };
+        let mut best_pair: Option<(usize, usize)> = None;
+        'outer: for (i, (link, _, touch)) in self.robot.iter().enumerate() {
+            for (j, (o, _, kind)) in others.iter().enumerate() {
+                let skip = match kind {
+                    Other::Hand => *touch != Touch::Nothing,
+                    Other::Forearm => *touch == Touch::HandAndForearm,
+                    Other::Mount => *link == 0,
+                    Other::Plain => false,
+                };
+                if skip {
+                    continue;
+                }
+                // Broad phase: a pair whose bounding balls are farther apart than the best so
+                // far (or, when only feasibility is asked, than the margin) cannot matter.
+                let bound = if exact {
+                    best.clearance_m
+                } else {
+                    best.clearance_m.min(self.clearance_m)
+                };
+                if robot[i].lower_bound(o) >= bound {
+                    continue;
+                }
+                let d = robot[i].distance(o);
+                if d < best.clearance_m {
+                    best.clearance_m = d;
+                    best_pair = Some((i, j));
+                    if !exact && d < self.clearance_m {
+                        break 'outer;
+                    }
+                }
+            }
+        }
+        if let Some((i, j)) = best_pair {
+            best.robot = self.robot[i].1.name.clone();
+            best.other = others[j].1.to_string();
+        }
+        for &(i, j) in &self.self_pairs {
+            if robot[i].lower_bound(&robot[j]) > 0.0 {
+                continue;
+            }
+            if robot[i].distance(&robot[j]) <= 0.0 {
+                best.self_collision =
+                    Some((self.robot[i].1.name.clone(), self.robot[j].1.name.clone()));
+                break;
+            }
+        }
+        best
+    }
+}
+
+/// What a robot solid may touch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Touch {
+    Nothing,
+    Hand,
+    HandAndForearm,
+}
+
+/// What a non-robot solid is, for the allowed contacts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Other {
+    Plain,
+    Forearm,
+    Hand,
+    Mount,
+}
