@@ -88,6 +88,27 @@ fn draw<DB: DrawingBackend>(
             colour.filled(),
         )
     }))?;
+    // Cells where the collision check scored some closed pose 0: struck through.
+    let struck: Vec<_> = m
+        .cells
+        .iter()
+        .filter(|c| c.clearance.is_some_and(|f| f.infeasible_poses > 0))
+        .collect();
+    if !struck.is_empty() {
+        chart
+            .draw_series(struck.iter().map(|c| {
+                let (x, y) = (c.base[0], c.base[1]);
+                PathElement::new(
+                    vec![
+                        (x - step_x / 2.0, y - step_y / 2.0),
+                        (x + step_x / 2.0, y + step_y / 2.0),
+                    ],
+                    BLACK.stroke_width(1),
+                )
+            }))?
+            .label("some poses inside the clearance margin (scored 0)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y + 5), (x + 14, y - 5)], BLACK));
+    }
     for e in p.exclusions {
         let clip = |v: f64, lo: f64, hi: f64| v.clamp(lo, hi);
         let (ex0, ex1) = (clip(e.x.0, x_lo, x1), clip(e.x.1, x_lo, x1));

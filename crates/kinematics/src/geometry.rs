@@ -14,9 +14,9 @@
 //! * a [`Shape::Capsule`] is the set of points within `radius` of the segment `a`–`b`;
 //! * a [`Shape::ConvexHull`] is the convex hull of its points (a mesh's vertices).
 
-use crate::{Pose, Vector3};
 #[cfg(feature = "serde")]
 use crate::{rotation_from_rpy, Translation3};
+use crate::{Pose, Vector3};
 
 /// A point in a shape's frame (m).
 pub type Point3 = nalgebra::Point3<f64>;

@@ -8,7 +8,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::scenario::Scenario;
 use optimiser::layout::{self, LayoutProblem, Optimum, PlaneResult};
-use optimiser::station::Objective;
+use optimiser::station::{Objective, Station};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
@@ -52,17 +52,49 @@ struct OptimumOut {
     force: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     evaluations: Option<usize>,
+    /// Closed poses that keep the clearance margin, when collisions are checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    feasible_poses: Option<usize>,
+    /// Closed poses inside the margin (scored 0), when collisions are checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    infeasible_poses: Option<usize>,
+    /// The smallest clearance over the closed poses (m), when collisions are checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_clearance_m: Option<f64>,
+    /// The nearest pair at the pose of the smallest clearance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    nearest: Option<[String; 2]>,
 }
 
-impl From<&Optimum> for OptimumOut {
-    fn from(o: &Optimum) -> Self {
-        Self {
+impl OptimumOut {
+    /// The optimum, with its feasibility figures when `station` checks collisions.
+    fn new(o: &Optimum, station: &Station) -> CliResult<Self> {
+        let mut out = Self {
             base: o.base,
             value: o.value,
             velocity: o.scores.velocity,
             force: o.scores.force,
             evaluations: o.evaluations,
+            feasible_poses: None,
+            infeasible_poses: None,
+            min_clearance_m: None,
+            nearest: None,
+        };
+        if station.collisions().is_some() {
+            let e = station
+                .evaluate(&kinematics::Vector3::from(o.base))
+                .map_err(|e| CliError::failure(e.to_string()))?;
+            out.feasible_poses = Some(e.feasible_poses());
+            out.infeasible_poses = Some(e.poses.iter().filter(|p| p.closed && !p.feasible).count());
+            let nearest = e
+                .poses
+                .iter()
+                .filter_map(|p| p.clearance.as_ref())
+                .min_by(|a, b| a.clearance_m.total_cmp(&b.clearance_m));
+            out.min_clearance_m = nearest.map(|c| c.clearance_m);
+            out.nearest = nearest.map(|c| [c.robot.clone(), c.other.clone()]);
         }
+        Ok(out)
     }
 }
 
@@ -130,7 +162,10 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
         .map_err(|e| CliError::input(e.to_string()))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
-    let planes: Vec<PlaneOut> = results.iter().map(plane_out).collect();
+    let planes: Vec<PlaneOut> = results
+        .iter()
+        .map(|p| plane_out(p, &station))
+        .collect::<CliResult<_>>()?;
     let summary = Summary {
         scenario: &scenario,
         planes,
@@ -153,21 +188,21 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     Ok(())
 }
 
-fn plane_out(p: &PlaneResult) -> PlaneOut {
-    PlaneOut {
+fn plane_out(p: &PlaneResult, station: &Station) -> CliResult<PlaneOut> {
+    let mut grid = BTreeMap::new();
+    let mut refined = BTreeMap::new();
+    for o in &p.objectives {
+        grid.insert(o.name.clone(), OptimumOut::new(&o.grid, station)?);
+        if let Some(r) = &o.refined {
+            refined.insert(o.name.clone(), OptimumOut::new(r, station)?);
+        }
+    }
+    Ok(PlaneOut {
         name: p.map.plane.name.clone(),
         z: p.map.plane.z,
-        grid: p
-            .objectives
-            .iter()
-            .map(|o| (o.name.clone(), (&o.grid).into()))
-            .collect(),
-        refined: p
-            .objectives
-            .iter()
-            .filter_map(|o| o.refined.as_ref().map(|r| (o.name.clone(), r.into())))
-            .collect(),
-    }
+        grid,
+        refined,
+    })
 }
 
 fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
@@ -203,6 +238,31 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
                     r.evaluations.unwrap_or(0)
                 ))
             );
+        }
+    }
+    if scenario.station.collision == optimiser::layout::scenario::CollisionMode::Check {
+        println!(
+            "collisions checked, margin {:.0} mm: feasible poses / smallest clearance at each optimum",
+            scenario.station.clearance_m * 1000.0
+        );
+        for p in &s.planes {
+            for (kind, map) in [("grid", &p.grid), ("refined", &p.refined)] {
+                for (name, o) in map {
+                    println!(
+                        "{:<5} {:<9} {:<8} {:>2}/18 feasible, {} inside the margin, smallest clearance {}{}",
+                        p.name,
+                        name,
+                        kind,
+                        o.feasible_poses.unwrap_or(0),
+                        o.infeasible_poses.unwrap_or(0),
+                        o.min_clearance_m
+                            .map_or("-".into(), |c| format!("{:.1} mm", c * 1000.0)),
+                        o.nearest
+                            .as_ref()
+                            .map_or(String::new(), |[a, b]| format!(" ({a} / {b})"))
+                    );
+                }
+            }
         }
     }
     println!("elapsed {:.3} s on {threads} thread(s)", s.elapsed_s);

@@ -93,58 +93,84 @@ impl Collider {
     }
 
     /// The collider seen from a frame at `frame` (the parent frame's pose in the world).
-    pub fn placed(&self, frame: &Pose) -> Placed<'_> {
+    pub fn placed(&self, frame: &Pose) -> Placed {
         let ball = (frame * self.ball.0, self.ball.1);
         match &self.geom {
-            Geom::Swept { a, b, radius } => Placed {
-                ball,
-                kind: PlacedKind::Swept {
-                    a: frame * a,
-                    b: frame * b,
-                    radius: *radius,
-                },
-            },
-            Geom::General { shape, local } => Placed {
-                ball,
-                kind: PlacedKind::General {
-                    shape,
-                    iso: isometry(&(frame * local)),
-                },
-            },
+            Geom::Swept { a, b, radius } => {
+                let (a, b) = (frame * a, frame * b);
+                let r = Vector3::repeat(*radius);
+                Placed {
+                    ball,
+                    aabb: (a.inf(&b) - r, a.sup(&b) + r),
+                    kind: PlacedKind::Swept {
+                        a,
+                        b,
+                        radius: *radius,
+                    },
+                }
+            }
+            Geom::General { shape, local } => {
+                let iso = isometry(&(frame * local));
+                let aabb = shape.compute_aabb(&iso);
+                Placed {
+                    ball,
+                    aabb: (aabb.mins, aabb.maxs),
+                    kind: PlacedKind::General {
+                        shape: shape.clone(),
+                        iso,
+                    },
+                }
+            }
         }
+    }
+}
+
+impl std::fmt::Debug for Placed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Placed")
+            .field("ball", &self.ball)
+            .field("aabb", &self.aabb)
+            .finish_non_exhaustive()
     }
 }
 
 /// A collider at a world pose.
 #[derive(Clone)]
-pub struct Placed<'a> {
+pub struct Placed {
     /// Bounding ball: centre, radius (world frame).
     pub ball: (Point3, f64),
-    kind: PlacedKind<'a>,
+    /// Axis-aligned bounding box: lower and upper corners (world frame).
+    pub aabb: (Point3, Point3),
+    kind: PlacedKind,
 }
 
 #[derive(Clone)]
-enum PlacedKind<'a> {
+enum PlacedKind {
     Swept {
         a: Point3,
         b: Point3,
         radius: f64,
     },
     General {
-        shape: &'a SharedShape,
+        shape: SharedShape,
         iso: Isometry<f64>,
     },
 }
 
-impl Placed<'_> {
-    /// A lower bound of [`Placed::distance`] from the bounding balls (m; may be negative).
+impl Placed {
+    /// A lower bound of [`Placed::distance`] (m; may be negative): the larger of the
+    /// bounding balls' gap and the bounding boxes' gap.
     #[inline]
-    pub fn lower_bound(&self, other: &Placed<'_>) -> f64 {
-        (self.ball.0 - other.ball.0).norm() - self.ball.1 - other.ball.1
+    pub fn lower_bound(&self, other: &Placed) -> f64 {
+        let balls = (self.ball.0 - other.ball.0).norm() - self.ball.1 - other.ball.1;
+        let gap = (other.aabb.0 - self.aabb.1)
+            .sup(&(self.aabb.0 - other.aabb.1))
+            .sup(&Vector3::zeros());
+        balls.max(gap.norm())
     }
 
     /// The distance between the two solids (m): 0 when they touch or overlap.
-    pub fn distance(&self, other: &Placed<'_>) -> f64 {
+    pub fn distance(&self, other: &Placed) -> f64 {
         match (&self.kind, &other.kind) {
             (
                 PlacedKind::Swept { a, b, radius },
@@ -181,7 +207,7 @@ impl Placed<'_> {
                 SharedShape::new(Capsule::new(*a, *b, *radius)),
                 Isometry::identity(),
             ),
-            PlacedKind::General { shape, iso } => ((*shape).clone(), *iso),
+            PlacedKind::General { shape, iso } => (shape.clone(), *iso),
         }
     }
 }

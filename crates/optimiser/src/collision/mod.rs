@@ -15,7 +15,9 @@
 //! [`with_handle`]) against the hand and the *forearm* (the forearm ends at the wrist, 0.54 of
 //! a hand length from the grip: closer to the handle's axis than any margin whatever the
 //! station, so checking it would only declare every pose infeasible); the robot's base solids (link 0) against obstacles
-//! fixed to the base (`frame = "base"`: the table or pedestal it is bolted to). The patient's
+//! fixed to the base (`frame = "base"`: the table or pedestal it is bolted to), which must
+//! themselves not overlap the patient or the other furniture (else the pose's clearance is 0,
+//! the pair named after the mounted obstacle). The patient's
 //! own segments and the furniture are not checked against each other (the patient's posture
 //! is the arm model's, not this check's).
 
@@ -148,8 +150,8 @@ pub struct Collisions {
     robot: Vec<(usize, Collider, Touch)>,
     /// Pairs of robot solids (indices into `robot`) on non-adjacent links.
     self_pairs: Vec<(usize, usize)>,
-    /// Patient solids and furniture fixed in the patient frame.
-    fixed: Vec<Collider>,
+    /// Patient solids and furniture fixed in the patient frame, placed once.
+    fixed: Vec<(Placed, String)>,
     /// Furniture fixed to the base position.
     mounted: Vec<Collider>,
     body: PatientBody,
@@ -203,17 +205,16 @@ impl Collisions {
                 }
             }
         }
-        let mut fixed: Vec<Collider> = spec
-            .body
-            .fixed
-            .iter()
-            .map(|s| prepare(s, "patient"))
-            .collect::<Result<_>>()?;
+        let id = Pose::identity();
+        let mut fixed = Vec::new();
+        for s in &spec.body.fixed {
+            fixed.push((prepare(s, "patient")?.placed(&id), s.name.clone()));
+        }
         let mut mounted = Vec::new();
         for o in &spec.obstacles {
             let c = prepare(&o.solid, "obstacle")?;
             match o.frame {
-                ObstacleFrame::Patient => fixed.push(c),
+                ObstacleFrame::Patient => fixed.push((c.placed(&id), o.solid.name.clone())),
                 ObstacleFrame::Base => mounted.push(c),
             }
         }
@@ -253,7 +254,7 @@ impl Collisions {
         arm_frames: &[Pose],
         exact: bool,
     ) -> Clearance {
-        let robot: Vec<Placed<'_>> = self
+        let robot: Vec<Placed> = self
             .robot
             .iter()
             .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
@@ -267,16 +268,22 @@ impl Collisions {
         let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
         // Others: the arm's upper arm, forearm and hand, the fixed solids, the mounted
         // furniture; with the kind saying which robot solids may touch them.
-        let mut others: Vec<(Placed<'_>, &str, Other)> = Vec::new();
+        let mut moving: Vec<(Placed, &str, Other)> =
+            Vec::with_capacity(arm.len() + self.mounted.len());
         for (c, kind) in arm.iter().zip([Other::Plain, Other::Forearm, Other::Hand]) {
-            others.push((c.placed(&id), &c.name, kind));
-        }
-        for c in &self.fixed {
-            others.push((c.placed(&id), &c.name, Other::Plain));
+            moving.push((c.placed(&id), &c.name, kind));
         }
         for c in &self.mounted {
-            others.push((c.placed(&base_pose), &c.name, Other::Mount));
+            moving.push((c.placed(&base_pose), &c.name, Other::Mount));
         }
+        let mut others: Vec<(&Placed, &str, Other)> =
+            Vec::with_capacity(moving.len() + self.fixed.len());
+        others.extend(moving.iter().map(|(p, n, k)| (p, *n, *k)));
+        others.extend(
+            self.fixed
+                .iter()
+                .map(|(p, n)| (p, n.as_str(), Other::Plain)),
+        );
         let mut best = Clearance {
             clearance_m: f64::INFINITY,
             robot: String::new(),
@@ -318,6 +325,23 @@ impl Collisions {
         if let Some((i, j)) = best_pair {
             best.robot = self.robot[i].1.name.clone();
             best.other = others[j].1.to_string();
+        }
+        // Furniture fixed to the base must not stand in the patient or the other furniture.
+        for (k, m) in others
+            .iter()
+            .enumerate()
+            .filter(|(_, o)| o.2 == Other::Mount)
+        {
+            for o in others.iter().skip(arm.len()) {
+                if o.2 == Other::Mount || m.0.lower_bound(o.0) > 0.0 {
+                    continue;
+                }
+                if m.0.distance(o.0) <= 0.0 {
+                    best.clearance_m = 0.0;
+                    best.robot = others[k].1.to_string();
+                    best.other = o.1.to_string();
+                }
+            }
         }
         for &(i, j) in &self.self_pairs {
             if robot[i].lower_bound(&robot[j]) > 0.0 {

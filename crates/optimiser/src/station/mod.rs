@@ -549,7 +549,12 @@ impl Station {
             });
         }
         let mut jac = Matrix6xX::zeros(self.robot.dof());
-        let RobotAnswer { q, branch, indices } = self.robot_ik(&target, hp, &mut jac)?;
+        let RobotAnswer {
+            q,
+            branch,
+            indices,
+            clearance: checked,
+        } = self.robot_ik(&target, hp, shift, exact, &mut jac)?;
         // The branch policies have scored their pick already; the seeded solve has not.
         let (tool, (v, f)) = match indices {
             Some(vf) => (self.robot.fk(&q)?, vf),
@@ -557,8 +562,9 @@ impl Station {
         };
         let gap = (tool.translation.vector - target.translation.vector).norm();
         let closed = gap < self.options.closure_tolerance;
-        let clearance = match &self.collisions {
-            Some(c) if closed => {
+        let clearance = match (&self.collisions, checked) {
+            (Some(_), Some(done)) if closed => Some(done),
+            (Some(c), None) if closed => {
                 let frames = self.robot.link_frames(&q)?;
                 Some(c.check(&frames, &shift.inverse(), &hp.frames, exact))
             }
@@ -611,13 +617,21 @@ impl Station {
 
     /// Robot configuration at one (base-relative) target, its branch when the policy knows it,
     /// and its indices when the policy computed them.
-    fn robot_ik(&self, target: &Pose, hp: &HumanPose, jac: &mut Matrix6xX) -> Result<RobotAnswer> {
+    fn robot_ik(
+        &self,
+        target: &Pose,
+        hp: &HumanPose,
+        shift: &Translation3,
+        exact: bool,
+        jac: &mut Matrix6xX,
+    ) -> Result<RobotAnswer> {
         let seed = &self.options.robot_seed;
         if self.options.ik_policy == IkPolicy::Seeded {
             return Ok(RobotAnswer {
                 q: robot_ik::seeded(&self.robot, self.robot_reach, target, seed),
                 branch: None,
                 indices: None,
+                clearance: None,
             });
         }
         let solver = self.solver.as_ref().expect("checked in assemble");
@@ -631,7 +645,7 @@ impl Station {
                 })
                 .map(|s| (s, None)),
             IkPolicy::Best | IkPolicy::Limits => {
-                let mut best: Option<(&kinematics::ik::ur::UrSolution, (f64, f64), f64)> = None;
+                let mut scored = Vec::with_capacity(sols.len());
                 for s in &sols {
                     if self.options.ik_policy == IkPolicy::Limits
                         && !self.robot.within_limits(&s.q, 1e-9)
@@ -639,12 +653,50 @@ impl Station {
                         continue;
                     }
                     let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
-                    let score = self.options.objective.of(v, f);
-                    if best.is_none_or(|(_, _, b)| score > b) {
-                        best = Some((s, (v, f), score));
-                    }
+                    scored.push((s, (v, f), self.options.objective.of(v, f)));
                 }
-                best.map(|(s, vf, _)| (s, Some(vf)))
+                // Best first (the first of equals, in the solver's order); with collisions
+                // checked, the best branch that keeps the margin, else the best of all (which
+                // the check then scores 0).
+                scored.sort_by(|a, b| b.2.total_cmp(&a.2));
+                let Some(c) = &self.collisions else {
+                    return Ok(match scored.first() {
+                        Some((s, vf, _)) => RobotAnswer {
+                            q: s.q.to_vec(),
+                            branch: Some(s.branch),
+                            indices: Some(*vf),
+                            clearance: None,
+                        },
+                        None => RobotAnswer {
+                            q: seed.to_vec(),
+                            branch: None,
+                            indices: None,
+                            clearance: None,
+                        },
+                    });
+                };
+                let mut first = None;
+                for (s, vf, _) in &scored {
+                    let frames = self.robot.link_frames(&s.q)?;
+                    let cl = c.check(&frames, &shift.inverse(), &hp.frames, exact);
+                    let keeps = cl.feasible(c.clearance_m());
+                    let answer = RobotAnswer {
+                        q: s.q.to_vec(),
+                        branch: Some(s.branch),
+                        indices: Some(*vf),
+                        clearance: Some(cl),
+                    };
+                    if keeps {
+                        return Ok(answer);
+                    }
+                    first.get_or_insert(answer);
+                }
+                return Ok(first.unwrap_or(RobotAnswer {
+                    q: seed.to_vec(),
+                    branch: None,
+                    indices: None,
+                    clearance: None,
+                }));
             }
             IkPolicy::Seeded => unreachable!("handled above"),
         };
@@ -653,12 +705,14 @@ impl Station {
                 q: s.q.to_vec(),
                 branch: Some(s.branch),
                 indices,
+                clearance: None,
             },
             // No branch: keep the seed; the closure check scores the pose 0.
             None => RobotAnswer {
                 q: seed.to_vec(),
                 branch: None,
                 indices: None,
+                clearance: None,
             },
         })
     }
@@ -668,6 +722,8 @@ impl Station {
 struct RobotAnswer {
     q: Vec<f64>,
     branch: Option<Branch>,
+    /// The collision check of `q`, when the policy made it (with the requested exactness).
+    clearance: Option<crate::collision::Clearance>,
     /// Velocity and force indices, when the policy already computed them.
     indices: Option<(f64, f64)>,
 }
