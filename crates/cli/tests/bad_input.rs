@@ -646,6 +646,71 @@ fn scenario_cases() -> Vec<Case> {
             "[refine]\nbounds = { y = [1, -1] }\n",
             "refine.bounds.y",
         ),
+        (
+            "obstacle negative size",
+            "[[obstacle]]\nname = \"desk\"\nkind = \"box\"\nsize = [1.0, -0.5, 0.04]\n",
+            "obstacle[0] ('desk').size",
+        ),
+        (
+            "obstacle zero-size box",
+            "[[obstacle]]\nname = \"desk\"\nkind = \"box\"\nsize = [1.0, 0.0, 0.04]\n",
+            "obstacle[0] ('desk').size",
+        ),
+        (
+            "obstacle nan radius",
+            "[[obstacle]]\nname = \"post\"\nkind = \"sphere\"\nradius = nan\n",
+            "obstacle[0] ('post').radius",
+        ),
+        (
+            "obstacle unknown kind",
+            "[[obstacle]]\nname = \"cone\"\nkind = \"cone\"\nradius = 0.1\n",
+            "obstacle[0] ('cone').kind",
+        ),
+        (
+            "obstacle missing length",
+            "[[obstacle]]\nname = \"leg\"\nkind = \"cylinder\"\nradius = 0.1\n",
+            "obstacle[0] ('leg').length",
+        ),
+        (
+            "obstacle foreign field",
+            "[[obstacle]]\nname = \"b\"\nkind = \"sphere\"\nradius = 0.1\nsize = [1, 1, 1]\n",
+            "obstacle[0] ('b').size",
+        ),
+        (
+            "obstacle misspelt field",
+            "[[obstacle]]\nname = \"b\"\nkind = \"sphere\"\nradus = 0.1\n",
+            "radus",
+        ),
+        (
+            "obstacle bad frame",
+            "[[obstacle]]\nname = \"b\"\nkind = \"sphere\"\nradius = 0.1\nframe = \"robot\"\n",
+            "obstacle[0] ('b').frame",
+        ),
+        (
+            "clearance negative",
+            "[station]\ncollision = \"check\"\nclearance_m = -0.01\n",
+            "station.clearance_m",
+        ),
+        (
+            "collision mode unknown",
+            "[station]\ncollision = \"maybe\"\n",
+            "line 7, column 13: unknown variant `maybe`, expected `off` or `check`",
+        ),
+        (
+            "handle too long",
+            "[robot]\nhandle_length_m = 2.0\n",
+            "robot.handle_length_m",
+        ),
+        (
+            "urdf without its links",
+            "[robot]\nurdf = \"r.urdf\"\n",
+            "root_link",
+        ),
+        (
+            "urdf missing",
+            "[robot]\nurdf = \"gone.urdf\"\nroot_link = \"a\"\ntip_link = \"b\"\n",
+            "gone.urdf",
+        ),
         ("not toml", "this is not toml\n", "line 6"),
         ("unclosed list", "[grid]\nx = [\n", "line"),
         ("binary", "\u{0}\u{1}\u{2}garbage", "line"),
@@ -667,6 +732,25 @@ fn scenario_cases() -> Vec<Case> {
             .with("s.toml", body),
         );
     }
+    // A URDF robot whose collision mesh is missing: the URDF file, the link and the mesh named.
+    let mesh_urdf = ur5e_urdf().replacen(
+        "<link name=\"base_link\"/>",
+        "<link name=\"base_link\"><collision><geometry><mesh filename=\"meshes/base.stl\"/></geometry></collision></link>",
+        1,
+    );
+    cases.push(
+        case(
+            "scenario: urdf mesh missing",
+            &["optimise", "s.toml"],
+            2,
+            "r.urdf: link 'base_link' collision 0: mesh 'meshes/base.stl'",
+        )
+        .with(
+            "s.toml",
+            format!("{GOOD_SCENARIO}[robot]\nurdf = \"r.urdf\"\nroot_link = \"base_link\"\ntip_link = \"tool0\"\n[station]\ncollision = \"check\"\n"),
+        )
+        .with("r.urdf", mesh_urdf),
+    );
     cases.push(
         case("scenario: not UTF-8", &["optimise", "s.toml"], 2, "UTF-8")
             .with("s.toml", vec![0xff, 0xfe, 0x00, 0x41]),

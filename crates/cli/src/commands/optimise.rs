@@ -128,6 +128,7 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     }
     if let Some(r) = &args.robot {
         scenario.robot.preset = r.clone();
+        scenario.robot.urdf = None;
     }
     if let Some(m) = args.human_ik {
         scenario.station.human_ik = m;
@@ -138,7 +139,9 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     scenario
         .arm()
         .map_err(|e| CliError::input(format!("--height / patient: {e}")))?;
-    load_preset(&scenario.robot.preset)?;
+    if scenario.robot.urdf.is_none() {
+        load_preset(&scenario.robot.preset)?;
+    }
     let station = scenario
         .station()
         .map_err(|e| CliError::input(e.to_string()))?;

@@ -143,6 +143,20 @@ impl Clearance {
     }
 }
 
+/// One pair's distance at a pose (see [`Collisions::pair_distances`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PairDistance {
+    /// The robot solid.
+    pub robot: String,
+    /// The patient segment, obstacle or (for self pairs) other robot solid.
+    pub other: String,
+    /// Their distance (m; 0 when touching or overlapping).
+    pub distance_m: f64,
+    /// `margin` (checked against the clearance margin), `self` (must not overlap) or
+    /// `allowed` (an allowed contact, not checked).
+    pub check: &'static str,
+}
+
 /// A station's geometry, prepared once and checked at any number of poses (`&self` only).
 #[derive(Debug, Clone)]
 pub struct Collisions {
@@ -236,6 +250,65 @@ impl Collisions {
     /// The patient's body.
     pub fn body(&self) -> &PatientBody {
         &self.body
+    }
+
+    /// Every pair's distance at one pose, by brute force (no broad phase, no early exit): for
+    /// reports and for checking [`Collisions::check`] against.
+    pub fn pair_distances(
+        &self,
+        robot_frames: &[Pose],
+        base: &Translation3,
+        arm_frames: &[Pose],
+    ) -> Vec<PairDistance> {
+        let robot: Vec<Placed> = self
+            .robot
+            .iter()
+            .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
+            .collect();
+        let id = Pose::identity();
+        let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
+        let mut others: Vec<(Placed, String, Other)> = Vec::new();
+        for (s, kind) in
+            self.body
+                .arm_solids(arm_frames)
+                .iter()
+                .zip([Other::Plain, Other::Forearm, Other::Hand])
+        {
+            let c = Collider::new(s).expect("capsules always prepare");
+            others.push((c.placed(&id), s.name.clone(), kind));
+        }
+        for (p, n) in &self.fixed {
+            others.push((p.clone(), n.clone(), Other::Plain));
+        }
+        for c in &self.mounted {
+            others.push((c.placed(&base_pose), c.name.clone(), Other::Mount));
+        }
+        let mut out = Vec::new();
+        for (i, (link, c, touch)) in self.robot.iter().enumerate() {
+            for (o, name, kind) in &others {
+                let allowed = match kind {
+                    Other::Hand => *touch != Touch::Nothing,
+                    Other::Forearm => *touch == Touch::HandAndForearm,
+                    Other::Mount => *link == 0,
+                    Other::Plain => false,
+                };
+                out.push(PairDistance {
+                    robot: c.name.clone(),
+                    other: name.clone(),
+                    distance_m: robot[i].distance(o),
+                    check: if allowed { "allowed" } else { "margin" },
+                });
+            }
+        }
+        for &(i, j) in &self.self_pairs {
+            out.push(PairDistance {
+                robot: self.robot[i].1.name.clone(),
+                other: self.robot[j].1.name.clone(),
+                distance_m: robot[i].distance(&robot[j]),
+                check: "self",
+            });
+        }
+        out
     }
 
     /// The nearest checked pair at one pose.

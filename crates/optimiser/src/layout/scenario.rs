@@ -72,6 +72,16 @@ pub struct RobotSpec {
     /// Length of the straight handle on the flange the patient holds (m; 0, the thesis: the
     /// grip at the flange). See [`crate::collision::with_handle`].
     pub handle_length_m: f64,
+    /// A URDF file instead of the preset (relative to the scenario file), read with its
+    /// `<collision>` geometry; `root_link` and `tip_link` name the chain's ends.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<PathBuf>,
+    /// The URDF chain's first link.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub root_link: Option<String>,
+    /// The URDF chain's last link.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_link: Option<String>,
 }
 
 /// Station settings.
@@ -255,6 +265,9 @@ impl Default for RobotSpec {
         Self {
             preset: "ur5e-thesis".into(),
             handle_length_m: 0.0,
+            urdf: None,
+            root_link: None,
+            tip_link: None,
         }
     }
 }
@@ -316,6 +329,11 @@ impl Scenario {
         if let (Some(q), Some(dir)) = (&s.station.human_q, path.parent()) {
             if q.is_relative() {
                 s.station.human_q = Some(dir.join(q));
+            }
+        }
+        if let (Some(u), Some(dir)) = (&s.robot.urdf, path.parent()) {
+            if u.is_relative() {
+                s.robot.urdf = Some(dir.join(u));
             }
         }
         Ok(s)
@@ -471,10 +489,7 @@ impl Scenario {
     /// here or read from `station.human_q`.
     pub fn station(&self) -> Result<Station> {
         let arm = self.arm()?;
-        let robot = crate::collision::with_handle(
-            kinematics::preset::load(&self.robot.preset)?,
-            self.robot.handle_length_m,
-        )?;
+        let robot = crate::collision::with_handle(self.robot_chain()?, self.robot.handle_length_m)?;
         let station = match &self.station.human_q {
             Some(path) => {
                 let q = postures::read_csv(path, &arm.chain()?)?;
@@ -524,6 +539,24 @@ impl Scenario {
             obstacles,
             clearance_m: m,
         })
+    }
+
+    /// The robot: the URDF file's chain (with its collision geometry) when `robot.urdf` is
+    /// set, else the preset.
+    pub fn robot_chain(&self) -> Result<kinematics::Chain> {
+        let r = &self.robot;
+        match &r.urdf {
+            None => Ok(kinematics::preset::load(&r.preset)?),
+            Some(path) => {
+                let (Some(root), Some(tip)) = (&r.root_link, &r.tip_link) else {
+                    return Err(Error::InvalidInput {
+                        field: "robot.root_link".into(),
+                        reason: "a URDF robot needs root_link and tip_link".into(),
+                    });
+                };
+                Ok(kinematics::urdf::load_file_with_geometry(path, root, tip)?)
+            }
+        }
     }
 
     /// The layout problem of the scenario for a station built from it.

@@ -440,6 +440,30 @@ impl Station {
         Ok(self)
     }
 
+    /// Every collision pair's distance for the robot at `q` and the base at `base`, at the
+    /// patient's posture of hand pose `pose` (cloud order) — by brute force, for reports
+    /// and checks; `None` without a collision check.
+    pub fn pair_distances(
+        &self,
+        base: &Vector3,
+        pose: usize,
+        q: &[f64],
+    ) -> Result<Option<Vec<crate::collision::PairDistance>>> {
+        let Some(c) = &self.collisions else {
+            return Ok(None);
+        };
+        let hp = self.poses.get(pose).ok_or_else(|| Error::InvalidInput {
+            field: "pose".into(),
+            reason: format!("{pose} is not one of the {} poses", self.poses.len()),
+        })?;
+        let frames = self.robot.link_frames(q)?;
+        Ok(Some(c.pair_distances(
+            &frames,
+            &Translation3::from(*base),
+            &hp.frames,
+        )))
+    }
+
     /// The collision check in force, if any.
     pub fn collisions(&self) -> Option<&crate::collision::Collisions> {
         self.collisions.as_ref()
