@@ -732,6 +732,31 @@ fn scenario_cases() -> Vec<Case> {
             .with("s.toml", body),
         );
     }
+    // Obstacle files of `map` and `place`.
+    for (name, text, needle) in [
+        (
+            "negative box",
+            "[[obstacle]]\nname = \"wall\"\nkind = \"box\"\nsize = [0.1, -1, 1]\n",
+            "o.toml: obstacle[0] ('wall').size",
+        ),
+        (
+            "frame given",
+            "[[obstacle]]\nname = \"wall\"\nkind = \"sphere\"\nradius = 0.1\nframe = \"patient\"\n",
+            "o.toml: obstacle[0] ('wall').frame",
+        ),
+        ("unknown field", "clearance = 0.1\n", "o.toml: line 1"),
+        ("margin nan", "clearance_m = nan\n", "clearance_m"),
+    ] {
+        cases.push(
+            case(
+                &format!("obstacles file: {name}"),
+                &["map", "--step", "0.3", "--obstacles", "o.toml"],
+                2,
+                needle,
+            )
+            .with("o.toml", text),
+        );
+    }
     // A URDF robot whose collision mesh is missing: the URDF file, the link and the mesh named.
     let mesh_urdf = ur5e_urdf().replacen(
         "<link name=\"base_link\"/>",

@@ -14,7 +14,7 @@ use optimiser::station::{IkPolicy, Station, StationOptions};
 fn spec(h: f64) -> CollisionSpec {
     let arm = HumanArm::from_height(h, Side::Right).unwrap();
     CollisionSpec {
-        body: PatientBody::seated(h, &arm.lengths, arm.side),
+        body: Some(PatientBody::seated(h, &arm.lengths, arm.side)),
         obstacles: Vec::new(),
         clearance_m: DEFAULT_CLEARANCE_M,
     }
@@ -348,4 +348,71 @@ fn every_preset_has_collision_solids_and_a_handle_link() {
     let expect_b = elbow + 0.138 * axis;
     assert!((world(a).coords - expect_a).norm() < 1e-12);
     assert!((world(b).coords - expect_b).norm() < 1e-12);
+}
+
+#[test]
+fn maps_offer_no_configuration_through_the_mount_or_an_obstacle() {
+    use optimiser::collision::{Obstacle, ObstacleFrame};
+    use optimiser::workspace::{build_map, build_map_with, MapIndex, MapSpec, Redundancy};
+    let ur = kinematics::preset::load("ur5e").unwrap();
+    let block = Solid::new(
+        "block",
+        Pose::from_parts(Translation3::new(0.45, 0.0, 0.3), Rotation3::identity()),
+        Shape::Cuboid {
+            size: Vector3::new(0.2, 0.6, 0.2),
+        },
+    )
+    .unwrap();
+    let spec = CollisionSpec {
+        body: None,
+        obstacles: vec![
+            Collisions::mounting_surface(),
+            Obstacle {
+                solid: block,
+                frame: ObstacleFrame::Base,
+            },
+        ],
+        clearance_m: 0.0,
+    };
+    let obstacles = Collisions::new(&ur, &spec).unwrap();
+    let map_spec = MapSpec {
+        x: (-0.8, 0.8),
+        y: (-0.8, 0.8),
+        z: (-0.4, 0.8),
+        step: 0.1,
+        rotation: optimiser::workspace::paper_flange_rotation(),
+        index: MapIndex::Yoshikawa,
+        redundancy: Redundancy::Seed,
+    };
+    let free = build_map(&ur, &map_spec).unwrap();
+    let checked = build_map_with(&ur, &map_spec, Some(&obstacles)).unwrap();
+    assert!(checked.reachable() < free.reachable());
+    assert!(checked.reachable() > 0);
+    for p in checked.points.iter().filter(|p| p.q.is_some()) {
+        let [x, y, z] = p.position;
+        // Not inside the block (its half sizes 0.1, 0.3, 0.1 about (0.45, 0, 0.3)).
+        assert!(
+            (x - 0.45).abs() > 0.1 - 1e-9 || y.abs() > 0.3 - 1e-9 || (z - 0.3).abs() > 0.1 - 1e-9,
+            "{:?}",
+            p.position
+        );
+        // No capsule of links 2 and up dips below the base plane: the lowest point of each,
+        // from the link frames and the capsule's ends and radius, computed here by hand.
+        let frames = ur.link_frames(p.q.as_ref().unwrap()).unwrap();
+        for g in ur.geometry().iter().filter(|g| g.link >= 2) {
+            if let Shape::Capsule { a, b, radius } = &g.solid.shape {
+                let lowest = [a, b]
+                    .iter()
+                    .map(|e| (frames[g.link] * (g.solid.pose * **e)).z)
+                    .fold(f64::INFINITY, f64::min)
+                    - radius;
+                assert!(
+                    lowest >= -1e-9,
+                    "{} at {:?}: {lowest}",
+                    g.solid.name,
+                    p.position
+                );
+            }
+        }
+    }
 }

@@ -128,7 +128,11 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let checked = args.collision == CollisionMode::Check;
     let station = if checked {
         let spec = optimiser::collision::CollisionSpec {
-            body: PatientBody::seated(args.patient.height, &arm.lengths, arm.side),
+            body: Some(PatientBody::seated(
+                args.patient.height,
+                &arm.lengths,
+                arm.side,
+            )),
             obstacles: Vec::new(),
             clearance_m: args.clearance,
         };

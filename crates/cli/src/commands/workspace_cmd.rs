@@ -9,7 +9,7 @@ use crate::values;
 use clap::Args;
 use kinematics::{pose_from_rows, Chain, Rotation3};
 use optimiser::workspace::placement::{self, PlacementSearch, SlicePlane, Trajectory};
-use optimiser::workspace::{build_map, Axis, MapIndex, MapSpec, Redundancy};
+use optimiser::workspace::{build_map_with, Axis, MapIndex, MapSpec, Redundancy};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -41,9 +41,43 @@ pub(crate) struct ArmArgs {
     /// the null space, for redundant arms.)
     #[arg(long, value_parser = values::named::<Redundancy>, default_value = "seed")]
     redundancy: Redundancy,
+    /// Obstacles in the robot's base frame (a TOML file of `[[obstacle]]` entries, the scenario
+    /// format, and an optional clearance_m): no configuration closer to them than the margin
+    /// is used.
+    #[arg(long, value_name = "FILE.toml")]
+    obstacles: Option<PathBuf>,
+    /// Do not treat the robot's mounting surface (the half-space below its base plane) as an
+    /// obstacle (it is by default, for robots with collision solids).
+    #[arg(long)]
+    no_mount: bool,
     /// Worker threads (results do not depend on it).
     #[arg(long)]
     threads: Option<usize>,
+}
+
+/// The `--obstacles` file.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObstacleFile {
+    /// Margin (m), default 0: the robot alone must not overlap.
+    #[serde(default)]
+    clearance_m: f64,
+    #[serde(default)]
+    obstacle: Vec<kinematics::geometry::ShapeSpec>,
+}
+
+/// What the geometry check of a map or placement covered, for the output.
+#[derive(Debug, Clone, Serialize)]
+pub(crate) struct GeometryOut {
+    /// Whether the mounting surface was an obstacle.
+    mount: bool,
+    /// Obstacles from --obstacles.
+    obstacles: usize,
+    /// The margin (m).
+    clearance_m: f64,
+    /// Why nothing was checked, when so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    note: Option<String>,
 }
 
 impl ArmArgs {
@@ -84,6 +118,81 @@ impl ArmArgs {
             index: self.index()?,
             redundancy: self.redundancy,
         })
+    }
+
+    /// The obstacles configurations must clear (the mounting surface unless --no-mount, and
+    /// --obstacles), or `None` with a note when there is nothing to check.
+    fn obstacles(
+        &self,
+        chain: &Chain,
+    ) -> CliResult<(Option<optimiser::collision::Collisions>, GeometryOut)> {
+        use optimiser::collision::{CollisionSpec, Collisions, Obstacle, ObstacleFrame};
+        let mut spec = CollisionSpec {
+            body: None,
+            obstacles: Vec::new(),
+            clearance_m: 0.0,
+        };
+        if let Some(path) = &self.obstacles {
+            let text = crate::files::read_text(path)?;
+            let name = path.display().to_string();
+            let file: ObstacleFile = toml::from_str(&text).map_err(|e| {
+                CliError::input(format!(
+                    "{name}: {}",
+                    kinematics::input::toml_error(&e, &text)
+                ))
+            })?;
+            spec.clearance_m = file.clearance_m;
+            for (i, o) in file.obstacle.iter().enumerate() {
+                let bad = |field: &str, reason: String| {
+                    CliError::input(format!(
+                        "{name}: obstacle[{i}] ('{}').{field}: {reason}",
+                        o.name
+                    ))
+                };
+                if o.frame.is_some() || o.link.is_some() {
+                    return Err(bad(
+                        "frame",
+                        "map obstacles are in the robot's base frame; give no frame or link".into(),
+                    ));
+                }
+                let solid = o.to_solid().map_err(|(f, r)| bad(f, r))?;
+                spec.obstacles.push(Obstacle {
+                    solid,
+                    frame: ObstacleFrame::Base,
+                });
+            }
+        }
+        if !self.no_mount {
+            spec.obstacles.push(Collisions::mounting_surface());
+        }
+        let out = GeometryOut {
+            mount: !self.no_mount,
+            obstacles: spec.obstacles.len() - usize::from(!self.no_mount),
+            clearance_m: spec.clearance_m,
+            note: None,
+        };
+        if spec.obstacles.is_empty() {
+            return Ok((None, out));
+        }
+        if chain.geometry().is_empty() {
+            if self.obstacles.is_some() {
+                return Err(CliError::input(format!(
+                    "--obstacles: robot '{}' has no collision solids to check",
+                    chain.name()
+                )));
+            }
+            return Ok((
+                None,
+                GeometryOut {
+                    mount: false,
+                    note: Some("not checked: the robot has no collision solids".into()),
+                    ..out
+                },
+            ));
+        }
+        let c = Collisions::new(chain, &spec)
+            .map_err(|e| CliError::input(format!("--obstacles: {e}")))?;
+        Ok((Some(c), out))
     }
 
     fn pool(&self) -> CliResult<rayon::ThreadPool> {
@@ -128,6 +237,7 @@ struct MapOut {
     reachable: usize,
     best: Option<BestOut>,
     best_slice: Option<SliceOut>,
+    geometry: GeometryOut,
     elapsed_s: f64,
 }
 
@@ -160,7 +270,10 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     let spec = args.arm.map_spec(b, args.step)?;
     let start = std::time::Instant::now();
     let pool = args.arm.pool()?;
-    let map = pool.install(|| build_map(&chain, &spec)).map_err(as_flag)?;
+    let (obstacles, geometry) = args.arm.obstacles(&chain)?;
+    let map = pool
+        .install(|| build_map_with(&chain, &spec, obstacles.as_ref()))
+        .map_err(as_flag)?;
     let elapsed = start.elapsed().as_secs_f64();
     let best_slice = map.best_slice(Axis::Z, 0.5);
     let out = MapOut {
@@ -177,6 +290,7 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
             value: v,
             high_points: n,
         }),
+        geometry,
         elapsed_s: elapsed,
     };
     if let Some(dir) = &args.out {
@@ -292,6 +406,7 @@ struct PlaceOut {
     worst: PlacementOut,
     feasible: usize,
     tried: usize,
+    geometry: GeometryOut,
     elapsed_s: f64,
 }
 
@@ -319,12 +434,13 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         }
     };
     let pool = args.arm.pool()?;
+    let (obstacles, geometry) = args.arm.obstacles(&chain)?;
     let start = std::time::Instant::now();
     let plane = if args.slice == "auto" {
         let b = default_box(&chain);
         let spec = args.arm.map_spec(b, 0.05)?;
         let map = pool
-            .install(|| build_map(&chain, &spec))
+            .install(|| build_map_with(&chain, &spec, obstacles.as_ref()))
             .map_err(|e| CliError::input(e.to_string()))?;
         let (_, z, _) = map
             .best_slice(Axis::Z, 0.5)
@@ -372,7 +488,17 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         }
     };
     let study = pool
-        .install(|| placement::study(&chain, &rotation, &index, &traj, &plane, &s))
+        .install(|| {
+            placement::study_with(
+                &chain,
+                &rotation,
+                &index,
+                &traj,
+                &plane,
+                &s,
+                obstacles.as_ref(),
+            )
+        })
         .map_err(as_flag)?
         .ok_or_else(|| {
             CliError::failure("no feasible placement: every placement has an unreachable sample")
@@ -394,6 +520,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         worst: describe(&study.worst),
         feasible: result.feasible,
         tried: result.tried,
+        geometry,
         elapsed_s: start.elapsed().as_secs_f64(),
     };
     if let Some(dir) = &args.out {

@@ -14,12 +14,13 @@
 //! carries the handle the patient holds); the handle (a `hand_contact` solid on the tool frame,
 //! [`with_handle`]) against the hand and the *forearm* (the forearm ends at the wrist, 0.54 of
 //! a hand length from the grip: closer to the handle's axis than any margin whatever the
-//! station, so checking it would only declare every pose infeasible); the robot's base solids (link 0) against obstacles
-//! fixed to the base (`frame = "base"`: the table or pedestal it is bolted to), which must
-//! themselves not overlap the patient or the other furniture (else the pose's clearance is 0,
-//! the pair named after the mounted obstacle). The patient's
-//! own segments and the furniture are not checked against each other (the patient's posture
-//! is the arm model's, not this check's).
+//! station, so checking it would only declare every pose infeasible); the robot's links 0 and
+//! 1 (the base, and the first link, which turns about the first joint's axis on the base)
+//! against obstacles fixed to the base (`frame = "base"`: the table or pedestal it is bolted
+//! to, or [`Collisions::mounting_surface`]); those obstacles must themselves not overlap the
+//! patient or the other furniture (else the pose's clearance is 0, the pair named after the
+//! mounted obstacle). The patient's own segments and the furniture are not checked against
+//! each other (the patient's posture is the arm model's, not this check's).
 
 pub mod body;
 pub mod collider;
@@ -114,8 +115,8 @@ pub struct Obstacle {
 /// A station's collision setting: the patient's body, the furniture, the margin.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CollisionSpec {
-    /// The seated patient.
-    pub body: PatientBody,
+    /// The seated patient (`None` for a robot alone: workspace maps and placements).
+    pub body: Option<PatientBody>,
     /// The furniture.
     pub obstacles: Vec<Obstacle>,
     /// The margin robot–patient and robot–furniture distances must keep (m).
@@ -137,9 +138,10 @@ pub struct Clearance {
 }
 
 impl Clearance {
-    /// Whether the pose keeps `margin` and the robot does not overlap itself.
+    /// Whether the pose keeps `margin` (and, whatever the margin, touches nothing: a
+    /// distance of 0 is a contact) and the robot does not overlap itself.
     pub fn feasible(&self, margin: f64) -> bool {
-        self.clearance_m >= margin && self.self_collision.is_none()
+        self.clearance_m >= margin && self.clearance_m > 0.0 && self.self_collision.is_none()
     }
 }
 
@@ -168,7 +170,7 @@ pub struct Collisions {
     fixed: Vec<(Placed, String)>,
     /// Furniture fixed to the base position.
     mounted: Vec<Collider>,
-    body: PatientBody,
+    body: Option<PatientBody>,
     clearance_m: f64,
 }
 
@@ -221,7 +223,7 @@ impl Collisions {
         }
         let id = Pose::identity();
         let mut fixed = Vec::new();
-        for s in &spec.body.fixed {
+        for s in spec.body.iter().flat_map(|b| &b.fixed) {
             fixed.push((prepare(s, "patient")?.placed(&id), s.name.clone()));
         }
         let mut mounted = Vec::new();
@@ -247,9 +249,44 @@ impl Collisions {
         self.clearance_m
     }
 
-    /// The patient's body.
-    pub fn body(&self) -> &PatientBody {
-        &self.body
+    /// The patient's body, if the check has one.
+    pub fn body(&self) -> Option<&PatientBody> {
+        self.body.as_ref()
+    }
+
+    /// The patient arm's three segments at a posture (none without a body, or for no frames).
+    fn arm_solids(&self, arm_frames: &[Pose]) -> Vec<Solid> {
+        match &self.body {
+            Some(b) if !arm_frames.is_empty() => b.arm_solids(arm_frames).to_vec(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The mounting surface of a robot alone: the half-space below its base plane (a 10 m
+    /// slab whose top is the base frame's z = 0), fixed to the base, which links 0 and 1 may
+    /// touch (workspace maps offer no configuration that dips a link into the bench).
+    pub fn mounting_surface() -> Obstacle {
+        Obstacle {
+            solid: Solid {
+                name: "mounting_surface".into(),
+                pose: Pose::from_parts(
+                    Translation3::new(0.0, 0.0, -0.5),
+                    kinematics::Rotation3::identity(),
+                ),
+                shape: kinematics::geometry::Shape::Cuboid {
+                    size: kinematics::Vector3::new(10.0, 10.0, 1.0),
+                },
+            },
+            frame: ObstacleFrame::Base,
+        }
+    }
+
+    /// Whether the robot at `frames` (its [`Chain::link_frames`], base at the origin) keeps
+    /// the margin from the obstacles and does not overlap itself: the check of a robot alone
+    /// (workspace maps, placements).
+    pub fn robot_clear(&self, frames: &[Pose]) -> bool {
+        self.check(frames, &Translation3::identity(), &[], false)
+            .feasible(self.clearance_m)
     }
 
     /// Every pair's distance at one pose, by brute force (no broad phase, no early exit): for
@@ -269,8 +306,7 @@ impl Collisions {
         let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
         let mut others: Vec<(Placed, String, Other)> = Vec::new();
         for (s, kind) in
-            self.body
-                .arm_solids(arm_frames)
+            self.arm_solids(arm_frames)
                 .iter()
                 .zip([Other::Plain, Other::Forearm, Other::Hand])
         {
@@ -289,7 +325,7 @@ impl Collisions {
                 let allowed = match kind {
                     Other::Hand => *touch != Touch::Nothing,
                     Other::Forearm => *touch == Touch::HandAndForearm,
-                    Other::Mount => *link == 0,
+                    Other::Mount => *link <= 1,
                     Other::Plain => false,
                 };
                 out.push(PairDistance {
@@ -332,7 +368,7 @@ impl Collisions {
             .iter()
             .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
             .collect();
-        let arm_solids = self.body.arm_solids(arm_frames);
+        let arm_solids = self.arm_solids(arm_frames);
         let arm: Vec<Collider> = arm_solids
             .iter()
             .map(|s| Collider::new(s).expect("capsules always prepare"))
@@ -369,27 +405,28 @@ impl Collisions {
                 let skip = match kind {
                     Other::Hand => *touch != Touch::Nothing,
                     Other::Forearm => *touch == Touch::HandAndForearm,
-                    Other::Mount => *link == 0,
+                    Other::Mount => *link <= 1,
                     Other::Plain => false,
                 };
                 if skip {
                     continue;
                 }
-                // Broad phase: a pair whose bounding balls are farther apart than the best so
-                // far (or, when only feasibility is asked, than the margin) cannot matter.
-                let bound = if exact {
-                    best.clearance_m
+                // Broad phase: a pair whose bounds are farther apart than the best so far (or,
+                // when only feasibility is asked, than the margin and apart) cannot matter.
+                let lb = robot[i].lower_bound(o);
+                let skip = if exact {
+                    lb >= best.clearance_m
                 } else {
-                    best.clearance_m.min(self.clearance_m)
+                    lb >= best.clearance_m.min(self.clearance_m) && lb > 0.0
                 };
-                if robot[i].lower_bound(o) >= bound {
+                if skip {
                     continue;
                 }
                 let d = robot[i].distance(o);
                 if d < best.clearance_m {
                     best.clearance_m = d;
                     best_pair = Some((i, j));
-                    if !exact && d < self.clearance_m {
+                    if !exact && (d < self.clearance_m || d <= 0.0) {
                         break 'outer;
                     }
                 }

@@ -535,7 +535,11 @@ impl Scenario {
             obstacles.push(Obstacle { solid, frame });
         }
         Ok(CollisionSpec {
-            body: PatientBody::seated(self.patient.height, &arm.lengths, arm.side),
+            body: Some(PatientBody::seated(
+                self.patient.height,
+                &arm.lengths,
+                arm.side,
+            )),
             obstacles,
             clearance_m: m,
         })

@@ -317,6 +317,8 @@ pub struct PointSolver<'a> {
     spheres: Vec<(Vector3, f64)>,
     options: IkOptions,
     default_seed: Vec<f64>,
+    /// Obstacles a configuration must clear, when given.
+    obstacles: Option<&'a crate::collision::Collisions>,
 }
 
 impl<'a> PointSolver<'a> {
@@ -337,6 +339,24 @@ impl<'a> PointSolver<'a> {
                 .with_max_iterations(60)
                 .with_restarts(1),
             default_seed: seed,
+            obstacles: None,
+        }
+    }
+
+    /// With obstacles: a configuration that comes closer to them than their margin (or
+    /// overlaps the robot itself) does not count as reaching the point; the closed form
+    /// then takes the nearest branch that clears them.
+    pub fn with_obstacles(mut self, obstacles: &'a crate::collision::Collisions) -> Self {
+        self.obstacles = Some(obstacles);
+        self
+    }
+
+    /// Whether `q` clears the obstacles (always, without any).
+    fn clear(&self, q: &[f64]) -> bool {
+        match (self.obstacles, self.chain.link_frames(q)) {
+            (None, _) => true,
+            (Some(o), Ok(frames)) => o.robot_clear(&frames),
+            (Some(_), Err(_)) => false,
         }
     }
 
@@ -358,6 +378,7 @@ impl<'a> PointSolver<'a> {
                 .solutions
                 .iter()
                 .filter(|s| self.chain.within_limits(&s.q, 1e-9))
+                .filter(|s| self.clear(&s.q))
                 .min_by(|a, b| dist2(&a.q, seed).total_cmp(&dist2(&b.q, seed)))
                 .map(|s| s.q.to_vec());
         }
@@ -366,13 +387,13 @@ impl<'a> PointSolver<'a> {
         if let Some(w) = warm {
             let quick = self.options.with_max_iterations(25).with_restarts(0);
             if let Ok(s) = ik::solve(self.chain, target, w, &quick) {
-                if s.converged {
+                if s.converged && self.clear(&s.q) {
                     return Some(s.q);
                 }
             }
         }
         let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
-        s.converged.then_some(s.q)
+        (s.converged && self.clear(&s.q)).then_some(s.q)
     }
 }
 
@@ -393,6 +414,16 @@ pub const MAX_MAP_POINTS: usize = 5_000_000;
 /// point, so the sweep stays on one branch; lines are independent and collected in order, so
 /// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
+    build_map_with(chain, spec, None)
+}
+
+/// [`build_map`] where configurations must clear `obstacles` (see
+/// [`PointSolver::with_obstacles`]): a point reached only through an obstacle is unreachable.
+pub fn build_map_with(
+    chain: &Chain,
+    spec: &MapSpec,
+    obstacles: Option<&crate::collision::Collisions>,
+) -> Result<WorkspaceMap> {
     let count = |field: &str, (lo, hi): (f64, f64)| {
         crate::numerics::steps::count((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
@@ -410,7 +441,10 @@ pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
         axis("box y", spec.y)?,
         axis("box z", spec.z)?,
     );
-    let solver = PointSolver::new(chain);
+    let solver = match obstacles {
+        Some(o) => PointSolver::new(chain).with_obstacles(o),
+        None => PointSolver::new(chain),
+    };
     let lines: Vec<(usize, usize)> = (0..xs.len())
         .flat_map(|ix| (0..zs.len()).map(move |iz| (ix, iz)))
         .collect();

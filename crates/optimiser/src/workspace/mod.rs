@@ -10,6 +10,6 @@ pub mod map;
 pub mod placement;
 
 pub use map::{
-    build_map, maximise, paper_flange_rotation, path_force_capacity, path_indices, Axis, MapIndex,
-    MapPoint, MapSpec, PointSolver, Redundancy, WorkspaceMap,
+    build_map, build_map_with, maximise, paper_flange_rotation, path_force_capacity, path_indices,
+    Axis, MapIndex, MapPoint, MapSpec, PointSolver, Redundancy, WorkspaceMap,
 };

@@ -434,8 +434,25 @@ pub fn study(
     plane: &SlicePlane,
     spec: &PlacementSearch,
 ) -> Result<Option<PlacementStudy>> {
+    study_with(chain, rotation, index, traj, plane, spec, None)
+}
+
+/// [`study`] where every configuration along the path must clear `obstacles` (see
+/// [`crate::workspace::PointSolver::with_obstacles`]).
+pub fn study_with(
+    chain: &kinematics::Chain,
+    rotation: &kinematics::Rotation3,
+    index: &crate::workspace::MapIndex,
+    traj: &Trajectory,
+    plane: &SlicePlane,
+    spec: &PlacementSearch,
+    obstacles: Option<&crate::collision::Collisions>,
+) -> Result<Option<PlacementStudy>> {
     use crate::workspace::{path_force_capacity, path_indices, PointSolver};
-    let solver = PointSolver::new(chain);
+    let solver = match obstacles {
+        Some(o) => PointSolver::new(chain).with_obstacles(o),
+        None => PointSolver::new(chain),
+    };
     let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
         let samples = path_indices(&solver, rotation, index, pts).ok()??;
         samples.iter().map(|(m, _)| *m).reduce(f64::min)
