@@ -326,7 +326,7 @@ impl Collisions {
                     Other::Hand => *touch != Touch::Nothing,
                     Other::Forearm => *touch == Touch::HandAndForearm,
                     Other::Mount => *link <= 1,
-                    Other::Plain => false,
+                    Other::Plain | Other::Fixed => false,
                 };
                 out.push(PairDistance {
                     robot: c.name.clone(),
@@ -347,12 +347,13 @@ impl Collisions {
         out
     }
 
-    /// The nearest checked pair at one pose.
+    /// The nearest checked pair at one pose (see [`Collisions::check_at`]; this prepares the
+    /// base's share, [`Collisions::at_base`], on the way).
     ///
     /// # Arguments
     /// * `robot_frames` — the robot's [`Chain::link_frames`] for the base at the origin;
     /// * `base` — the base position (patient frame);
-    /// * `arm_frames` — the patient arm's link frames at its posture;
+    /// * `arm_frames` — the patient arm's link frames at its posture (empty: no arm);
     /// * `exact` — `false` stops at the first pair closer than the margin (enough to tell
     ///   feasibility; the reported clearance is then that pair's, an upper bound of the
     ///   minimum), `true` finds the minimum.
@@ -363,49 +364,122 @@ impl Collisions {
         arm_frames: &[Pose],
         exact: bool,
     ) -> Clearance {
+        let at = self.at_base(base, &robot_frames[0]);
+        let arm = self.placed_arm(arm_frames);
+        self.check_at(&at, robot_frames, &arm, exact)
+    }
+
+    /// The patient arm's segments placed for [`Collisions::check_at`] (none without a body
+    /// or for no frames): they depend on the posture only, so a station places them once.
+    pub fn placed_arm(&self, arm_frames: &[Pose]) -> Vec<Placed> {
+        self.arm_solids(arm_frames)
+            .iter()
+            .map(|s| {
+                Collider::new(s)
+                    .expect("capsules always prepare")
+                    .placed(&Pose::identity())
+            })
+            .collect()
+    }
+
+    /// What does not change from pose to pose at one base: the base-fixed furniture placed,
+    /// the nearest pair between the robot's base solids (link 0, which the joints do not
+    /// move) and the patient's fixed solids and furniture, and whether the base-fixed
+    /// furniture stands in the patient or the other furniture. `base_frame` is the robot's
+    /// link frame 0 for the base at the origin (its mounting).
+    pub fn at_base(&self, base: &Translation3, base_frame: &Pose) -> AtBase {
+        let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
+        let mounted: Vec<Placed> = self.mounted.iter().map(|c| c.placed(&base_pose)).collect();
+        let frame = base * base_frame;
+        let mut nearest = (f64::INFINITY, String::new(), String::new());
+        for (_, c, _) in self.robot.iter().filter(|(link, _, _)| *link == 0) {
+            let p = c.placed(&frame);
+            for (o, name) in &self.fixed {
+                if p.lower_bound(o) >= nearest.0 {
+                    continue;
+                }
+                let d = p.distance(o);
+                if d < nearest.0 {
+                    nearest = (d, c.name.clone(), name.clone());
+                }
+            }
+        }
+        let mut overlap = None;
+        'mounts: for (m, c) in mounted.iter().zip(&self.mounted) {
+            for (o, name) in &self.fixed {
+                if m.lower_bound(o) <= 0.0 && m.distance(o) <= 0.0 {
+                    overlap = Some((c.name.clone(), name.clone()));
+                    break 'mounts;
+                }
+            }
+        }
+        AtBase {
+            base: *base,
+            mounted,
+            nearest,
+            overlap,
+        }
+    }
+
+    /// The nearest checked pair at one pose, with the base's share `at` prepared by
+    /// [`Collisions::at_base`] and the arm by [`Collisions::placed_arm`] (see
+    /// [`Collisions::check`] for `exact`).
+    pub fn check_at(
+        &self,
+        at: &AtBase,
+        robot_frames: &[Pose],
+        arm: &[Placed],
+        exact: bool,
+    ) -> Clearance {
         let robot: Vec<Placed> = self
             .robot
             .iter()
-            .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
+            .map(|(link, c, _)| c.placed(&(at.base * robot_frames[*link])))
             .collect();
-        let arm_solids = self.arm_solids(arm_frames);
-        let arm: Vec<Collider> = arm_solids
-            .iter()
-            .map(|s| Collider::new(s).expect("capsules always prepare"))
-            .collect();
-        let id = Pose::identity();
-        let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
-        // Others: the arm's upper arm, forearm and hand, the fixed solids, the mounted
-        // furniture; with the kind saying which robot solids may touch them.
-        let mut moving: Vec<(Placed, &str, Other)> =
-            Vec::with_capacity(arm.len() + self.mounted.len());
-        for (c, kind) in arm.iter().zip([Other::Plain, Other::Forearm, Other::Hand]) {
-            moving.push((c.placed(&id), &c.name, kind));
-        }
-        for c in &self.mounted {
-            moving.push((c.placed(&base_pose), &c.name, Other::Mount));
-        }
-        let mut others: Vec<(&Placed, &str, Other)> =
-            Vec::with_capacity(moving.len() + self.fixed.len());
-        others.extend(moving.iter().map(|(p, n, k)| (p, *n, *k)));
-        others.extend(
-            self.fixed
-                .iter()
-                .map(|(p, n)| (p, n.as_str(), Other::Plain)),
-        );
         let mut best = Clearance {
-            clearance_m: f64::INFINITY,
-            robot: String::new(),
-            other: String::new(),
+            clearance_m: at.nearest.0,
+            robot: at.nearest.1.clone(),
+            other: at.nearest.2.clone(),
             self_collision: None,
+        };
+        if let Some((m, o)) = &at.overlap {
+            best.clearance_m = 0.0;
+            best.robot.clone_from(m);
+            best.other.clone_from(o);
+        }
+        let blocked =
+            |best: &Clearance| best.clearance_m < self.clearance_m || best.clearance_m <= 0.0;
+        if !exact && blocked(&best) {
+            return best;
+        }
+        // Others, with the kind saying which robot solids may touch them: the arm's upper
+        // arm, forearm and hand; the base-fixed furniture; the fixed solids (against which
+        // the base's solids were measured in `at`).
+        let arm_kinds = [Other::Plain, Other::Forearm, Other::Hand];
+        let others = arm
+            .iter()
+            .zip(arm_kinds)
+            .chain(at.mounted.iter().map(|p| (p, Other::Mount)))
+            .chain(self.fixed.iter().map(|(p, _)| (p, Other::Fixed)));
+        let others: Vec<(&Placed, Other)> = others.collect();
+        let name = |j: usize| -> String {
+            let (na, nm) = (arm.len(), at.mounted.len());
+            if j < na {
+                ["upper_arm", "forearm", "hand"][j].to_string()
+            } else if j < na + nm {
+                self.mounted[j - na].name.clone()
+            } else {
+                self.fixed[j - na - nm].1.clone()
+            }
         };
         let mut best_pair: Option<(usize, usize)> = None;
         'outer: for (i, (link, _, touch)) in self.robot.iter().enumerate() {
-            for (j, (o, _, kind)) in others.iter().enumerate() {
+            for (j, (o, kind)) in others.iter().enumerate() {
                 let skip = match kind {
                     Other::Hand => *touch != Touch::Nothing,
                     Other::Forearm => *touch == Touch::HandAndForearm,
                     Other::Mount => *link <= 1,
+                    Other::Fixed => *link == 0,
                     Other::Plain => false,
                 };
                 if skip {
@@ -426,7 +500,7 @@ impl Collisions {
                 if d < best.clearance_m {
                     best.clearance_m = d;
                     best_pair = Some((i, j));
-                    if !exact && (d < self.clearance_m || d <= 0.0) {
+                    if !exact && blocked(&best) {
                         break 'outer;
                     }
                 }
@@ -434,24 +508,7 @@ impl Collisions {
         }
         if let Some((i, j)) = best_pair {
             best.robot = self.robot[i].1.name.clone();
-            best.other = others[j].1.to_string();
-        }
-        // Furniture fixed to the base must not stand in the patient or the other furniture.
-        for (k, m) in others
-            .iter()
-            .enumerate()
-            .filter(|(_, o)| o.2 == Other::Mount)
-        {
-            for o in others.iter().skip(arm.len()) {
-                if o.2 == Other::Mount || m.0.lower_bound(o.0) > 0.0 {
-                    continue;
-                }
-                if m.0.distance(o.0) <= 0.0 {
-                    best.clearance_m = 0.0;
-                    best.robot = others[k].1.to_string();
-                    best.other = o.1.to_string();
-                }
-            }
+            best.other = name(j);
         }
         for &(i, j) in &self.self_pairs {
             if robot[i].lower_bound(&robot[j]) > 0.0 {
@@ -467,6 +524,18 @@ impl Collisions {
     }
 }
 
+/// The share of a collision check that is the same at every pose of one base (see
+/// [`Collisions::at_base`]).
+#[derive(Debug, Clone)]
+pub struct AtBase {
+    base: Translation3,
+    mounted: Vec<Placed>,
+    /// Distance, robot solid and other of the nearest base-solid pair.
+    nearest: (f64, String, String),
+    /// Base-fixed furniture standing in the patient or other furniture.
+    overlap: Option<(String, String)>,
+}
+
 /// What a robot solid may touch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Touch {
@@ -478,8 +547,13 @@ enum Touch {
 /// What a non-robot solid is, for the allowed contacts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Other {
+    /// The upper arm.
     Plain,
     Forearm,
     Hand,
+    /// Furniture fixed to the base.
     Mount,
+    /// The patient's fixed solids and the patient-frame furniture (measured against the
+    /// robot's base solids once per base).
+    Fixed,
 }

@@ -287,6 +287,8 @@ pub struct Station {
     poses: Vec<HumanPose>,
     options: StationOptions,
     collisions: Option<crate::collision::Collisions>,
+    /// The patient's arm placed for the collision check, per pose (with `collisions`).
+    arm_placed: Vec<Vec<crate::collision::Placed>>,
 }
 
 impl Station {
@@ -426,6 +428,7 @@ impl Station {
             poses,
             options,
             collisions: None,
+            arm_placed: Vec::new(),
         })
     }
 
@@ -436,7 +439,13 @@ impl Station {
     /// # Returns
     /// [`Error::InvalidInput`] when the robot has no collision solids or the margin is bad.
     pub fn with_collisions(mut self, spec: &crate::collision::CollisionSpec) -> Result<Self> {
-        self.collisions = Some(crate::collision::Collisions::new(&self.robot, spec)?);
+        let c = crate::collision::Collisions::new(&self.robot, spec)?;
+        self.arm_placed = self
+            .poses
+            .iter()
+            .map(|hp| c.placed_arm(&hp.frames))
+            .collect();
+        self.collisions = Some(c);
         Ok(self)
     }
 
@@ -511,6 +520,15 @@ impl Station {
         Ok((e.scores, clearance))
     }
 
+    /// The collision context of pose `k` at the base prepared in `at`.
+    fn pose_geometry<'s>(
+        &'s self,
+        at: &'s Option<crate::collision::AtBase>,
+        k: usize,
+    ) -> Option<(&'s crate::collision::AtBase, &'s [crate::collision::Placed])> {
+        at.as_ref().map(|a| (a, self.arm_placed[k].as_slice()))
+    }
+
     fn evaluate_inner(&self, base: &Vector3, label: bool, exact: bool) -> Result<Evaluation> {
         if !base.iter().all(|v| v.is_finite()) {
             return Err(Error::InvalidInput {
@@ -519,6 +537,11 @@ impl Station {
             });
         }
         let shift = Translation3::from(-base);
+        // The share of the collision check that every pose of this base has in common.
+        let at = self
+            .collisions
+            .as_ref()
+            .map(|c| c.at_base(&Translation3::from(*base), self.robot.base()));
         // The 18 poses are independent. The seeded solves (about 8 µs each) run in parallel,
         // which keeps both cores busy when a single Nelder–Mead run is left; the closed-form
         // policies are too quick for that to pay. Collected in cloud order and summed in that
@@ -527,12 +550,18 @@ impl Station {
         let poses: Vec<PoseScore> = if self.options.ik_policy == IkPolicy::Seeded {
             self.poses
                 .par_iter()
-                .map(|hp| self.pose_score(hp, &shift, label, exact))
+                .enumerate()
+                .map(|(k, hp)| {
+                    self.pose_score(hp, &shift, self.pose_geometry(&at, k), label, exact)
+                })
                 .collect::<Result<_>>()?
         } else {
             self.poses
                 .iter()
-                .map(|hp| self.pose_score(hp, &shift, label, exact))
+                .enumerate()
+                .map(|(k, hp)| {
+                    self.pose_score(hp, &shift, self.pose_geometry(&at, k), label, exact)
+                })
                 .collect::<Result<_>>()?
         };
         let sum_v: f64 = poses.iter().map(|p| p.velocity).sum();
@@ -552,6 +581,7 @@ impl Station {
         &self,
         hp: &HumanPose,
         shift: &Translation3,
+        geometry: PoseGeometry<'_>,
         label: bool,
         exact: bool,
     ) -> Result<PoseScore> {
@@ -578,7 +608,7 @@ impl Station {
             branch,
             indices,
             clearance: checked,
-        } = self.robot_ik(&target, hp, shift, exact, &mut jac)?;
+        } = self.robot_ik(&target, hp, geometry, exact, &mut jac)?;
         // The branch policies have scored their pick already; the seeded solve has not.
         let (tool, (v, f)) = match indices {
             Some(vf) => (self.robot.fk(&q)?, vf),
@@ -586,11 +616,11 @@ impl Station {
         };
         let gap = (tool.translation.vector - target.translation.vector).norm();
         let closed = gap < self.options.closure_tolerance;
-        let clearance = match (&self.collisions, checked) {
-            (Some(_), Some(done)) if closed => Some(done),
-            (Some(c), None) if closed => {
+        let clearance = match (&self.collisions, geometry, checked) {
+            (Some(_), _, Some(done)) if closed => Some(done),
+            (Some(c), Some((at, arm)), None) if closed => {
                 let frames = self.robot.link_frames(&q)?;
-                Some(c.check(&frames, &shift.inverse(), &hp.frames, exact))
+                Some(c.check_at(at, &frames, arm, exact))
             }
             _ => None,
         };
@@ -645,7 +675,7 @@ impl Station {
         &self,
         target: &Pose,
         hp: &HumanPose,
-        shift: &Translation3,
+        geometry: PoseGeometry<'_>,
         exact: bool,
         jac: &mut Matrix6xX,
     ) -> Result<RobotAnswer> {
@@ -683,7 +713,7 @@ impl Station {
                 // checked, the best branch that keeps the margin, else the best of all (which
                 // the check then scores 0).
                 scored.sort_by(|a, b| b.2.total_cmp(&a.2));
-                let Some(c) = &self.collisions else {
+                let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
                     return Ok(match scored.first() {
                         Some((s, vf, _)) => RobotAnswer {
                             q: s.q.to_vec(),
@@ -702,7 +732,7 @@ impl Station {
                 let mut first = None;
                 for (s, vf, _) in &scored {
                     let frames = self.robot.link_frames(&s.q)?;
-                    let cl = c.check(&frames, &shift.inverse(), &hp.frames, exact);
+                    let cl = c.check_at(at, &frames, arm, exact);
                     let keeps = cl.feasible(c.clearance_m());
                     let answer = RobotAnswer {
                         q: s.q.to_vec(),
@@ -741,6 +771,9 @@ impl Station {
         })
     }
 }
+
+/// A pose's collision context: the base's share and the patient's arm placed.
+type PoseGeometry<'a> = Option<(&'a crate::collision::AtBase, &'a [crate::collision::Placed])>;
 
 /// What the robot's IK policy answered at one pose.
 struct RobotAnswer {
