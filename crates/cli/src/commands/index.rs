@@ -42,7 +42,7 @@ pub(crate) struct IndexArgs {
     /// sqrt(mu)) or textbook (Yoshikawa's: velocity sqrt(mu), force 1/sqrt(mu)).
     #[arg(long, value_parser = values::named::<Convention>, default_value = "thesis")]
     convention: Convention,
-    /// Check collisions (docs/models.md §8): off, or check the robot against the seated
+    /// Check collisions (docs/models.md §10): off, or check the robot against the seated
     /// patient and itself at every closed pose (an infeasible pose scores 0).
     #[arg(long, value_parser = values::named::<CollisionMode>, default_value = "off")]
     collision: CollisionMode,

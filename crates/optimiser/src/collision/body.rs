@@ -1,9 +1,9 @@
-//! The seated patient as capsules, boxes and a ball (docs/models.md §8.2).
+//! The seated patient as capsules, boxes and a ball (docs/models.md §10.2).
 //!
 //! Patient frame: origin at the exercising shoulder, +y forward, +z up, +x to the patient's
-//! right. Lengths and widths are Drillis & Contini's fractions of body height `H` (Drillis,
-//! Contini & Bluestein 1964, as tabulated in Winter, *Biomechanics and Motor Control of Human
-//! Movement*, 4th ed., 2009, Fig. 4.1; `data/anthropometry.md`): shoulder 0.818 H, chin 0.870 H,
+//! right. Lengths and widths are Drillis & Contini's fractions of body height `H` (Drillis &
+//! Contini 1966, as reproduced in Winter, *Biomechanics and Motor Control of Human Movement*,
+//! 4th ed., 2009, Fig. 4.1; `data/anthropometry.md`): shoulder 0.818 H, chin 0.870 H,
 //! top of the head 1.000 H, hip joint 0.530 H, knee 0.285 H above the floor standing, shoulder
 //! width 0.259 H, hip width 0.191 H. Girths are not in that table: the radii and depths below
 //! are stated assumptions (a typical adult at H = 1.70 m: upper arm ≈ 30 cm round, forearm

@@ -1,4 +1,4 @@
-//! Collision checking of a station (docs/models.md §8): the robot's link solids against the
+//! Collision checking of a station (docs/models.md §10): the robot's link solids against the
 //! seated patient, the furniture and the robot's own non-adjacent links, at every closed pose.
 //!
 //! * [`collider`] — solids prepared for parry3d distance queries, with bounding balls;

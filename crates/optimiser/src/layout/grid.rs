@@ -154,13 +154,14 @@ impl PlaneMap {
     /// # Errors
     /// [`crate::Error::NonFinite`] for a non-finite value.
     ///
-    /// When collisions are checked (any cell has figures), two more columns:
-    /// `feasible_poses` (closed poses that keep the margin) and `min_clearance_m` (the smallest
-    /// clearance over the closed poses; empty when none closes or the cell is excluded).
+    /// When collisions are checked (any cell has figures), three more columns:
+    /// `feasible_poses` (closed poses that keep the margin), `infeasible_poses` (closed poses
+    /// inside it, scored 0) and `min_clearance_m` (the smallest clearance over the closed
+    /// poses; empty when none closes or the cell is excluded).
     pub fn to_csv(&self) -> Result<String> {
         let checked = self.cells.iter().any(|c| c.clearance.is_some());
         let mut csv = String::from(if checked {
-            "x,y,z,velocity,force,feasible_poses,min_clearance_m\n"
+            "x,y,z,velocity,force,feasible_poses,infeasible_poses,min_clearance_m\n"
         } else {
             "x,y,z,velocity,force\n"
         });
@@ -176,11 +177,12 @@ impl PlaneMap {
             crate::numerics::csv::push_row(&mut line, &row, &what)?;
             line.pop();
             let feasible = c.clearance.map_or(0, |f| f.feasible_poses);
+            let infeasible = c.clearance.map_or(0, |f| f.infeasible_poses);
             let min = c
                 .clearance
                 .and_then(|f| f.min_clearance_m)
                 .map_or(String::new(), |m| format!("{m}"));
-            csv.push_str(&format!("{line},{feasible},{min}\n"));
+            csv.push_str(&format!("{line},{feasible},{infeasible},{min}\n"));
         }
         Ok(csv)
     }

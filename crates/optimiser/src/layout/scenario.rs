@@ -112,7 +112,7 @@ pub enum CollisionMode {
     /// Geometry is not checked (the thesis: only the exclusion rectangle).
     #[default]
     Off,
-    /// Every closed pose is checked (docs/models.md §8).
+    /// Every closed pose is checked (docs/models.md §10).
     Check,
 }
 

@@ -432,7 +432,7 @@ impl Station {
         })
     }
 
-    /// With the collision check of `spec` (docs/models.md §8): a closed pose whose robot comes
+    /// With the collision check of `spec` (docs/models.md §10): a closed pose whose robot comes
     /// closer than the margin to the patient or the furniture, or overlaps itself, is
     /// infeasible and scores 0.
     ///
