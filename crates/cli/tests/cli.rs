@@ -313,6 +313,54 @@ fn index_json_has_the_documented_shape() {
 }
 
 #[test]
+fn index_json_states_each_poses_clearance_when_collisions_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let obstacles = dir.path().join("o.toml");
+    std::fs::write(
+        &obstacles,
+        "[[obstacle]]\nname = \"desk\"\nkind = \"box\"\nsize = [1.4, 0.6, 0.04]\nxyz = [-0.22, 0.55, -0.32]\n",
+    )
+    .unwrap();
+    let v = json(&[
+        "index",
+        "--base",
+        "-0.1087,1.0298,-0.2437",
+        "--robot",
+        "ur5e",
+        "--ik-policy",
+        "best",
+        "--handle",
+        "0.12",
+        "--collision",
+        "check",
+        "--obstacles",
+        obstacles.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["collision"], "check");
+    assert_eq!(v["clearance_margin_m"], 0.05);
+    let poses = v["poses"].as_array().unwrap();
+    let mut smallest = f64::INFINITY;
+    for p in poses.iter().filter(|p| p["closed"] == true) {
+        let c = p["clearance_m"].as_f64().unwrap();
+        assert_eq!(p["feasible"], c >= 0.05, "{p}");
+        assert_eq!(p["nearest"].as_array().unwrap().len(), 2);
+        smallest = smallest.min(c);
+    }
+    assert_eq!(v["min_clearance_m"].as_f64().unwrap(), smallest);
+    // The nearest pair at this base (the clinic's elbow-plane force optimum) is the robot's
+    // upper arm over the desk.
+    assert!(poses
+        .iter()
+        .any(|p| p["nearest"][0] == "upper_arm" && p["nearest"][1] == "desk"));
+    // Without the check no clearance is claimed.
+    let off = json(&["index", "--base", "-0.2,1.1,0", "--json"]);
+    assert_eq!(off["collision"], "off");
+    assert!(off["poses"][0].get("clearance_m").is_none());
+    assert_eq!(off["poses"][0]["feasible"], true);
+}
+
+#[test]
 fn index_with_table_12_postures_reproduces_the_plane_i_maximum() {
     let v = json(&[
         "index",

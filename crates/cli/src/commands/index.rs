@@ -50,6 +50,10 @@ pub(crate) struct IndexArgs {
     /// flange, as in the thesis).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     handle: f64,
+    /// Furniture for --collision check: a TOML file of `[[obstacle]]` entries in the scenario
+    /// format (patient frame, or `frame = "base"`).
+    #[arg(long, value_name = "FILE.toml")]
+    obstacles: Option<PathBuf>,
     /// Clearance margin for --collision check (m).
     #[arg(long, default_value_t = optimiser::collision::DEFAULT_CLEARANCE_M, allow_hyphen_values = true)]
     clearance: f64,
@@ -104,6 +108,39 @@ struct IndexOut {
     poses: Vec<PoseOut>,
 }
 
+/// The `--obstacles` file of `index`.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObstacleFile {
+    #[serde(default)]
+    obstacle: Vec<kinematics::geometry::ShapeSpec>,
+}
+
+/// The obstacles of an `--obstacles` file (none without one).
+fn read_obstacles(
+    path: Option<&std::path::Path>,
+) -> CliResult<Vec<optimiser::collision::Obstacle>> {
+    let Some(path) = path else {
+        return Ok(Vec::new());
+    };
+    let text = crate::files::read_text(path)?;
+    let name = path.display().to_string();
+    let file: ObstacleFile = toml::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "{name}: {}",
+            kinematics::input::toml_error(&e, &text)
+        ))
+    })?;
+    file.obstacle
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            optimiser::collision::Obstacle::from_spec(o, i)
+                .map_err(|e| CliError::input(format!("{name}: {e}")))
+        })
+        .collect()
+}
+
 /// Runs `index`.
 pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let [x, y, z] = values::exactly::<3>("--base", &args.base)?;
@@ -133,7 +170,7 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
                 &arm.lengths,
                 arm.side,
             )),
-            obstacles: Vec::new(),
+            obstacles: read_obstacles(args.obstacles.as_deref())?,
             clearance_m: args.clearance,
         };
         station
@@ -230,6 +267,9 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             ));
         }
         println!("{line}");
+    }
+    if !checked {
+        println!("collisions: not checked (--collision check measures each pose's clearance)");
     }
     if let (Some(n), Some(m)) = (out.feasible_poses, out.clearance_margin_m) {
         println!(

@@ -243,6 +243,9 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
             );
         }
     }
+    if scenario.station.collision == optimiser::layout::scenario::CollisionMode::Off {
+        println!("collisions: not checked (station.collision = \"check\" measures the clearance)");
+    }
     if scenario.station.collision == optimiser::layout::scenario::CollisionMode::Check {
         println!(
             "collisions checked, margin {:.0} mm: feasible poses / smallest clearance at each optimum",

@@ -143,23 +143,16 @@ impl ArmArgs {
             })?;
             spec.clearance_m = file.clearance_m;
             for (i, o) in file.obstacle.iter().enumerate() {
-                let bad = |field: &str, reason: String| {
-                    CliError::input(format!(
-                        "{name}: obstacle[{i}] ('{}').{field}: {reason}",
+                if o.frame.is_some() {
+                    return Err(CliError::input(format!(
+                        "{name}: obstacle[{i}] ('{}').frame: map obstacles are in the robot's base frame; give no frame",
                         o.name
-                    ))
-                };
-                if o.frame.is_some() || o.link.is_some() {
-                    return Err(bad(
-                        "frame",
-                        "map obstacles are in the robot's base frame; give no frame or link".into(),
-                    ));
+                    )));
                 }
-                let solid = o.to_solid().map_err(|(f, r)| bad(f, r))?;
-                spec.obstacles.push(Obstacle {
-                    solid,
-                    frame: ObstacleFrame::Base,
-                });
+                let mut obstacle = Obstacle::from_spec(o, i)
+                    .map_err(|e| CliError::input(format!("{name}: {e}")))?;
+                obstacle.frame = ObstacleFrame::Base;
+                spec.obstacles.push(obstacle);
             }
         }
         if !self.no_mount {

@@ -112,6 +112,30 @@ pub struct Obstacle {
     pub frame: ObstacleFrame,
 }
 
+impl Obstacle {
+    /// The obstacle an `[[obstacle]]` entry describes (`frame`: `patient`, the default, or
+    /// `base`); `index` numbers it in errors.
+    ///
+    /// # Returns
+    /// [`Error::InvalidInput`] naming `obstacle[index] ('name').field` and the reason.
+    pub fn from_spec(spec: &kinematics::geometry::ShapeSpec, index: usize) -> Result<Self> {
+        let bad = |field: &str, reason: String| Error::InvalidInput {
+            field: format!("obstacle[{index}] ('{}').{field}", spec.name),
+            reason,
+        };
+        let frame = match spec.frame.as_deref() {
+            None | Some("patient") => ObstacleFrame::Patient,
+            Some("base") => ObstacleFrame::Base,
+            Some(other) => return Err(bad("frame", format!("'{other}' is not patient or base"))),
+        };
+        if spec.link.is_some() {
+            return Err(bad("link", "obstacles are placed by 'frame'".into()));
+        }
+        let solid = spec.to_solid().map_err(|(f, r)| bad(f, r))?;
+        Ok(Self { solid, frame })
+    }
+}
+
 /// A station's collision setting: the patient's body, the furniture, the margin.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CollisionSpec {

@@ -506,7 +506,7 @@ impl Scenario {
     /// The collision setting: the seated patient, the obstacles and the margin (checked also
     /// when the scenario does not check collisions, so that a bad entry is never silent).
     pub fn collision_spec(&self) -> Result<crate::collision::CollisionSpec> {
-        use crate::collision::{CollisionSpec, Obstacle, ObstacleFrame, PatientBody};
+        use crate::collision::{CollisionSpec, Obstacle, PatientBody};
         let arm = self.arm()?;
         let m = self.station.clearance_m;
         if !(m.is_finite() && (0.0..=1.0).contains(&m)) {
@@ -515,25 +515,12 @@ impl Scenario {
                 reason: format!("{m} must be a margin in [0, 1] m"),
             });
         }
-        let mut obstacles = Vec::with_capacity(self.obstacles.len());
-        for (i, o) in self.obstacles.iter().enumerate() {
-            let bad = |field: &str, reason: String| Error::InvalidInput {
-                field: format!("obstacle[{i}] ('{}').{field}", o.name),
-                reason,
-            };
-            let frame = match o.frame.as_deref() {
-                None | Some("patient") => ObstacleFrame::Patient,
-                Some("base") => ObstacleFrame::Base,
-                Some(other) => {
-                    return Err(bad("frame", format!("'{other}' is not patient or base")))
-                }
-            };
-            if o.link.is_some() {
-                return Err(bad("link", "obstacles are placed by 'frame'".into()));
-            }
-            let solid = o.to_solid().map_err(|(f, r)| bad(f, r))?;
-            obstacles.push(Obstacle { solid, frame });
-        }
+        let obstacles = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Obstacle::from_spec(o, i))
+            .collect::<Result<Vec<_>>>()?;
         Ok(CollisionSpec {
             body: Some(PatientBody::seated(
                 self.patient.height,
