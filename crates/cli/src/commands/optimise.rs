@@ -145,7 +145,9 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let station = scenario
         .station()
         .map_err(|e| CliError::input(e.to_string()))?;
-    let problem = scenario.problem(&station);
+    let mut problem = scenario.problem(&station);
+    // The plane CSVs carry every cell's smallest clearance: measured only when written.
+    problem.clearance_figures = args.out.is_some();
     let pool = crate::threads::pool(args.threads)?;
     if let Some(dir) = &args.out {
         check_output_dir(dir)?;

@@ -206,8 +206,14 @@ pub fn scores_at(
     Ok((station.scores(base)?, false))
 }
 
-/// One grid cell at `base`: [`scores_at`] with the station's feasibility figures.
-pub fn cell_at(station: &Station, base: &Vector3, exclusions: &[ExclusionBox]) -> Result<Cell> {
+/// One grid cell at `base`: [`scores_at`] with the station's feasibility figures (the
+/// smallest clearance measured exactly when `exact_clearance`, see [`Station::cell`]).
+pub fn cell_at(
+    station: &Station,
+    base: &Vector3,
+    exclusions: &[ExclusionBox],
+    exact_clearance: bool,
+) -> Result<Cell> {
     let b = [base.x, base.y, base.z];
     if exclusions.iter().any(|e| e.contains(base)) {
         return Ok(Cell {
@@ -220,7 +226,7 @@ pub fn cell_at(station: &Station, base: &Vector3, exclusions: &[ExclusionBox]) -
             clearance: None,
         });
     }
-    let (scores, clearance) = station.cell(base)?;
+    let (scores, clearance) = station.cell(base, exact_clearance)?;
     Ok(Cell {
         base: b,
         scores,
@@ -240,6 +246,7 @@ pub fn map_plane(
     plane: &Plane,
     grid: &GridSpec,
     exclusions: &[ExclusionBox],
+    exact_clearance: bool,
     progress: &(dyn Fn() + Sync),
 ) -> Result<PlaneMap> {
     grid.cells()?;
@@ -251,7 +258,7 @@ pub fn map_plane(
     let cells = bases
         .par_iter()
         .map(|b| {
-            let cell = cell_at(station, b, exclusions)?;
+            let cell = cell_at(station, b, exclusions, exact_clearance)?;
             progress();
             Ok(cell)
         })

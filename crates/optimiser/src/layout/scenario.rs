@@ -559,6 +559,7 @@ impl Scenario {
             exclusions: self.exclusions(),
             objectives: self.objectives(),
             refine: self.refine(),
+            clearance_figures: false,
         }
     }
 

@@ -141,6 +141,10 @@ pub struct LayoutProblem<'a> {
     pub objectives: Vec<NamedObjective>,
     /// Local refinement, if any.
     pub refine: Option<RefineOptions>,
+    /// With a collision check: measure every grid cell's smallest clearance exactly (for the
+    /// plane CSVs), rather than only whether each pose keeps the margin (faster; the cells'
+    /// `min_clearance_m` is then `None`).
+    pub clearance_figures: bool,
 }
 
 impl LayoutProblem<'_> {
@@ -289,6 +293,7 @@ fn optimise_plane(
         plane,
         &problem.grid,
         &problem.exclusions,
+        problem.clearance_figures,
         progress,
     )?;
     let mut jobs: Vec<(usize, Cell)> = Vec::new();

@@ -243,7 +243,8 @@ pub struct CellClearance {
     pub feasible_poses: usize,
     /// Closed poses that do not (scored 0).
     pub infeasible_poses: usize,
-    /// The smallest clearance over the closed poses (m); `None` when no pose closes.
+    /// The smallest clearance over the closed poses (m); `None` when no pose closes or it was
+    /// not measured ([`Station::cell`]).
     pub min_clearance_m: Option<f64>,
 }
 
@@ -508,14 +509,24 @@ impl Station {
         self.evaluate_inner(base, true, true)
     }
 
-    /// `I_av` and, when collisions are checked, the feasibility figures (the nearest pair at
-    /// every closed pose, exact): what a grid cell records.
-    pub fn cell(&self, base: &Vector3) -> Result<(Scores, Option<CellClearance>)> {
-        let e = self.evaluate_inner(base, false, true)?;
+    /// `I_av` and, when collisions are checked, the feasibility figures: what a grid cell
+    /// records. The feasible and infeasible pose counts are exact either way; the smallest
+    /// clearance is measured (every pair's distance, not only whether each pose keeps the
+    /// margin) only when `exact_clearance`, else it is `None`.
+    pub fn cell(
+        &self,
+        base: &Vector3,
+        exact_clearance: bool,
+    ) -> Result<(Scores, Option<CellClearance>)> {
+        let e = self.evaluate_inner(base, false, exact_clearance)?;
         let clearance = self.collisions.as_ref().map(|_| CellClearance {
             feasible_poses: e.feasible_poses(),
             infeasible_poses: e.poses.iter().filter(|p| p.closed && !p.feasible).count(),
-            min_clearance_m: e.min_clearance(),
+            min_clearance_m: if exact_clearance {
+                e.min_clearance()
+            } else {
+                None
+            },
         });
         Ok((e.scores, clearance))
     }
