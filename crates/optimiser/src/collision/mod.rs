@@ -416,8 +416,10 @@ impl Collisions {
         let mounted: Vec<Placed> = self.mounted.iter().map(|c| c.placed(&base_pose)).collect();
         let frame = base * base_frame;
         let mut nearest = (f64::INFINITY, String::new(), String::new());
+        let mut base_solids = Vec::new();
         for (_, c, _) in self.robot.iter().filter(|(link, _, _)| *link == 0) {
             let p = c.placed(&frame);
+            base_solids.push(p.clone());
             for (o, name) in &self.fixed {
                 if p.lower_bound(o) >= nearest.0 {
                     continue;
@@ -439,6 +441,7 @@ impl Collisions {
         }
         AtBase {
             base: *base,
+            base_solids,
             mounted,
             nearest,
             overlap,
@@ -455,10 +458,17 @@ impl Collisions {
         arm: &[Placed],
         exact: bool,
     ) -> Clearance {
+        // The base's solids do not move with the joints: placed once in `at`.
+        let mut fixed_base = at.base_solids.iter();
         let robot: Vec<Placed> = self
             .robot
             .iter()
-            .map(|(link, c, _)| c.placed(&(at.base * robot_frames[*link])))
+            .map(
+                |(link, c, _)| match (*link, (*link == 0).then(|| fixed_base.next())) {
+                    (0, Some(Some(p))) => p.clone(),
+                    _ => c.placed(&(at.base * robot_frames[*link])),
+                },
+            )
             .collect();
         let mut best = Clearance {
             clearance_m: at.nearest.0,
@@ -553,6 +563,8 @@ impl Collisions {
 #[derive(Debug, Clone)]
 pub struct AtBase {
     base: Translation3,
+    /// The robot's link-0 solids placed, in the robot list's order.
+    base_solids: Vec<Placed>,
     mounted: Vec<Placed>,
     /// Distance, robot solid and other of the nearest base-solid pair.
     nearest: (f64, String, String),
