@@ -182,7 +182,6 @@ pub(crate) fn write_atomic_with<T>(
 }
 
 /// Writes `bytes` to `path` atomically.
-#[cfg(test)]
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult<()> {
     use std::io::Write;
     write_atomic_with(path, |f| {

@@ -65,6 +65,11 @@ enum Command {
     Index(commands::index::IndexArgs),
     /// Optimise the robot base position: grid over candidate planes, then Nelder-Mead.
     Optimise(commands::optimise::OptimiseArgs),
+    /// Run a study: a base scenario swept over axes, one layout optimisation per case,
+    /// streamed to a results folder (shards, --resume).
+    Batch(commands::batch::BatchArgs),
+    /// Join the results folders of a study's shards into one, checking every case is there once.
+    Merge(commands::batch::MergeArgs),
     /// Manipulability map of a robot's workspace for a fixed end-effector orientation.
     Map(commands::workspace_cmd::MapArgs),
     /// Best placement of an exercise trajectory in a slice of the workspace (m_opt).
@@ -99,6 +104,8 @@ fn main() -> ExitCode {
         Command::Ik(args) => commands::ik::run(args),
         Command::Index(args) => commands::index::run(args),
         Command::Optimise(args) => commands::optimise::run(args),
+        Command::Batch(args) => commands::batch::run(args),
+        Command::Merge(args) => commands::batch::merge(args),
         Command::Map(args) => commands::workspace_cmd::map(args),
         Command::Place(args) => commands::workspace_cmd::place(args),
         Command::Simulate(args) => commands::exercise_cmd::simulate(args),

@@ -1,5 +1,6 @@
 //! One module per sub-command.
 
+pub(crate) mod batch;
 pub(crate) mod exercise_cmd;
 pub(crate) mod fk;
 pub(crate) mod ik;

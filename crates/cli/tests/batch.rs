@@ -1,0 +1,276 @@
+//! `rehab-layout batch` and `merge`: shards run as separate processes and merged equal the
+//! unsharded run row for row, a killed batch resumes where it stopped, a failing case does
+//! not stop the others, and bad studies, shards and folders are refused with exit code 2.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn ok(dir: &Path, args: &[&str]) {
+    let out = run_in(dir, args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn fails(dir: &Path, args: &[&str], code: i32, needle: &str) {
+    let out = run_in(dir, args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The rows of a `cases.jsonl` without their wall times (the one field that differs).
+fn rows(path: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+            v.as_object_mut().unwrap().remove("time_s");
+            v
+        })
+        .collect()
+}
+
+/// The CSV rows without their last column (the wall time).
+fn csv(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect()
+}
+
+const STUDY: &str = "name = \"t\"\n[axes]\nside = [\"right\", \"left\"]\nheight = [1.6, 1.75]\nik_policy = [\"best\", \"nearest\"]\n";
+
+#[test]
+fn shards_run_apart_and_merged_equal_the_unsharded_run_row_for_row() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    std::fs::write(dir.join("study.toml"), STUDY).unwrap();
+    ok(dir, &["batch", "study.toml", "--out", "all"]);
+    let all = rows(&dir.join("all/cases.jsonl"));
+    assert_eq!(all.len(), 8);
+    for k in 1..=3 {
+        ok(
+            dir,
+            &[
+                "batch",
+                "study.toml",
+                "--out",
+                &format!("s{k}"),
+                "--shard",
+                &format!("{k}/3"),
+            ],
+        );
+    }
+    // In any order of folders.
+    ok(dir, &["merge", "s2", "s3", "s1", "--out", "merged"]);
+    assert_eq!(rows(&dir.join("merged/cases.jsonl")), all);
+    assert_eq!(
+        csv(&dir.join("merged/cases.csv")),
+        csv(&dir.join("all/cases.csv"))
+    );
+    // Shard 2 of 3 holds cases 1, 4, 7.
+    let s2: Vec<u64> = rows(&dir.join("s2/cases.jsonl"))
+        .iter()
+        .map(|r| r["index"].as_u64().unwrap())
+        .collect();
+    assert_eq!(s2, [1, 4, 7]);
+    // A missing shard and a shard given twice are named.
+    fails(dir, &["merge", "s1", "s2", "--out", "m"], 2, "missing");
+    fails(
+        dir,
+        &["merge", "s1", "s1", "s2", "s3", "--out", "m"],
+        2,
+        "twice",
+    );
+    assert!(!dir.join("m").exists());
+}
+
+#[test]
+fn a_killed_batch_resumes_where_it_stopped() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    std::fs::write(dir.join("study.toml"), STUDY).unwrap();
+    ok(dir, &["batch", "study.toml", "--out", "all"]);
+    ok(dir, &["batch", "study.toml", "--out", "cut"]);
+    // As a kill leaves it: three whole rows and a torn fourth.
+    let full = std::fs::read_to_string(dir.join("cut/cases.jsonl")).unwrap();
+    let lines: Vec<&str> = full.lines().collect();
+    let torn = format!(
+        "{}\n{}\n{}\n{}",
+        lines[0],
+        lines[1],
+        lines[2],
+        &lines[3][..40]
+    );
+    std::fs::write(dir.join("cut/cases.jsonl"), torn).unwrap();
+    // Not without --resume: nothing is overwritten.
+    fails(dir, &["batch", "study.toml", "--out", "cut"], 2, "--resume");
+    let out = run_in(
+        dir,
+        &["batch", "study.toml", "--out", "cut", "--resume", "--json"],
+    );
+    assert!(out.status.success());
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["done_before"], 3);
+    assert_eq!(summary["finished"], 5);
+    assert_eq!(
+        rows(&dir.join("cut/cases.jsonl")),
+        rows(&dir.join("all/cases.jsonl"))
+    );
+    assert_eq!(
+        csv(&dir.join("cut/cases.csv")),
+        csv(&dir.join("all/cases.csv"))
+    );
+    // A corrupt row is refused with its line, and the file is left as it was.
+    let before = std::fs::read(dir.join("cut/cases.jsonl")).unwrap();
+    let mut bad = before.clone();
+    bad.extend_from_slice(b"{\"not\": \"a row\"}\n");
+    std::fs::write(dir.join("cut/cases.jsonl"), &bad).unwrap();
+    fails(
+        dir,
+        &["batch", "study.toml", "--out", "cut", "--resume"],
+        2,
+        "cases.jsonl: line 9",
+    );
+    assert_eq!(std::fs::read(dir.join("cut/cases.jsonl")).unwrap(), bad);
+    // Another study's folder is refused.
+    std::fs::write(
+        dir.join("other.toml"),
+        "name = \"o\"\n[axes]\nheight = [1.6]\n",
+    )
+    .unwrap();
+    fails(
+        dir,
+        &["batch", "other.toml", "--out", "all", "--resume"],
+        2,
+        "study",
+    );
+}
+
+#[test]
+fn a_failing_case_is_recorded_and_the_others_run() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    // The closed-form `nearest` policy needs a UR arm: the Panda's case fails when it runs.
+    std::fs::write(
+        dir.join("study.toml"),
+        "name = \"f\"\n[axes]\nrobot = [\"ur5e\", \"panda\"]\nik_policy = [\"nearest\"]\n",
+    )
+    .unwrap();
+    fails(
+        dir,
+        &["batch", "study.toml", "--out", "f"],
+        1,
+        "1 case(s) failed",
+    );
+    assert_eq!(rows(&dir.join("f/cases.jsonl")).len(), 1);
+    let errors = std::fs::read_to_string(dir.join("f/errors.jsonl")).unwrap();
+    assert_eq!(errors.lines().count(), 1);
+    assert!(errors.contains("UR-family"), "{errors}");
+    // The merged folder accounts for the failed case: present once, as a failure.
+    ok(dir, &["merge", "f", "--out", "m"]);
+}
+
+#[test]
+fn bad_studies_and_shards_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    let cases = [
+        ("name = \"x\"\n[axes]\nheigth = [1.7]\n", "heigth"),
+        ("name = \"x\"\n[axes]\nheight = []\n", "axes.height"),
+        (
+            "name = \"x\"\n[axes]\nheight = [1.7]\narm_lengths = [[0.28, 0.25, 0.19]]\n",
+            "axes.arm_lengths",
+        ),
+        ("name = \"x\"\n[axes]\nheight = [0.2]\n", "height"),
+        ("name = \"x\"\n[axes]\nrobot = [\"ur99\"]\n", "ur99"),
+        (
+            "name = \"x\"\n[[case]]\nheight = 1.7\n[[case]]\nheight = 1.7\n",
+            "the same case",
+        ),
+    ];
+    for (text, needle) in cases {
+        std::fs::write(dir.join("s.toml"), text).unwrap();
+        fails(dir, &["batch", "s.toml", "--out", "o"], 2, needle);
+        assert!(!dir.join("o").exists(), "{text}");
+    }
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    for shard in ["0/3", "4/3", "1/0", "x", "2"] {
+        fails(
+            dir,
+            &["batch", "s.toml", "--out", "o", "--shard", shard],
+            2,
+            "--shard",
+        );
+    }
+    fails(
+        dir,
+        &["batch", "s.toml", "--shard", "auto"],
+        2,
+        "--shard auto",
+    );
+    // A folder holding something else is not written into.
+    std::fs::create_dir(dir.join("busy")).unwrap();
+    std::fs::write(dir.join("busy/notes.txt"), "keep").unwrap();
+    fails(dir, &["batch", "s.toml", "--out", "busy"], 2, "other files");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("busy/notes.txt")).unwrap(),
+        "keep"
+    );
+}
+
+#[test]
+fn shard_auto_reads_slurm_and_kubernetes_indices() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let index_of = |envs: &[(&str, &str)], extra: &[&str], out: &str| -> Vec<u64> {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rehab-layout"));
+        c.current_dir(dir)
+            .args(["batch", "s.toml", "--out", out, "--shard", "auto"])
+            .args(extra)
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env_remove("JOB_COMPLETION_INDEX");
+        for (k, v) in envs {
+            c.env(k, v);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        rows(&dir.join(out).join("cases.jsonl"))
+            .iter()
+            .map(|r| r["index"].as_u64().unwrap())
+            .collect()
+    };
+    // `--array=1-3`, task 2: shard 2 of 3.
+    let slurm = index_of(
+        &[
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_MAX", "3"),
+        ],
+        &[],
+        "slurm",
+    );
+    assert_eq!(slurm, [1, 4, 7]);
+    // An Indexed Job of 4 completions, index 0: shard 1 of 4.
+    let k8s = index_of(
+        &[("JOB_COMPLETION_INDEX", "0")],
+        &["--shard-count", "4"],
+        "k8s",
+    );
+    assert_eq!(k8s, [0, 4]);
+}
