@@ -68,6 +68,8 @@ enum Command {
     /// Run a study: a base scenario swept over axes, one layout optimisation per case,
     /// streamed to a results folder (shards, --resume).
     Batch(commands::batch::BatchArgs),
+    /// Check a fixed station against its quality bar (exit 0 pass, 1 fail, 2 bad input).
+    Check(commands::check::CheckArgs),
     /// Join the results folders of a study's shards into one, checking every case is there once.
     Merge(commands::batch::MergeArgs),
     /// Manipulability map of a robot's workspace for a fixed end-effector orientation.
@@ -106,6 +108,7 @@ fn main() -> ExitCode {
         Command::Optimise(args) => commands::optimise::run(args),
         Command::Batch(args) => commands::batch::run(args),
         Command::Merge(args) => commands::batch::merge(args),
+        Command::Check(args) => commands::check::run(args),
         Command::Map(args) => commands::workspace_cmd::map(args),
         Command::Place(args) => commands::workspace_cmd::place(args),
         Command::Simulate(args) => commands::exercise_cmd::simulate(args),

@@ -1,6 +1,7 @@
 //! One module per sub-command.
 
 pub(crate) mod batch;
+pub(crate) mod check;
 pub(crate) mod exercise_cmd;
 pub(crate) mod fk;
 pub(crate) mod ik;

@@ -48,6 +48,28 @@ pub struct Scenario {
     pub objectives: Vec<ObjectiveSpec>,
     /// Nelder–Mead refinement.
     pub refine: RefineSpec,
+    /// A fixed station's quality bar, for `rehab-layout check` (not used by `optimise`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub check: Option<CheckSpec>,
+}
+
+/// A fixed station's quality bar (`[check]`): the base, the patients, the thresholds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckSpec {
+    /// The robot base position (m, patient frame).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
+    pub base: [f64; 3],
+    /// Lowest acceptable I_av, velocity and force alike.
+    pub min_index: Option<f64>,
+    /// Lowest acceptable share of the 18 poses the robot closes (0–1).
+    pub min_closed_fraction: Option<f64>,
+    /// Lowest acceptable clearance at every closed pose (m); checks collisions with this
+    /// margin even if `station.collision` is off.
+    pub min_clearance_m: Option<f64>,
+    /// The patients (default: the scenario's `[patient]`).
+    #[serde(default, rename = "patient")]
+    pub patients: Vec<PatientSpec>,
 }
 
 /// The patient.
@@ -246,6 +268,7 @@ impl Default for Scenario {
                 },
             ],
             refine: RefineSpec::default(),
+            check: None,
         }
     }
 }
@@ -400,6 +423,39 @@ impl Scenario {
             },
             other => other,
         })?;
+        if let Some(c) = &self.check {
+            if !c.base.iter().all(|v| v.is_finite()) {
+                return bad("check.base", "must be three finite numbers".into());
+            }
+            for (name, v, hi) in [
+                ("check.min_index", c.min_index, 1.0),
+                ("check.min_closed_fraction", c.min_closed_fraction, 1.0),
+                ("check.min_clearance_m", c.min_clearance_m, 1.0),
+            ] {
+                if let Some(v) = v {
+                    if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                        return bad(name, format!("{v} is not in [0, {hi}]"));
+                    }
+                }
+            }
+            if c.min_index.is_none()
+                && c.min_closed_fraction.is_none()
+                && c.min_clearance_m.is_none()
+            {
+                return bad(
+                    "check",
+                    "give at least one of min_index, min_closed_fraction, min_clearance_m".into(),
+                );
+            }
+            for (i, p) in c.patients.iter().enumerate() {
+                let mut one = self.clone();
+                one.patient = p.clone();
+                one.arm().map_err(|e| Error::InvalidInput {
+                    field: format!("{origin}: check.patient[{i}]"),
+                    reason: e.to_string(),
+                })?;
+            }
+        }
         if self.objectives.is_empty() {
             return bad("objectives", "at least one objective is needed".into());
         }
