@@ -111,7 +111,87 @@ struct PlaneOut {
 struct Summary<'a> {
     scenario: &'a Scenario,
     planes: Vec<PlaneOut>,
+    /// With a `[population]`: every patient at each chosen base, against their own optimum.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    population: Option<PopulationOut>,
     elapsed_s: f64,
+}
+
+#[derive(Serialize)]
+struct PopulationOut {
+    aggregate: optimiser::layout::population::Aggregate,
+    patients: Vec<PatientOut>,
+}
+
+#[derive(Serialize)]
+struct PatientOut {
+    label: String,
+    /// Where this patient's shoulder is relative to the reference's (m).
+    offset: [f64; 3],
+    /// Per plane and objective: the patient's value at the population's base, their own
+    /// optimum on that plane, and the loss (own − at the base).
+    results: Vec<PatientResult>,
+}
+
+#[derive(Serialize)]
+struct PatientResult {
+    plane: String,
+    objective: String,
+    at_base: f64,
+    own_optimum: f64,
+    loss: f64,
+}
+
+/// Every patient's value at the population's optima, and their own optimum (one layout
+/// optimisation per patient).
+fn population_out(
+    pop: &optimiser::layout::population::Population,
+    problem: &LayoutProblem<'_>,
+    results: &[PlaneResult],
+) -> CliResult<PopulationOut> {
+    let mut patients = Vec::with_capacity(pop.members.len());
+    for m in &pop.members {
+        let own_problem = LayoutProblem {
+            station: &m.station,
+            population: None,
+            planes: problem.planes.clone(),
+            grid: problem.grid,
+            exclusions: problem.exclusions.clone(),
+            objectives: problem.objectives.clone(),
+            refine: problem.refine,
+            clearance_figures: false,
+        };
+        let own = layout::optimise(&own_problem).map_err(|e| CliError::failure(e.to_string()))?;
+        let mut rows = Vec::new();
+        for (p, mine) in results.iter().zip(&own) {
+            for (o, mo) in p.objectives.iter().zip(&mine.objectives) {
+                let best = o.refined.as_ref().unwrap_or(&o.grid);
+                let base = kinematics::Vector3::from(best.base) - m.offset;
+                let s = m
+                    .station
+                    .scores(&base)
+                    .map_err(|e| CliError::failure(e.to_string()))?;
+                let at_base = o.objective.of(s.velocity, s.force);
+                let own_optimum = mo.refined.as_ref().unwrap_or(&mo.grid).value;
+                rows.push(PatientResult {
+                    plane: p.map.plane.name.clone(),
+                    objective: o.name.clone(),
+                    at_base,
+                    own_optimum,
+                    loss: own_optimum - at_base,
+                });
+            }
+        }
+        patients.push(PatientOut {
+            label: m.label.clone(),
+            offset: [m.offset.x, m.offset.y, m.offset.z],
+            results: rows,
+        });
+    }
+    Ok(PopulationOut {
+        aggregate: pop.aggregate,
+        patients,
+    })
 }
 
 /// Runs `optimise`.
@@ -142,10 +222,26 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     if scenario.robot.urdf.is_none() {
         load_preset(&scenario.robot.preset)?;
     }
-    let station = scenario
-        .station()
+    if scenario.population.is_some() && args.height.is_some() {
+        return Err(CliError::input(
+            "--height: the scenario has a [population]; its patients are the heights",
+        ));
+    }
+    let population = scenario
+        .population()
         .map_err(|e| CliError::input(e.to_string()))?;
-    let mut problem = scenario.problem(&station);
+    let own_station;
+    let station = match &population {
+        Some(p) => &p.members[0].station,
+        None => {
+            own_station = scenario
+                .station()
+                .map_err(|e| CliError::input(e.to_string()))?;
+            &own_station
+        }
+    };
+    let mut problem = scenario.problem(station);
+    problem.population = population.as_ref();
     // The plane CSVs carry every cell's smallest clearance: measured only when written.
     problem.clearance_figures = args.out.is_some();
     let pool = crate::threads::pool(args.threads)?;
@@ -169,11 +265,16 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let elapsed = start.elapsed().as_secs_f64();
     let planes: Vec<PlaneOut> = results
         .iter()
-        .map(|p| plane_out(p, &station))
+        .map(|p| plane_out(p, station))
         .collect::<CliResult<_>>()?;
+    let population_report = match &population {
+        Some(p) => Some(pool.install(|| population_out(p, &problem, &results))?),
+        None => None,
+    };
     let summary = Summary {
         scenario: &scenario,
         planes,
+        population: population_report,
         elapsed_s: elapsed,
     };
     if let Some(dir) = &args.out {
@@ -211,7 +312,17 @@ fn plane_out(p: &PlaneResult, station: &Station) -> CliResult<PlaneOut> {
 }
 
 fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
-    println!(
+    if s.population.is_some() {
+        println!(
+            "scenario {}: a population (below), robot {}, patient IK {}, policy {}, convention {}",
+            scenario.name,
+            scenario.robot.preset,
+            scenario.station.human_ik.as_str(),
+            scenario.station.ik_policy.as_str(),
+            scenario.station.convention.as_str()
+        );
+    } else {
+        println!(
         "scenario {}: patient {:.2} m ({} arm), robot {}, patient IK {}, policy {}, convention {}",
         scenario.name,
         scenario.patient.height,
@@ -221,6 +332,7 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
         scenario.station.ik_policy.as_str(),
         scenario.station.convention.as_str()
     );
+    }
     println!("plane  z (m)     objective  grid optimum (x, y, z) m       I_av    refined optimum (x, y, z) m        I_av    evals");
     for p in &s.planes {
         for (name, g) in &p.grid {
@@ -271,6 +383,26 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
                     );
                 }
             }
+        }
+    }
+    if let Some(p) = &s.population {
+        println!(
+            "population of {} patients, aggregate {:?}; the base in the first patient's frame. Each patient at the population's optimum (their own optimum by the same search; loss = own - here, negative where the population's base beats the patient's own local optimum):",
+            p.patients.len(),
+            p.aggregate
+        );
+        for pat in &p.patients {
+            let cells: Vec<String> = pat
+                .results
+                .iter()
+                .map(|r| {
+                    format!(
+                        "{} {} {:.4} (own {:.4}, loss {:+.4})",
+                        r.plane, r.objective, r.at_base, r.own_optimum, r.loss
+                    )
+                })
+                .collect();
+            println!("  {:<14} {}", pat.label, cells.join("; "));
         }
     }
     println!("elapsed {:.3} s on {threads} thread(s)", s.elapsed_s);

@@ -184,6 +184,34 @@ impl PatientBody {
         }
     }
 
+    /// Where the exercising shoulder of a seated patient of height `h` (m) sits in a chair frame
+    /// (m): origin on the seat's midline where the seat's surface (the pelvis's underside,
+    /// [`assumed::PELVIS_HEIGHT`]`/2 · h` below the hips) meets the chair's back, +x right, +y
+    /// forward, +z up; the patient's back rests on the chair's back, so the shoulders are half
+    /// a torso depth ([`assumed::TORSO_DEPTH`]) in front of it.
+    /// The difference of two patients' positions is how far apart their patient frames are on
+    /// the same chair.
+    ///
+    /// # Examples
+    /// ```
+    /// use kinematics::human::Side;
+    /// use optimiser::collision::PatientBody;
+    /// let tall = PatientBody::shoulder_over_seat(1.85, Side::Right);
+    /// let short = PatientBody::shoulder_over_seat(1.55, Side::Right);
+    /// assert!(tall.z > short.z && tall.x > short.x);
+    /// ```
+    pub fn shoulder_over_seat(h: f64, side: Side) -> Vector3 {
+        let sign = match side {
+            Side::Right => 1.0,
+            Side::Left => -1.0,
+        };
+        Vector3::new(
+            sign * ratios::SHOULDER_WIDTH / 2.0 * h,
+            assumed::TORSO_DEPTH / 2.0 * h,
+            (ratios::SHOULDER - ratios::HIP + assumed::PELVIS_HEIGHT / 2.0) * h,
+        )
+    }
+
     /// The exercising arm's upper arm, forearm and hand at a posture, from the arm chain's
     /// [`link_frames`](kinematics::Chain::link_frames) (shoulder = frame 0, elbow = frame 4,
     /// wrist = frame 6, grip point = the tool frame 8; the hand runs from the wrist through the

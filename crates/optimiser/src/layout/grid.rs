@@ -188,9 +188,40 @@ impl PlaneMap {
     }
 }
 
+/// What a layout scores: one patient's station, or a population at the same base.
+#[derive(Debug, Clone, Copy)]
+pub enum Target<'a> {
+    /// One patient.
+    Station(&'a Station),
+    /// Many patients ([`crate::layout::population`]).
+    Population(&'a crate::layout::population::Population),
+}
+
+impl Target<'_> {
+    /// `I_av` at `base`.
+    pub fn scores(&self, base: &Vector3) -> Result<Scores> {
+        match self {
+            Target::Station(s) => s.scores(base),
+            Target::Population(p) => p.scores(base),
+        }
+    }
+
+    /// What a grid cell records (see [`Station::cell`]).
+    pub fn cell(
+        &self,
+        base: &Vector3,
+        exact_clearance: bool,
+    ) -> Result<(Scores, Option<crate::station::CellClearance>)> {
+        match self {
+            Target::Station(s) => s.cell(base, exact_clearance),
+            Target::Population(p) => p.cell(base, exact_clearance),
+        }
+    }
+}
+
 /// I_av at `base`, 0 inside any exclusion zone.
 pub fn scores_at(
-    station: &Station,
+    station: Target<'_>,
     base: &Vector3,
     exclusions: &[ExclusionBox],
 ) -> Result<(Scores, bool)> {
@@ -209,7 +240,7 @@ pub fn scores_at(
 /// One grid cell at `base`: [`scores_at`] with the station's feasibility figures (the
 /// smallest clearance measured exactly when `exact_clearance`, see [`Station::cell`]).
 pub fn cell_at(
-    station: &Station,
+    station: Target<'_>,
     base: &Vector3,
     exclusions: &[ExclusionBox],
     exact_clearance: bool,
@@ -242,7 +273,7 @@ pub fn cell_at(
 /// collected in cell order, so the map is identical whatever the number of threads.
 /// `progress` is called once per cell, from worker threads.
 pub fn map_plane(
-    station: &Station,
+    station: Target<'_>,
     plane: &Plane,
     grid: &GridSpec,
     exclusions: &[ExclusionBox],

@@ -4,10 +4,13 @@
 //!   parallel (thesis §3.7, docs/models.md §7).
 //! * [`search`] — the whole optimisation: the grid on every plane, then Nelder–Mead from each
 //!   plane's best cells (the thesis's `fminsearch` on `1/I_av`).
+//! * [`population`] — one base for many patients: the mean, minimum or a percentile of their
+//!   `I_av`.
 //! * [`scenario`] — scenario files (TOML) that describe a patient, a robot, the station's
 //!   settings, the grid, planes, exclusions, objectives and the refinement.
 
 pub mod grid;
+pub mod population;
 pub mod scenario;
 pub mod search;
 

@@ -129,8 +129,10 @@ impl Default for RefineOptions {
 /// Everything the optimisation needs.
 #[derive(Debug, Clone)]
 pub struct LayoutProblem<'a> {
-    /// The station (patient, robot, policy).
+    /// The station (patient, robot, policy); the reference patient's with a population.
     pub station: &'a Station,
+    /// Score the layout for these patients at the same base instead of `station`'s alone.
+    pub population: Option<&'a crate::layout::population::Population>,
     /// Candidate planes.
     pub planes: Vec<Plane>,
     /// The x–y grid of every plane.
@@ -148,6 +150,14 @@ pub struct LayoutProblem<'a> {
 }
 
 impl LayoutProblem<'_> {
+    /// What the layout scores: the population when there is one, else the station.
+    pub fn target(&self) -> grid::Target<'_> {
+        match self.population {
+            Some(p) => grid::Target::Population(p),
+            None => grid::Target::Station(self.station),
+        }
+    }
+
     /// Checks the problem before any work: planes (at least one, finite heights, distinct
     /// names), the grid's size, at least one objective, and the refinement settings.
     pub fn validate(&self) -> Result<()> {
@@ -289,7 +299,7 @@ fn optimise_plane(
     progress: &(dyn Fn() + Sync),
 ) -> Result<PlaneResult> {
     let map = grid::map_plane(
-        problem.station,
+        problem.target(),
         plane,
         &problem.grid,
         &problem.exclusions,
@@ -369,7 +379,7 @@ fn refine(
         if options.bounds.is_some_and(|b| !b.contains(&p)) {
             return f64::INFINITY;
         }
-        match grid::scores_at(problem.station, &p, &problem.exclusions) {
+        match grid::scores_at(problem.target(), &p, &problem.exclusions) {
             Ok((s, _)) => {
                 let v = objective.of(s.velocity, s.force);
                 if v > 0.0 {
@@ -389,7 +399,7 @@ fn refine(
         return Err(e);
     }
     let base = Vector3::new(r.x[0], r.x[1], r.x[2]);
-    let (scores, _) = grid::scores_at(problem.station, &base, &problem.exclusions)?;
+    let (scores, _) = grid::scores_at(problem.target(), &base, &problem.exclusions)?;
     Ok(Optimum {
         base: r.x.as_slice().try_into().expect("3 coordinates"),
         value: objective.of(scores.velocity, scores.force),
