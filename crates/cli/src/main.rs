@@ -24,6 +24,7 @@ mod commands;
 mod error;
 mod files;
 mod finite;
+mod obstacles;
 mod output;
 mod plot;
 mod robot;

@@ -108,29 +108,21 @@ struct IndexOut {
     poses: Vec<PoseOut>,
 }
 
-/// The `--obstacles` file of `index`.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ObstacleFile {
-    #[serde(default)]
-    obstacle: Vec<kinematics::geometry::ShapeSpec>,
-}
-
-/// The obstacles of an `--obstacles` file (none without one).
+/// The obstacles of an `--obstacles` file (none without one); its margin comes from
+/// `--clearance`.
 fn read_obstacles(
     path: Option<&std::path::Path>,
 ) -> CliResult<Vec<optimiser::collision::Obstacle>> {
     let Some(path) = path else {
         return Ok(Vec::new());
     };
-    let text = crate::files::read_text(path)?;
     let name = path.display().to_string();
-    let file: ObstacleFile = toml::from_str(&text).map_err(|e| {
-        CliError::input(format!(
-            "{name}: {}",
-            kinematics::input::toml_error(&e, &text)
-        ))
-    })?;
+    let file = crate::obstacles::read(path)?;
+    if file.clearance_m.is_some() {
+        return Err(CliError::input(format!(
+            "{name}: clearance_m: index takes the margin from --clearance"
+        )));
+    }
     file.obstacle
         .iter()
         .enumerate()

@@ -55,17 +55,6 @@ pub(crate) struct ArmArgs {
     threads: Option<usize>,
 }
 
-/// The `--obstacles` file.
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ObstacleFile {
-    /// Margin (m), default 0: the robot alone must not overlap.
-    #[serde(default)]
-    clearance_m: f64,
-    #[serde(default)]
-    obstacle: Vec<kinematics::geometry::ShapeSpec>,
-}
-
 /// What the geometry check of a map or placement covered, for the output.
 #[derive(Debug, Clone, Serialize)]
 pub(crate) struct GeometryOut {
@@ -133,15 +122,9 @@ impl ArmArgs {
             clearance_m: 0.0,
         };
         if let Some(path) = &self.obstacles {
-            let text = crate::files::read_text(path)?;
             let name = path.display().to_string();
-            let file: ObstacleFile = toml::from_str(&text).map_err(|e| {
-                CliError::input(format!(
-                    "{name}: {}",
-                    kinematics::input::toml_error(&e, &text)
-                ))
-            })?;
-            spec.clearance_m = file.clearance_m;
+            let file = crate::obstacles::read(path)?;
+            spec.clearance_m = file.clearance_m.unwrap_or(0.0);
             for (i, o) in file.obstacle.iter().enumerate() {
                 if o.frame.is_some() {
                     return Err(CliError::input(format!(

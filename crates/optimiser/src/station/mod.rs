@@ -726,18 +726,8 @@ impl Station {
                 scored.sort_by(|a, b| b.2.total_cmp(&a.2));
                 let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
                     return Ok(match scored.first() {
-                        Some((s, vf, _)) => RobotAnswer {
-                            q: s.q.to_vec(),
-                            branch: Some(s.branch),
-                            indices: Some(*vf),
-                            clearance: None,
-                        },
-                        None => RobotAnswer {
-                            q: seed.to_vec(),
-                            branch: None,
-                            indices: None,
-                            clearance: None,
-                        },
+                        Some((s, vf, _)) => RobotAnswer::on_branch(s, Some(*vf), None),
+                        None => RobotAnswer::seed(seed),
                     });
                 };
                 let mut first = None;
@@ -745,41 +735,47 @@ impl Station {
                     let frames = self.robot.link_frames(&s.q)?;
                     let cl = c.check_at(at, &frames, arm, exact);
                     let keeps = cl.feasible(c.clearance_m());
-                    let answer = RobotAnswer {
-                        q: s.q.to_vec(),
-                        branch: Some(s.branch),
-                        indices: Some(*vf),
-                        clearance: Some(cl),
-                    };
+                    let answer = RobotAnswer::on_branch(s, Some(*vf), Some(cl));
                     if keeps {
                         return Ok(answer);
                     }
                     first.get_or_insert(answer);
                 }
-                return Ok(first.unwrap_or(RobotAnswer {
-                    q: seed.to_vec(),
-                    branch: None,
-                    indices: None,
-                    clearance: None,
-                }));
+                return Ok(first.unwrap_or_else(|| RobotAnswer::seed(seed)));
             }
             IkPolicy::Seeded => unreachable!("handled above"),
         };
         Ok(match pick {
-            Some((s, indices)) => RobotAnswer {
-                q: s.q.to_vec(),
-                branch: Some(s.branch),
-                indices,
-                clearance: None,
-            },
+            Some((s, indices)) => RobotAnswer::on_branch(s, indices, None),
             // No branch: keep the seed; the closure check scores the pose 0.
-            None => RobotAnswer {
-                q: seed.to_vec(),
-                branch: None,
-                indices: None,
-                clearance: None,
-            },
+            None => RobotAnswer::seed(seed),
         })
+    }
+}
+
+impl RobotAnswer {
+    /// A closed-form branch's configuration.
+    fn on_branch(
+        s: &kinematics::ik::ur::UrSolution,
+        indices: Option<(f64, f64)>,
+        clearance: Option<crate::collision::Clearance>,
+    ) -> Self {
+        Self {
+            q: s.q.to_vec(),
+            branch: Some(s.branch),
+            indices,
+            clearance,
+        }
+    }
+
+    /// No branch: the seed, which the closure check scores 0.
+    fn seed(seed: &[f64]) -> Self {
+        Self {
+            q: seed.to_vec(),
+            branch: None,
+            indices: None,
+            clearance: None,
+        }
     }
 }
 
