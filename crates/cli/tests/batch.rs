@@ -274,3 +274,58 @@ fn shard_auto_reads_slurm_and_kubernetes_indices() {
     );
     assert_eq!(k8s, [0, 4]);
 }
+
+#[test]
+fn a_study_of_given_bases_evaluates_them_as_index_does() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path();
+    std::fs::write(
+        dir.join("bases.toml"),
+        "name = \"b\"\nbases = [[-0.2, 1.1, 0.0], [0.4, 0.0, 0.0]]\n[axes]\nik_policy = [\"seeded\", \"best\"]\n",
+    )
+    .unwrap();
+    ok(dir, &["batch", "bases.toml", "--out", "b"]);
+    let rows = rows(&dir.join("b/cases.jsonl"));
+    assert_eq!(rows.len(), 2);
+    for (row, policy) in rows.iter().zip(["seeded", "best"]) {
+        let evals = row["evaluations"].as_array().unwrap();
+        assert_eq!(evals.len(), 2);
+        assert!(row["optima"].as_array().unwrap().is_empty());
+        for e in evals {
+            let b: Vec<String> = e["base"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.to_string())
+                .collect();
+            let out = run_in(
+                dir,
+                &[
+                    "index",
+                    "--base",
+                    &b.join(","),
+                    "--ik-policy",
+                    policy,
+                    "--json",
+                ],
+            );
+            let index: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            assert_eq!(e["velocity"], index["velocity"], "{policy} {b:?}");
+            assert_eq!(e["force"], index["force"], "{policy} {b:?}");
+        }
+    }
+    let header = std::fs::read_to_string(dir.join("b/cases.csv")).unwrap();
+    assert!(header.lines().next().unwrap().contains("base1_velocity"));
+    // Shards of different studies do not merge.
+    std::fs::write(dir.join("other.toml"), STUDY).unwrap();
+    ok(
+        dir,
+        &["batch", "other.toml", "--out", "o", "--shard", "1/2"],
+    );
+    fails(
+        dir,
+        &["merge", "b", "o", "--out", "m"],
+        2,
+        "only shards of one study merge",
+    );
+}

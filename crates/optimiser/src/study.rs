@@ -91,10 +91,28 @@ pub struct CaseParams {
 struct StudyFile {
     name: String,
     scenario: Option<PathBuf>,
+    /// Evaluate these bases instead of optimising.
+    #[serde(default, deserialize_with = "bases")]
+    bases: Option<Vec<[f64; 3]>>,
     #[serde(default)]
     axes: Axes,
     #[serde(default, rename = "case")]
     cases: Vec<CaseParams>,
+}
+
+/// `bases = [[x, y, z], …]`, each a list of exactly three numbers.
+fn bases<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<Vec<[f64; 3]>>, D::Error> {
+    let raw: Vec<Vec<f64>> = Deserialize::deserialize(d)?;
+    raw.into_iter()
+        .map(|b| {
+            <[f64; 3]>::try_from(b.as_slice()).map_err(|_| {
+                serde::de::Error::custom(format!("a base is a list of 3 numbers, got {}", b.len()))
+            })
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map(Some)
 }
 
 /// A case of a study.
@@ -119,6 +137,8 @@ pub struct Study {
     pub hash: String,
     /// The cases, in study order.
     pub cases: Vec<Case>,
+    /// Bases every case is evaluated at, instead of optimising (m, patient frame).
+    pub bases: Option<Vec<[f64; 3]>>,
     base: Scenario,
     /// Scenario files of the `scenario` axis or cases: path as written, parsed scenario.
     files: Vec<(PathBuf, Scenario)>,
@@ -215,14 +235,32 @@ impl Study {
                 params: p,
             });
         }
+        if let Some(b) = &file.bases {
+            if b.is_empty() {
+                return Err(bad(
+                    "bases",
+                    "give at least one base, or none to optimise".into(),
+                ));
+            }
+            if let Some(k) = b.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+                return Err(bad(
+                    &format!("bases[{k}]"),
+                    "must be three finite numbers".into(),
+                ));
+            }
+        }
         let mut h = base_text.into_bytes();
         for c in &cases {
             h.extend_from_slice(c.id.as_bytes());
+        }
+        if let Some(b) = &file.bases {
+            h.extend_from_slice(&serde_json::to_vec(b).expect("numbers serialise"));
         }
         let study = Self {
             name: file.name,
             hash: hex16(&h),
             cases,
+            bases: file.bases,
             base,
             files,
         };
@@ -370,6 +408,25 @@ pub struct CaseOptimum {
     pub min_clearance_m: Option<f64>,
 }
 
+/// A case evaluated at one of the study's bases.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseEvaluation {
+    /// The base (m).
+    pub base: [f64; 3],
+    /// Velocity I_av.
+    pub velocity: f64,
+    /// Force I_av.
+    pub force: f64,
+    /// Poses the robot closes.
+    pub closed_poses: usize,
+    /// Closed poses keeping the margin, when collisions are checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feasible_poses: Option<usize>,
+    /// The smallest clearance (m), when collisions are checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_clearance_m: Option<f64>,
+}
+
 /// A finished case: one row of `cases.jsonl`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
@@ -381,8 +438,12 @@ pub struct CaseResult {
     pub index: usize,
     /// Its parameters.
     pub params: CaseParams,
-    /// Per plane and objective, in the scenario's order.
+    /// Per plane and objective, in the scenario's order (empty when the study gives bases).
+    #[serde(default)]
     pub optima: Vec<CaseOptimum>,
+    /// At each of the study's bases, when it gives them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub evaluations: Vec<CaseEvaluation>,
     /// Wall time of the case (s): the only field that differs between runs.
     pub time_s: f64,
 }
@@ -395,6 +456,30 @@ pub fn run_case(study: &Study, case: &Case) -> Result<CaseResult> {
     let start = std::time::Instant::now();
     let scenario = study.case_scenario(case)?;
     let station = scenario.station()?;
+    if let Some(bases) = &study.bases {
+        let mut evaluations = Vec::with_capacity(bases.len());
+        for b in bases {
+            let e = station.evaluate(&Vector3::from(*b))?;
+            let checked = station.collisions().is_some();
+            evaluations.push(CaseEvaluation {
+                base: *b,
+                velocity: e.scores.velocity,
+                force: e.scores.force,
+                closed_poses: e.poses.iter().filter(|p| p.closed).count(),
+                feasible_poses: checked.then(|| e.feasible_poses()),
+                min_clearance_m: e.min_clearance(),
+            });
+        }
+        return Ok(CaseResult {
+            study: study.hash.clone(),
+            case_id: case.id.clone(),
+            index: case.index,
+            params: case.params.clone(),
+            optima: Vec::new(),
+            evaluations,
+            time_s: start.elapsed().as_secs_f64(),
+        });
+    }
     let problem = scenario.problem(&station);
     let planes = layout::optimise(&problem)?;
     let mut optima = Vec::new();
@@ -424,6 +509,7 @@ pub fn run_case(study: &Study, case: &Case) -> Result<CaseResult> {
         index: case.index,
         params: case.params.clone(),
         optima,
+        evaluations: Vec::new(),
         time_s: start.elapsed().as_secs_f64(),
     })
 }

@@ -208,8 +208,17 @@ fn read_rows(path: &Path, record: &StudyRecord) -> CliResult<(Vec<CaseResult>, u
     Ok((rows, whole))
 }
 
-/// The CSV header for rows of planes × objectives `keys`.
-fn csv_header(keys: &[(String, String)]) -> String {
+/// The CSV columns: the optima of planes × objectives `keys`, or the evaluations at `bases`
+/// bases (a study that gives bases).
+#[derive(Debug, Clone, PartialEq)]
+struct Columns {
+    keys: Vec<(String, String)>,
+    bases: usize,
+}
+
+/// The CSV header for rows of planes × objectives `keys` and `bases` evaluated bases.
+fn csv_header(cols: &Columns) -> String {
+    let keys = &cols.keys;
     let mut h = String::from(
         "case_id,index,scenario,robot,side,height,arm_lengths,ik_policy,human_ik,clearance_m",
     );
@@ -227,6 +236,20 @@ fn csv_header(keys: &[(String, String)]) -> String {
             h.push_str(&format!(",{}_{col}", csv_field(&p)));
         }
     }
+    for k in 0..cols.bases {
+        for col in [
+            "x",
+            "y",
+            "z",
+            "velocity",
+            "force",
+            "closed_poses",
+            "feasible_poses",
+            "min_clearance_m",
+        ] {
+            h.push_str(&format!(",base{k}_{col}"));
+        }
+    }
     h.push_str(",time_s");
     h
 }
@@ -240,8 +263,9 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// One row of `cases.csv` (columns of [`csv_header`] for `keys`).
-fn csv_row(r: &CaseResult, keys: &[(String, String)]) -> String {
+/// One row of `cases.csv` (the columns of [`csv_header`]).
+fn csv_row(r: &CaseResult, cols: &Columns) -> String {
+    let keys = &cols.keys;
     let p = &r.params;
     let opt = |v: Option<String>| v.unwrap_or_default();
     let mut cells = vec![
@@ -280,45 +304,69 @@ fn csv_row(r: &CaseResult, keys: &[(String, String)]) -> String {
             None => cells.extend(std::iter::repeat_n(String::new(), 7)),
         }
     }
+    for k in 0..cols.bases {
+        match r.evaluations.get(k) {
+            Some(e) => {
+                cells.extend(e.base.iter().map(|v| v.to_string()));
+                cells.push(e.velocity.to_string());
+                cells.push(e.force.to_string());
+                cells.push(e.closed_poses.to_string());
+                cells.push(opt(e.feasible_poses.map(|f| f.to_string())));
+                cells.push(opt(e.min_clearance_m.map(|c| c.to_string())));
+            }
+            None => cells.extend(std::iter::repeat_n(String::new(), 8)),
+        }
+    }
     cells.push(r.time_s.to_string());
     cells.join(",")
 }
 
-/// The planes × objectives of a study's rows, in the order the first row lists them.
-fn row_keys(rows: &[CaseResult], base: &[(String, String)]) -> Vec<(String, String)> {
-    let mut keys = base.to_vec();
+/// `cols` widened to hold every row's planes × objectives and evaluations.
+fn row_columns(rows: &[CaseResult], cols: &Columns) -> Columns {
+    let mut out = cols.clone();
     for r in rows {
         for o in &r.optima {
             let k = (o.plane.clone(), o.objective.clone());
-            if !keys.contains(&k) {
-                keys.push(k);
+            if !out.keys.contains(&k) {
+                out.keys.push(k);
             }
         }
+        out.bases = out.bases.max(r.evaluations.len());
     }
-    keys
+    out
 }
 
-/// The base scenario's planes × objectives (the CSV's columns).
-fn base_keys(study: &Study) -> CliResult<Vec<(String, String)>> {
+/// The study's columns: the first case's planes × objectives, or its bases.
+fn study_columns(study: &Study) -> CliResult<Columns> {
+    if let Some(b) = &study.bases {
+        return Ok(Columns {
+            keys: Vec::new(),
+            bases: b.len(),
+        });
+    }
     let s = study
         .case_scenario(&study.cases[0])
         .map_err(|e| CliError::input(e.to_string()))?;
-    Ok(s.planes
-        .iter()
-        .flat_map(|p| {
-            s.objectives
-                .iter()
-                .map(move |o| (p.name.clone(), o.kind.clone()))
-        })
-        .collect())
+    Ok(Columns {
+        keys: s
+            .planes
+            .iter()
+            .flat_map(|p| {
+                s.objectives
+                    .iter()
+                    .map(move |o| (p.name.clone(), o.kind.clone()))
+            })
+            .collect(),
+        bases: 0,
+    })
 }
 
 /// The whole `cases.csv` for `rows`.
-fn csv_text(rows: &[CaseResult], keys: &[(String, String)]) -> String {
-    let mut text = csv_header(keys);
+fn csv_text(rows: &[CaseResult], cols: &Columns) -> String {
+    let mut text = csv_header(cols);
     text.push('\n');
     for r in rows {
-        text.push_str(&csv_row(r, keys));
+        text.push_str(&csv_row(r, cols));
         text.push('\n');
     }
     text
@@ -347,7 +395,7 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
         shard,
     };
     let folder = Folder { dir: dir.clone() };
-    let keys = base_keys(&study)?;
+    let keys = study_columns(&study)?;
     let study_json = folder.path("study.json");
     let mut done: BTreeSet<String> = BTreeSet::new();
     match fs::symlink_metadata(&dir) {
@@ -393,7 +441,7 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
                     .and_then(|f| f.set_len(whole as u64))
                     .map_err(|e| CliError::failure(format!("{}: {e}", cases.display())))?;
             }
-            let keys = row_keys(&rows, &keys);
+            let keys = row_columns(&rows, &keys);
             crate::files::write_atomic(
                 &folder.path("cases.csv"),
                 csv_text(&rows, &keys).as_bytes(),
@@ -623,7 +671,13 @@ pub(crate) fn merge(args: &MergeArgs) -> CliResult<()> {
     }
     let mut ordered: Vec<CaseResult> = rows.into_values().map(|(r, _)| r).collect();
     ordered.sort_by_key(|r| r.index);
-    let keys = row_keys(&ordered, &[]);
+    let keys = row_columns(
+        &ordered,
+        &Columns {
+            keys: Vec::new(),
+            bases: 0,
+        },
+    );
     let mut jsonl = String::new();
     for r in &ordered {
         jsonl.push_str(&serde_json::to_string(r).map_err(|e| CliError::failure(e.to_string()))?);
