@@ -69,6 +69,8 @@ enum Command {
     /// Run a study: a base scenario swept over axes, one layout optimisation per case,
     /// streamed to a results folder (shards, --resume).
     Batch(commands::batch::BatchArgs),
+    /// The station in 3-D: an MCAP file for Foxglove (frame tree, robot, patient, ellipsoids).
+    Scene(commands::scene::SceneArgs),
     /// Check a fixed station against its quality bar (exit 0 pass, 1 fail, 2 bad input).
     Check(commands::check::CheckArgs),
     /// Join the results folders of a study's shards into one, checking every case is there once.
@@ -110,6 +112,7 @@ fn main() -> ExitCode {
         Command::Batch(args) => commands::batch::run(args),
         Command::Merge(args) => commands::batch::merge(args),
         Command::Check(args) => commands::check::run(args),
+        Command::Scene(args) => commands::scene::run(args),
         Command::Map(args) => commands::workspace_cmd::map(args),
         Command::Place(args) => commands::workspace_cmd::place(args),
         Command::Simulate(args) => commands::exercise_cmd::simulate(args),

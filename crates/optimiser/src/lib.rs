@@ -12,6 +12,7 @@
 //!   best placement of an exercise trajectory in them ([`workspace::placement`]).
 //! * [`collision`] — robot, patient and furniture geometry (parry3d): the clearance at every
 //!   closed pose, and the feasibility that scores an infeasible pose 0.
+//! * [`scene`] — the station as Foxglove 3-D messages (frame tree, solids, ellipsoids).
 //! * [`study`] — batch studies: a base scenario swept over axes, cases with stable ids, shards.
 //! * [`numerics`] — `fminunc`- and `fminsearch`-compatible minimisers, the Robotics Toolbox's
 //!   IK cost, grid axes.
@@ -36,6 +37,7 @@ pub mod collision;
 mod error;
 pub mod layout;
 pub mod numerics;
+pub mod scene;
 pub mod station;
 pub mod study;
 pub mod workspace;

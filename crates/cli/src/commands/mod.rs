@@ -8,4 +8,5 @@ pub(crate) mod ik;
 pub(crate) mod index;
 pub(crate) mod optimise;
 pub(crate) mod robots;
+pub(crate) mod scene;
 pub(crate) mod workspace_cmd;

@@ -1,0 +1,317 @@
+//! The station as Foxglove 3-D messages (docs/scenes.md): the frame tree on `/tf`
+//! (`foxglove.FrameTransforms`) and the solids on `/scene` (`foxglove.SceneUpdate`), one pose
+//! of the cloud per second of log time. Pure data: the messages are JSON values; writing them
+//! (MCAP) is the front end's.
+//!
+//! Frames: `world` (the patient frame) → `robot_base` (the base position and the preset's
+//! mounting) → `robot_link_1` … `robot_link_n`, `robot_tool`; `world` → `arm_link_1` …
+//! `arm_link_7`, `arm_hand` (the patient's arm at the pose's posture). Every robot solid is
+//! drawn in its link's frame, so the 3-D panel moves them with `/tf`; the patient's segments and
+//! the furniture are drawn in `world`.
+
+use crate::station::Station;
+use crate::Result;
+use kinematics::geometry::{Point3, Shape, Solid};
+use kinematics::nalgebra::UnitQuaternion;
+use kinematics::{Pose, Rotation3, Vector3};
+use manipulability::{alignment_index, Ellipsoid, EllipsoidPair};
+use serde_json::{json, Value};
+
+/// Topic of the frame tree.
+pub const TOPIC_TF: &str = "/tf";
+/// Topic of the solids.
+pub const TOPIC_SCENE: &str = "/scene";
+
+/// One message: topic, schema name, log time (ns), JSON body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Message {
+    /// Topic.
+    pub topic: &'static str,
+    /// Foxglove schema name.
+    pub schema: &'static str,
+    /// Log time (ns since the Unix epoch).
+    pub log_time_ns: u64,
+    /// The message.
+    pub body: Value,
+}
+
+fn time(ns: u64) -> Value {
+    json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000})
+}
+
+fn vec3(v: &Vector3) -> Value {
+    json!({"x": v.x, "y": v.y, "z": v.z})
+}
+
+fn quat(r: &Rotation3) -> Value {
+    let q = UnitQuaternion::from_rotation_matrix(r);
+    json!({"x": q.i, "y": q.j, "z": q.k, "w": q.w})
+}
+
+fn pose(p: &Pose) -> Value {
+    json!({"position": vec3(&p.translation.vector), "orientation": quat(&p.rotation)})
+}
+
+fn colour(r: f64, g: f64, b: f64, a: f64) -> Value {
+    json!({"r": r, "g": g, "b": b, "a": a})
+}
+
+/// A colour from red (0) through yellow to green (1) for an index.
+fn index_colour(v: f64) -> Value {
+    let v = v.clamp(0.0, 1.0);
+    colour((2.0 * (1.0 - v)).min(1.0), (2.0 * v).min(1.0), 0.1, 0.6)
+}
+
+fn transform(ns: u64, parent: &str, child: &str, p: &Pose) -> Value {
+    json!({
+        "timestamp": time(ns),
+        "parent_frame_id": parent,
+        "child_frame_id": child,
+        "translation": vec3(&p.translation.vector),
+        "rotation": quat(&p.rotation),
+    })
+}
+
+/// The primitives of `solid` (pose relative to its frame): `(kind, primitive)` pairs for a
+/// `SceneEntity`'s `spheres`, `cylinders` and `cubes`. A capsule is a cylinder and two balls; a
+/// hull is drawn as its bounding ball.
+fn primitives(solid: &Solid, c: &Value) -> Vec<(&'static str, Value)> {
+    let p = &solid.pose;
+    let ball = |centre: Point3, r: f64| {
+        let at = Pose::from_parts(centre.coords.into(), Rotation3::identity());
+        (
+            "spheres",
+            json!({"pose": pose(&(p * at)), "size": vec3(&Vector3::repeat(2.0 * r)), "color": c}),
+        )
+    };
+    match &solid.shape {
+        Shape::Sphere { radius } => vec![ball(Point3::origin(), *radius)],
+        Shape::Capsule { a, b, radius } => {
+            let axis = b - a;
+            let len = axis.norm();
+            let rot = if len > 1e-12 {
+                Rotation3::rotation_between(&Vector3::z(), &axis).unwrap_or_else(|| {
+                    Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+                })
+            } else {
+                Rotation3::identity()
+            };
+            let mid = Pose::from_parts(nalgebra_center(a, b).coords.into(), rot);
+            vec![
+                (
+                    "cylinders",
+                    json!({
+                        "pose": pose(&(p * mid)),
+                        "size": vec3(&Vector3::new(2.0 * radius, 2.0 * radius, len)),
+                        "bottom_scale": 1.0, "top_scale": 1.0, "color": c,
+                    }),
+                ),
+                ball(*a, *radius),
+                ball(*b, *radius),
+            ]
+        }
+        Shape::Cylinder { radius, length } => vec![(
+            "cylinders",
+            json!({
+                "pose": pose(p),
+                "size": vec3(&Vector3::new(2.0 * radius, 2.0 * radius, *length)),
+                "bottom_scale": 1.0, "top_scale": 1.0, "color": c,
+            }),
+        )],
+        Shape::Cuboid { size } => vec![(
+            "cubes",
+            json!({"pose": pose(p), "size": vec3(size), "color": c}),
+        )],
+        Shape::ConvexHull { .. } => {
+            let (centre, r) = solid.shape.bounding_ball();
+            vec![ball(centre, r)]
+        }
+    }
+}
+
+fn nalgebra_center(a: &Point3, b: &Point3) -> Point3 {
+    Point3::from((a.coords + b.coords) / 2.0)
+}
+
+/// A `SceneEntity` of `solids` in `frame`.
+fn entity(ns: u64, frame: &str, id: &str, solids: &[Solid], c: &Value) -> Value {
+    let mut e = json!({
+        "timestamp": time(ns), "frame_id": frame, "id": id,
+        "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": true,
+        "metadata": [], "arrows": [], "cubes": [], "spheres": [], "cylinders": [],
+        "lines": [], "triangles": [], "texts": [], "models": [],
+    });
+    for s in solids {
+        for (kind, prim) in primitives(s, c) {
+            e[kind].as_array_mut().expect("a list").push(prim);
+        }
+    }
+    e
+}
+
+/// An ellipsoid at `centre` (world) as a scaled, rotated ball (semi-axes scaled by `scale`).
+fn ellipsoid(centre: &Vector3, e: &Ellipsoid, scale: f64, c: &Value) -> Value {
+    let m = kinematics::Matrix3::from_columns(&e.axes);
+    // A right-handed frame of the eigenvectors.
+    let m = if m.determinant() < 0.0 {
+        kinematics::Matrix3::from_columns(&[e.axes[0], e.axes[1], -e.axes[2]])
+    } else {
+        m
+    };
+    let r = Rotation3::from_matrix(&m);
+    let size = Vector3::new(e.semi_axes[0], e.semi_axes[1], e.semi_axes[2]) * (2.0 * scale);
+    json!({"pose": pose(&Pose::from_parts((*centre).into(), r)), "size": vec3(&size), "color": c})
+}
+
+/// The station scene at `base`: per pose of the cloud (one second apart from `start_ns`), the
+/// frame tree and the solids, with the human's and the robot's normalised velocity ellipsoids
+/// at the hand (0.15 m per unit semi-axis) coloured by the pose's index, and a label.
+///
+/// # Errors
+/// The station's evaluation errors.
+pub fn station_scene(
+    station: &Station,
+    base: &Vector3,
+    body: &crate::collision::PatientBody,
+    furniture: &[Solid],
+    start_ns: u64,
+) -> Result<Vec<Message>> {
+    let eval = station.evaluate(base)?;
+    let robot = station.robot();
+    let at_base = Pose::from_parts((*base).into(), Rotation3::identity());
+    let mut out = Vec::new();
+    for (k, (p, hp)) in eval.poses.iter().zip(station.human_poses()).enumerate() {
+        let ns = start_ns + k as u64 * 1_000_000_000;
+        // The frame tree: each frame relative to its parent.
+        let rf = robot.link_frames(&p.robot_q)?;
+        let hf = &hp.frames;
+        let mut tf = vec![transform(ns, "world", "robot_base", &(at_base * rf[0]))];
+        let name = |i: usize, n: usize, prefix: &str, tip: &str| {
+            if i == n + 1 {
+                tip.to_string()
+            } else {
+                format!("{prefix}{i}")
+            }
+        };
+        let n = robot.dof();
+        for i in 1..rf.len() {
+            let parent = if i == 1 {
+                "robot_base".to_string()
+            } else {
+                name(i - 1, n, "robot_link_", "robot_tool")
+            };
+            tf.push(transform(
+                ns,
+                &parent,
+                &name(i, n, "robot_link_", "robot_tool"),
+                &(rf[i - 1].inverse() * rf[i]),
+            ));
+        }
+        let m = hf.len() - 2;
+        tf.push(transform(ns, "world", "arm_base", &hf[0]));
+        for i in 1..hf.len() {
+            let parent = if i == 1 {
+                "arm_base".to_string()
+            } else {
+                name(i - 1, m, "arm_link_", "arm_hand")
+            };
+            tf.push(transform(
+                ns,
+                &parent,
+                &name(i, m, "arm_link_", "arm_hand"),
+                &(hf[i - 1].inverse() * hf[i]),
+            ));
+        }
+        out.push(Message {
+            topic: TOPIC_TF,
+            schema: "foxglove.FrameTransforms",
+            log_time_ns: ns,
+            body: json!({"transforms": tf}),
+        });
+        // The solids.
+        let grey = colour(0.75, 0.75, 0.78, 0.9);
+        let skin = colour(0.95, 0.75, 0.6, 0.8);
+        let wood = colour(0.55, 0.4, 0.25, 0.6);
+        let mut entities = Vec::new();
+        for link in 0..=n + 1 {
+            let solids: Vec<Solid> = robot
+                .geometry()
+                .iter()
+                .filter(|g| g.link == link)
+                .map(|g| g.solid.clone())
+                .collect();
+            if solids.is_empty() {
+                continue;
+            }
+            let frame = if link == 0 {
+                "robot_base".to_string()
+            } else {
+                name(link, n, "robot_link_", "robot_tool")
+            };
+            entities.push(entity(
+                ns,
+                &frame,
+                &format!("robot/{frame}"),
+                &solids,
+                &grey,
+            ));
+        }
+        let mut patient = body.fixed.clone();
+        patient.extend(body.arm_solids(hf));
+        entities.push(entity(ns, "world", "patient", &patient, &skin));
+        entities.push(entity(ns, "world", "furniture", furniture, &wood));
+        // The cloud's targets, the ellipsoids at this pose's hand, and a label.
+        let mut marks = entity(ns, "world", "pose", &[], &grey);
+        for (j, t) in station.human_poses().iter().enumerate() {
+            let c = if j == k {
+                colour(0.1, 0.4, 1.0, 1.0)
+            } else {
+                colour(0.3, 0.3, 0.9, 0.4)
+            };
+            marks["spheres"]
+                .as_array_mut()
+                .expect("a list")
+                .push(json!({
+                    "pose": pose(&Pose::from_parts(t.target.translation, Rotation3::identity())),
+                    "size": vec3(&Vector3::repeat(0.02)), "color": c,
+                }));
+        }
+        let hand = hp.hand.translation.vector;
+        if p.closed {
+            let mut jac = kinematics::Matrix6xX::zeros(n);
+            robot.jacobian_into(&p.robot_q, &mut jac)?;
+            let pair = EllipsoidPair::from_jacobian(&jac, station.options().convention);
+            let robot_v = pair.velocity.normalised();
+            // The robot's base frame is the world's turned by nothing but the mounting, which
+            // the chain already holds: its Jacobian's axes are world axes.
+            let c = index_colour(alignment_index(&hp.velocity, &robot_v));
+            let spheres = marks["spheres"].as_array_mut().expect("a list");
+            spheres.push(ellipsoid(
+                &hand,
+                &hp.velocity,
+                0.15,
+                &colour(0.95, 0.75, 0.6, 0.35),
+            ));
+            spheres.push(ellipsoid(&hand, &robot_v, 0.15, &c));
+        }
+        marks["texts"].as_array_mut().expect("a list").push(json!({
+            "pose": pose(&Pose::from_parts((hand + Vector3::new(0.0, 0.0, 0.12)).into(), Rotation3::identity())),
+            "billboard": true, "font_size": 14.0, "scale_invariant": true,
+            "color": colour(1.0, 1.0, 1.0, 1.0),
+            "text": format!(
+                "{}: velocity {:.3}, force {:.3}, {}{}",
+                p.label, p.velocity, p.force,
+                if p.closed { "closed" } else { "open" },
+                p.branch.map(|b| format!(", {b}")).unwrap_or_default()
+            ),
+        }));
+        entities.push(marks);
+        out.push(Message {
+            topic: TOPIC_SCENE,
+            schema: "foxglove.SceneUpdate",
+            log_time_ns: ns,
+            body: json!({"deletions": [], "entities": entities}),
+        });
+    }
+    Ok(out)
+}
