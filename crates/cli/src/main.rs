@@ -21,6 +21,7 @@ macro_rules! eprintln {
 }
 
 mod commands;
+mod drawing;
 mod error;
 mod files;
 mod finite;

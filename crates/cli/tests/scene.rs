@@ -206,3 +206,50 @@ fn a_scene_of_a_bad_base_or_output_is_refused() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn the_station_drawing_is_svg_with_both_views_and_every_solid() {
+    let d = tempfile::tempdir().unwrap();
+    let svg = d.path().join("station.svg");
+    let o = run(&[
+        "scene",
+        "--base",
+        "-0.2,1.1,0",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--pose",
+        "E",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
+    let texts: String = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .collect::<Vec<_>>()
+        .join("|");
+    assert!(
+        texts.contains("top view") && texts.contains("side view"),
+        "{texts}"
+    );
+    assert!(texts.contains("pose E"), "{texts}");
+    // Each solid is a filled polygon in each view: the UR5e (thesis) has 9 solids, the patient
+    // 13 (10 fixed and the 3 arm segments), the default scenario no furniture.
+    let polygons = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon"))
+        .count();
+    assert_eq!(polygons, 2 * (9 + 13), "{polygons}");
+    // A pose that is not in the cloud is refused.
+    let o = run(&[
+        "scene",
+        "--base",
+        "-0.2,1.1,0",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--pose",
+        "Z",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

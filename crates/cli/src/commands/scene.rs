@@ -37,13 +37,26 @@ pub(crate) struct SceneArgs {
     start_time: Option<u64>,
     /// The MCAP file to write (atomically).
     #[arg(long, value_name = "FILE.mcap")]
-    out: PathBuf,
+    out: Option<PathBuf>,
+    /// Also (or only) draw the station at one pose in top and side view, as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    svg: Option<PathBuf>,
+    /// The cloud point the drawing shows (A … I').
+    #[arg(long, default_value = "A")]
+    pose: String,
 }
 
 /// Runs `scene`.
 pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     let [x, y, z] = crate::values::exactly::<3>("--base", &args.base)?;
-    crate::files::check_output_file(&args.out)?;
+    if args.out.is_none() && args.svg.is_none() {
+        return Err(CliError::input(
+            "give --out FILE.mcap, --svg FILE.svg or both",
+        ));
+    }
+    for path in args.out.iter().chain(&args.svg) {
+        crate::files::check_output_file(path)?;
+    }
     let mut scenario = match &args.scenario {
         Some(p) => Scenario::from_file(p),
         None => Ok(Scenario::thesis()),
@@ -93,6 +106,12 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
             .map_err(|e| CliError::failure(format!("clock: {e}")))?
             .as_secs(),
     };
+    if let Some(svg) = &args.svg {
+        draw(&station, &base, &body, &furniture, &args.pose, svg)?;
+    }
+    let Some(out) = &args.out else {
+        return Ok(());
+    };
     let messages = optimiser::scene::station_scene(
         &station,
         &base,
@@ -102,9 +121,9 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     )
     .map_err(|e| CliError::input(e.to_string()))?;
     let count = messages.len();
-    crate::files::write_atomic_with(&args.out, |file| {
+    crate::files::write_atomic_with(out, |file| {
         let fail = |e: mcap::McapError| {
-            CliError::failure(format!("{}: cannot write MCAP: {e}", args.out.display()))
+            CliError::failure(format!("{}: cannot write MCAP: {e}", out.display()))
         };
         let mut w = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
@@ -150,12 +169,103 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
         w.finish().map_err(fail)?;
         w.into_inner()
             .flush()
-            .map_err(|e| CliError::failure(format!("{}: {e}", args.out.display())))
+            .map_err(|e| CliError::failure(format!("{}: {e}", out.display())))
     })?;
     println!(
         "wrote {}: {} poses, {count} messages on /tf and /scene (open in Foxglove's 3-D panel)",
-        args.out.display(),
+        out.display(),
         count / 2
     );
+    Ok(())
+}
+
+/// The SVG drawing of pose `label`.
+fn draw(
+    station: &optimiser::station::Station,
+    base: &Vector3,
+    body: &optimiser::collision::PatientBody,
+    furniture: &[Solid],
+    label: &str,
+    path: &std::path::Path,
+) -> CliResult<()> {
+    use crate::drawing::{in_world, station_svg, EllipsoidMark, StationDrawing};
+    let poses = station.human_poses();
+    let k = poses.iter().position(|p| p.label == label).ok_or_else(|| {
+        CliError::input(format!(
+            "--pose: '{label}' is not a cloud point ({})",
+            poses.iter().map(|p| p.label).collect::<Vec<_>>().join(", ")
+        ))
+    })?;
+    let eval = station
+        .evaluate(base)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let p = &eval.poses[k];
+    let hp = &poses[k];
+    let robot = station.robot();
+    let frames = robot
+        .link_frames(&p.robot_q)
+        .map_err(|e| CliError::failure(e.to_string()))?;
+    let at_base = Pose::from_parts((*base).into(), Rotation3::identity());
+    let mut solids: Vec<(Solid, (u8, u8, u8), f64)> = Vec::new();
+    for s in furniture {
+        solids.push((s.clone(), (140, 100, 60), 0.35));
+    }
+    for s in &body.fixed {
+        solids.push((s.clone(), (240, 190, 150), 0.5));
+    }
+    for s in body.arm_solids(&hp.frames) {
+        solids.push((s, (230, 150, 110), 0.7));
+    }
+    for g in robot.geometry() {
+        solids.push((
+            in_world(&(at_base * frames[g.link]), &g.solid),
+            (120, 120, 135),
+            0.6,
+        ));
+    }
+    let mut targets = vec![hp.target.translation.vector];
+    targets.extend(
+        poses
+            .iter()
+            .filter(|q| q.label != label)
+            .map(|q| q.target.translation.vector),
+    );
+    let mut ellipsoids = vec![EllipsoidMark {
+        centre: hp.hand.translation.vector,
+        ellipsoid: hp.velocity,
+        scale: 0.15,
+        colour: (200, 60, 40),
+    }];
+    if p.closed {
+        let mut jac = kinematics::Matrix6xX::zeros(robot.dof());
+        robot
+            .jacobian_into(&p.robot_q, &mut jac)
+            .map_err(|e| CliError::failure(e.to_string()))?;
+        let pair = manipulability::EllipsoidPair::from_jacobian(&jac, station.options().convention);
+        ellipsoids.push(EllipsoidMark {
+            centre: hp.hand.translation.vector,
+            ellipsoid: pair.velocity.normalised(),
+            scale: 0.15,
+            colour: (30, 130, 60),
+        });
+    }
+    let svg = station_svg(&StationDrawing {
+        title: format!(
+            "{} at base ({:.3}, {:.3}, {:.3}) m, pose {label}: velocity {:.3}, force {:.3}{} (patient's velocity ellipsoid red, robot's green)",
+            robot.name(),
+            base.x,
+            base.y,
+            base.z,
+            p.velocity,
+            p.force,
+            if p.closed { "" } else { ", not closed" }
+        ),
+        solids,
+        targets,
+        ellipsoids,
+    })
+    .map_err(|e| CliError::failure(format!("drawing {}: {e}", path.display())))?;
+    crate::files::write_atomic(path, svg.as_bytes())?;
+    println!("wrote {}", path.display());
     Ok(())
 }
