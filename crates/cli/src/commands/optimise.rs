@@ -36,7 +36,8 @@ pub(crate) struct OptimiseArgs {
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
-    /// Write summary.json, one CSV map per plane and SVG heat maps into this folder.
+    /// Write summary.json, one CSV map per plane, SVG heat maps and station.mcap (the station
+    /// at the first plane's first optimum, for Foxglove) into this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON instead of a table.
@@ -417,6 +418,24 @@ fn write_outputs(
     let mut out = OutputDir::create(dir)?;
     let json = crate::output::to_json(summary, "summary.json")?;
     out.write("summary.json", json.as_bytes())?;
+    // The station at the first plane's first optimum, in 3-D (docs/scenes.md).
+    if let Some(o) = results.first().and_then(|p| p.objectives.first()) {
+        let best = o.refined.as_ref().unwrap_or(&o.grid);
+        let base = kinematics::Vector3::from(best.base);
+        let spec = summary
+            .scenario
+            .collision_spec()
+            .map_err(|e| CliError::input(e.to_string()))?;
+        let (body, furniture) = crate::commands::scene::station_props(&spec, &base);
+        let (bytes, _) = crate::commands::scene::scene_mcap(
+            problem.station,
+            &base,
+            &body,
+            &furniture,
+            crate::commands::scene::now_ns()?,
+        )?;
+        out.write("station.mcap", &bytes)?;
+    }
     for p in results {
         let stem = file_stem(&p.map.plane.name);
         let name = format!("plane-{stem}.csv");

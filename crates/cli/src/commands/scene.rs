@@ -8,7 +8,6 @@ use kinematics::{Pose, Rotation3, Vector3};
 use optimiser::collision::ObstacleFrame;
 use optimiser::layout::scenario::Scenario;
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// The Foxglove schemas the messages follow (vendored, MIT: schemas/foxglove/README.md).
@@ -84,8 +83,42 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
         .station()
         .map_err(|e| CliError::input(e.to_string()))?;
     let base = Vector3::new(x, y, z);
-    let at_base = Pose::from_parts(base.into(), Rotation3::identity());
-    let furniture: Vec<Solid> = spec
+    let start_ns = match args.start_time {
+        Some(s) => s.saturating_mul(1_000_000_000),
+        None => now_ns()?,
+    };
+    let (body, furniture) = station_props(&spec, &base);
+    if let Some(svg) = &args.svg {
+        draw(&station, &base, &body, &furniture, &args.pose, svg)?;
+    }
+    let Some(out) = &args.out else {
+        return Ok(());
+    };
+    let (bytes, count) = scene_mcap(&station, &base, &body, &furniture, start_ns)?;
+    crate::files::write_atomic(out, &bytes)?;
+    println!(
+        "wrote {}: {} poses, {count} messages on /tf and /scene (open in Foxglove's 3-D panel)",
+        out.display(),
+        count / 2
+    );
+    Ok(())
+}
+
+/// Now, in nanoseconds since the Unix epoch.
+pub(crate) fn now_ns() -> CliResult<u64> {
+    let d = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_err(|e| CliError::failure(format!("clock: {e}")))?;
+    Ok(d.as_secs() * 1_000_000_000)
+}
+
+/// The patient's body and the furniture in the world for a base.
+pub(crate) fn station_props(
+    spec: &optimiser::collision::CollisionSpec,
+    base: &Vector3,
+) -> (optimiser::collision::PatientBody, Vec<Solid>) {
+    let at_base = Pose::from_parts((*base).into(), Rotation3::identity());
+    let furniture = spec
         .obstacles
         .iter()
         .map(|o| match o.frame {
@@ -98,85 +131,64 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
         .collect();
     let body = spec
         .body
+        .clone()
         .expect("a scenario's collision setting has a body");
-    let start_s = match args.start_time {
-        Some(s) => s,
-        None => std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_err(|e| CliError::failure(format!("clock: {e}")))?
-            .as_secs(),
-    };
-    if let Some(svg) = &args.svg {
-        draw(&station, &base, &body, &furniture, &args.pose, svg)?;
-    }
-    let Some(out) = &args.out else {
-        return Ok(());
-    };
-    let messages = optimiser::scene::station_scene(
-        &station,
-        &base,
-        &body,
-        &furniture,
-        start_s * 1_000_000_000,
-    )
-    .map_err(|e| CliError::input(e.to_string()))?;
-    let count = messages.len();
-    crate::files::write_atomic_with(out, |file| {
-        let fail = |e: mcap::McapError| {
-            CliError::failure(format!("{}: cannot write MCAP: {e}", out.display()))
-        };
-        let mut w = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_threads(0)
-            .profile("")
-            .library(concat!("rehab-layout scene ", env!("CARGO_PKG_VERSION")))
-            .create(std::io::BufWriter::new(&mut *file))
+    (body, furniture)
+}
+
+/// The scene's MCAP file in memory, and its message count.
+pub(crate) fn scene_mcap(
+    station: &optimiser::station::Station,
+    base: &Vector3,
+    body: &optimiser::collision::PatientBody,
+    furniture: &[Solid],
+    start_ns: u64,
+) -> CliResult<(Vec<u8>, usize)> {
+    let messages = optimiser::scene::station_scene(station, base, body, furniture, start_ns)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    let fail = |e: mcap::McapError| CliError::failure(format!("scene: cannot write MCAP: {e}"));
+    let mut w = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .compression_threads(0)
+        .profile("")
+        .library(concat!("rehab-layout scene ", env!("CARGO_PKG_VERSION")))
+        .create(std::io::Cursor::new(Vec::new()))
+        .map_err(fail)?;
+    let mut channels = BTreeMap::new();
+    for (topic, name, schema) in [
+        (
+            optimiser::scene::TOPIC_TF,
+            "foxglove.FrameTransforms",
+            FRAME_TRANSFORMS,
+        ),
+        (
+            optimiser::scene::TOPIC_SCENE,
+            "foxglove.SceneUpdate",
+            SCENE_UPDATE,
+        ),
+    ] {
+        let sid = w
+            .add_schema(name, "jsonschema", schema.as_bytes())
             .map_err(fail)?;
-        let mut channels = BTreeMap::new();
-        for (topic, name, schema) in [
-            (
-                optimiser::scene::TOPIC_TF,
-                "foxglove.FrameTransforms",
-                FRAME_TRANSFORMS,
-            ),
-            (
-                optimiser::scene::TOPIC_SCENE,
-                "foxglove.SceneUpdate",
-                SCENE_UPDATE,
-            ),
-        ] {
-            let sid = w
-                .add_schema(name, "jsonschema", schema.as_bytes())
-                .map_err(fail)?;
-            let cid = w
-                .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(fail)?;
-            channels.insert(topic, cid);
-        }
-        for (seq, m) in messages.iter().enumerate() {
-            crate::finite::check(&m.body).map_err(|p| {
-                CliError::failure(format!("{}: a non-finite number at {p}", m.topic))
-            })?;
-            let data = serde_json::to_vec(&m.body).map_err(|e| CliError::failure(e.to_string()))?;
-            let header = mcap::records::MessageHeader {
-                channel_id: channels[m.topic],
-                sequence: u32::try_from(seq).unwrap_or(u32::MAX),
-                log_time: m.log_time_ns,
-                publish_time: m.log_time_ns,
-            };
-            w.write_to_known_channel(&header, &data).map_err(fail)?;
-        }
-        w.finish().map_err(fail)?;
-        w.into_inner()
-            .flush()
-            .map_err(|e| CliError::failure(format!("{}: {e}", out.display())))
-    })?;
-    println!(
-        "wrote {}: {} poses, {count} messages on /tf and /scene (open in Foxglove's 3-D panel)",
-        out.display(),
-        count / 2
-    );
-    Ok(())
+        let cid = w
+            .add_channel(sid, topic, "json", &BTreeMap::new())
+            .map_err(fail)?;
+        channels.insert(topic, cid);
+    }
+    for (seq, m) in messages.iter().enumerate() {
+        crate::finite::check(&m.body)
+            .map_err(|p| CliError::failure(format!("{}: a non-finite number at {p}", m.topic)))?;
+        let data = serde_json::to_vec(&m.body).map_err(|e| CliError::failure(e.to_string()))?;
+        let header = mcap::records::MessageHeader {
+            channel_id: channels[m.topic],
+            sequence: u32::try_from(seq).unwrap_or(u32::MAX),
+            log_time: m.log_time_ns,
+            publish_time: m.log_time_ns,
+        };
+        w.write_to_known_channel(&header, &data).map_err(fail)?;
+    }
+    w.finish().map_err(fail)?;
+    Ok((w.into_inner().into_inner(), messages.len()))
 }
 
 /// The SVG drawing of pose `label`.
