@@ -163,6 +163,36 @@ fn ellipsoid(centre: &Vector3, e: &Ellipsoid, scale: f64, c: &Value) -> Value {
     json!({"pose": pose(&Pose::from_parts((*centre).into(), r)), "size": vec3(&size), "color": c})
 }
 
+/// Frame `i` of a chain's link frames: `{prefix}{i}`, or `tip` for the last (the tool).
+fn frame_name(i: usize, dof: usize, prefix: &str, tip: &str) -> String {
+    if i == dof + 1 {
+        tip.to_string()
+    } else {
+        format!("{prefix}{i}")
+    }
+}
+
+/// The transforms of a chain's link frames `frames` (index 0 the root, already placed as
+/// `root`), each relative to the one before.
+fn chain_transforms(ns: u64, root: &str, frames: &[Pose], prefix: &str, tip: &str) -> Vec<Value> {
+    let dof = frames.len() - 2;
+    (1..frames.len())
+        .map(|i| {
+            let parent = if i == 1 {
+                root.to_string()
+            } else {
+                frame_name(i - 1, dof, prefix, tip)
+            };
+            transform(
+                ns,
+                &parent,
+                &frame_name(i, dof, prefix, tip),
+                &(frames[i - 1].inverse() * frames[i]),
+            )
+        })
+        .collect()
+}
+
 /// The station scene at `base`: per pose of the cloud (one second apart from `start_ns`), the
 /// frame tree and the solids, with the human's and the robot's normalised velocity ellipsoids
 /// at the hand (0.15 m per unit semi-axis) coloured by the pose's index, and a label.
@@ -186,42 +216,23 @@ pub fn station_scene(
         let rf = robot.link_frames(&p.robot_q)?;
         let hf = &hp.frames;
         let mut tf = vec![transform(ns, "world", "robot_base", &(at_base * rf[0]))];
-        let name = |i: usize, n: usize, prefix: &str, tip: &str| {
-            if i == n + 1 {
-                tip.to_string()
-            } else {
-                format!("{prefix}{i}")
-            }
-        };
-        let n = robot.dof();
-        for i in 1..rf.len() {
-            let parent = if i == 1 {
-                "robot_base".to_string()
-            } else {
-                name(i - 1, n, "robot_link_", "robot_tool")
-            };
-            tf.push(transform(
-                ns,
-                &parent,
-                &name(i, n, "robot_link_", "robot_tool"),
-                &(rf[i - 1].inverse() * rf[i]),
-            ));
-        }
-        let m = hf.len() - 2;
+        tf.extend(chain_transforms(
+            ns,
+            "robot_base",
+            &rf,
+            "robot_link_",
+            "robot_tool",
+        ));
         tf.push(transform(ns, "world", "arm_base", &hf[0]));
-        for i in 1..hf.len() {
-            let parent = if i == 1 {
-                "arm_base".to_string()
-            } else {
-                name(i - 1, m, "arm_link_", "arm_hand")
-            };
-            tf.push(transform(
-                ns,
-                &parent,
-                &name(i, m, "arm_link_", "arm_hand"),
-                &(hf[i - 1].inverse() * hf[i]),
-            ));
-        }
+        tf.extend(chain_transforms(
+            ns,
+            "arm_base",
+            hf,
+            "arm_link_",
+            "arm_hand",
+        ));
+        let n = robot.dof();
+        let name = |i: usize| frame_name(i, n, "robot_link_", "robot_tool");
         out.push(Message {
             topic: TOPIC_TF,
             schema: "foxglove.FrameTransforms",
@@ -246,7 +257,7 @@ pub fn station_scene(
             let frame = if link == 0 {
                 "robot_base".to_string()
             } else {
-                name(link, n, "robot_link_", "robot_tool")
+                name(link)
             };
             entities.push(entity(
                 ns,

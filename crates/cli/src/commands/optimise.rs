@@ -195,26 +195,41 @@ fn population_out(
     })
 }
 
-/// Runs `optimise`.
-pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
-    let start = Instant::now();
-    let mut scenario = match &args.scenario {
+/// Command-line changes to a scenario.
+pub(crate) struct Overrides<'a> {
+    /// `--height` (clears measured lengths).
+    pub(crate) height: Option<f64>,
+    /// `--robot` (a preset; replaces a URDF robot).
+    pub(crate) robot: Option<&'a str>,
+    /// `--human-ik`.
+    pub(crate) human_ik: Option<optimiser::station::HumanIkMethod>,
+    /// `--ik-policy`.
+    pub(crate) ik_policy: Option<optimiser::station::IkPolicy>,
+}
+
+/// The scenario file (or the embedded thesis scenario) with the command line's changes,
+/// checked: the patient, and the robot preset when there is no URDF.
+pub(crate) fn load_scenario(
+    path: Option<&std::path::Path>,
+    o: &Overrides<'_>,
+) -> CliResult<Scenario> {
+    let mut scenario = match path {
         Some(path) => Scenario::from_file(path),
         None => Ok(Scenario::thesis()),
     }
     .map_err(|e| CliError::input(e.to_string()))?;
-    if let Some(h) = args.height {
+    if let Some(h) = o.height {
         scenario.patient.height = h;
         scenario.patient.arm_lengths = None;
     }
-    if let Some(r) = &args.robot {
-        scenario.robot.preset = r.clone();
+    if let Some(r) = o.robot {
+        scenario.robot.preset = r.to_string();
         scenario.robot.urdf = None;
     }
-    if let Some(m) = args.human_ik {
+    if let Some(m) = o.human_ik {
         scenario.station.human_ik = m;
     }
-    if let Some(p) = args.ik_policy {
+    if let Some(p) = o.ik_policy {
         scenario.station.ik_policy = p;
     }
     scenario
@@ -223,6 +238,21 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     if scenario.robot.urdf.is_none() {
         load_preset(&scenario.robot.preset)?;
     }
+    Ok(scenario)
+}
+
+/// Runs `optimise`.
+pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
+    let start = Instant::now();
+    let scenario = load_scenario(
+        args.scenario.as_deref(),
+        &Overrides {
+            height: args.height,
+            robot: args.robot.as_deref(),
+            human_ik: args.human_ik,
+            ik_policy: args.ik_policy,
+        },
+    )?;
     if scenario.population.is_some() && args.height.is_some() {
         return Err(CliError::input(
             "--height: the scenario has a [population]; its patients are the heights",

@@ -6,7 +6,6 @@ use clap::Args;
 use kinematics::geometry::Solid;
 use kinematics::{Pose, Rotation3, Vector3};
 use optimiser::collision::ObstacleFrame;
-use optimiser::layout::scenario::Scenario;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -56,26 +55,15 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     for path in args.out.iter().chain(&args.svg) {
         crate::files::check_output_file(path)?;
     }
-    let mut scenario = match &args.scenario {
-        Some(p) => Scenario::from_file(p),
-        None => Ok(Scenario::thesis()),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
-    if let Some(h) = args.height {
-        scenario.patient.height = h;
-        scenario.patient.arm_lengths = None;
-    }
-    if let Some(r) = &args.robot {
-        crate::robot::load_preset(r)?;
-        scenario.robot.preset = r.clone();
-        scenario.robot.urdf = None;
-    }
-    if let Some(p) = args.ik_policy {
-        scenario.station.ik_policy = p;
-    }
-    scenario
-        .arm()
-        .map_err(|e| CliError::input(format!("--height / patient: {e}")))?;
+    let scenario = crate::commands::optimise::load_scenario(
+        args.scenario.as_deref(),
+        &crate::commands::optimise::Overrides {
+            height: args.height,
+            robot: args.robot.as_deref(),
+            human_ik: None,
+            ik_policy: args.ik_policy,
+        },
+    )?;
     let spec = scenario
         .collision_spec()
         .map_err(|e| CliError::input(e.to_string()))?;
