@@ -253,3 +253,36 @@ fn the_station_drawing_is_svg_with_both_views_and_every_solid() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn the_scene_shows_force_ellipsoids_when_asked() {
+    let d = tempfile::tempdir().unwrap();
+    let size_of = |kind: &str| -> serde_json::Value {
+        let out = d.path().join(format!("{kind}.mcap"));
+        let o = run(&[
+            "scene",
+            "--base",
+            "-0.2,1.1,0",
+            "--ellipsoid",
+            kind,
+            "--start-time",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let msgs = messages(&out);
+        let pose = msgs[1].2["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["id"] == "pose")
+            .unwrap()
+            .clone();
+        // The last sphere is the robot's ellipsoid.
+        pose["spheres"].as_array().unwrap().last().unwrap()["size"].clone()
+    };
+    // Under the thesis's names the force ellipsoid's semi-axes are the square roots of the
+    // eigenvalues, the velocity one's their inverses: normalised, the shapes differ.
+    assert_ne!(size_of("velocity"), size_of("force"));
+}

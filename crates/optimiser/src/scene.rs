@@ -194,8 +194,9 @@ fn chain_transforms(ns: u64, root: &str, frames: &[Pose], prefix: &str, tip: &st
 }
 
 /// The station scene at `base`: per pose of the cloud (one second apart from `start_ns`), the
-/// frame tree and the solids, with the human's and the robot's normalised velocity ellipsoids
-/// at the hand (0.15 m per unit semi-axis) coloured by the pose's index, and a label.
+/// frame tree and the solids, with the human's and the robot's normalised ellipsoids of `kind`
+/// (velocity or force) at the hand (0.15 m per unit semi-axis), the robot's coloured by that
+/// kind's index at the pose, and a label.
 ///
 /// # Errors
 /// The station's evaluation errors.
@@ -204,6 +205,7 @@ pub fn station_scene(
     base: &Vector3,
     body: &crate::collision::PatientBody,
     furniture: &[Solid],
+    kind: manipulability::EllipsoidKind,
     start_ns: u64,
 ) -> Result<Vec<Message>> {
     let eval = station.evaluate(base)?;
@@ -292,18 +294,21 @@ pub fn station_scene(
             let mut jac = kinematics::Matrix6xX::zeros(n);
             robot.jacobian_into(&p.robot_q, &mut jac)?;
             let pair = EllipsoidPair::from_jacobian(&jac, station.options().convention);
-            let robot_v = pair.velocity.normalised();
-            // The robot's base frame is the world's turned by nothing but the mounting, which
-            // the chain already holds: its Jacobian's axes are world axes.
-            let c = index_colour(alignment_index(&hp.velocity, &robot_v));
+            // The chain's Jacobian is in world axes (the base position only translates).
+            let robot_e = pair.get(kind).normalised();
+            let human_e = match kind {
+                manipulability::EllipsoidKind::Velocity => hp.velocity,
+                manipulability::EllipsoidKind::Force => hp.force,
+            };
+            let c = index_colour(alignment_index(&human_e, &robot_e));
             let spheres = marks["spheres"].as_array_mut().expect("a list");
             spheres.push(ellipsoid(
                 &hand,
-                &hp.velocity,
+                &human_e,
                 0.15,
                 &colour(0.95, 0.75, 0.6, 0.35),
             ));
-            spheres.push(ellipsoid(&hand, &robot_v, 0.15, &c));
+            spheres.push(ellipsoid(&hand, &robot_e, 0.15, &c));
         }
         marks["texts"].as_array_mut().expect("a list").push(json!({
             "pose": pose(&Pose::from_parts((hand + Vector3::new(0.0, 0.0, 0.12)).into(), Rotation3::identity())),

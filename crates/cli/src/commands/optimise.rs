@@ -462,6 +462,7 @@ fn write_outputs(
             &base,
             &body,
             &furniture,
+            manipulability::EllipsoidKind::Velocity,
             crate::commands::scene::now_ns()?,
         )?;
         out.write("station.mcap", &bytes)?;

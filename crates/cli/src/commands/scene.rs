@@ -39,6 +39,9 @@ pub(crate) struct SceneArgs {
     /// Also (or only) draw the station at one pose in top and side view, as SVG.
     #[arg(long, value_name = "FILE.svg")]
     svg: Option<PathBuf>,
+    /// Which ellipsoids the scene shows at the hand.
+    #[arg(long, value_parser = crate::values::named::<manipulability::EllipsoidKind>, default_value = "velocity")]
+    ellipsoid: manipulability::EllipsoidKind,
     /// The cloud point the drawing shows (A … I').
     #[arg(long, default_value = "A")]
     pose: String,
@@ -82,7 +85,7 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     let Some(out) = &args.out else {
         return Ok(());
     };
-    let (bytes, count) = scene_mcap(&station, &base, &body, &furniture, start_ns)?;
+    let (bytes, count) = scene_mcap(&station, &base, &body, &furniture, args.ellipsoid, start_ns)?;
     crate::files::write_atomic(out, &bytes)?;
     println!(
         "wrote {}: {} poses, {count} messages on /tf and /scene (open in Foxglove's 3-D panel)",
@@ -130,9 +133,10 @@ pub(crate) fn scene_mcap(
     base: &Vector3,
     body: &optimiser::collision::PatientBody,
     furniture: &[Solid],
+    kind: manipulability::EllipsoidKind,
     start_ns: u64,
 ) -> CliResult<(Vec<u8>, usize)> {
-    let messages = optimiser::scene::station_scene(station, base, body, furniture, start_ns)
+    let messages = optimiser::scene::station_scene(station, base, body, furniture, kind, start_ns)
         .map_err(|e| CliError::input(e.to_string()))?;
     let fail = |e: mcap::McapError| CliError::failure(format!("scene: cannot write MCAP: {e}"));
     let mut w = mcap::WriteOptions::new()
