@@ -305,14 +305,6 @@ impl Collisions {
         }
     }
 
-    /// Whether the robot at `frames` (its [`Chain::link_frames`], base at the origin) keeps
-    /// the margin from the obstacles and does not overlap itself: the check of a robot alone
-    /// (workspace maps, placements).
-    pub fn robot_clear(&self, frames: &[Pose]) -> bool {
-        self.check(frames, &Translation3::identity(), &[], false)
-            .feasible(self.clearance_m)
-    }
-
     /// Every pair's distance at one pose, by brute force (no broad phase, no early exit): for
     /// reports and for checking [`Collisions::check`] against.
     pub fn pair_distances(

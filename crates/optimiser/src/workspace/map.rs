@@ -317,8 +317,9 @@ pub struct PointSolver<'a> {
     spheres: Vec<(Vector3, f64)>,
     options: IkOptions,
     default_seed: Vec<f64>,
-    /// Obstacles a configuration must clear, when given.
-    obstacles: Option<&'a crate::collision::Collisions>,
+    /// Obstacles a configuration must clear, when given, with their share that does not
+    /// depend on the configuration (the base stays at the origin), measured once.
+    obstacles: Option<(&'a crate::collision::Collisions, crate::collision::AtBase)>,
 }
 
 impl<'a> PointSolver<'a> {
@@ -347,15 +348,19 @@ impl<'a> PointSolver<'a> {
     /// overlaps the robot itself) does not count as reaching the point; the closed form
     /// then takes the nearest branch that clears them.
     pub fn with_obstacles(mut self, obstacles: &'a crate::collision::Collisions) -> Self {
-        self.obstacles = Some(obstacles);
+        let at = obstacles.at_base(&kinematics::Translation3::identity(), self.chain.base());
+        self.obstacles = Some((obstacles, at));
         self
     }
 
-    /// Whether `q` clears the obstacles (always, without any).
+    /// Whether `q` clears the obstacles (always, without any): the robot alone, so no
+    /// patient arm.
     fn clear(&self, q: &[f64]) -> bool {
-        match (self.obstacles, self.chain.link_frames(q)) {
+        match (&self.obstacles, self.chain.link_frames(q)) {
             (None, _) => true,
-            (Some(o), Ok(frames)) => o.robot_clear(&frames),
+            (Some((o, at)), Ok(frames)) => o
+                .check_at(at, &frames, &[], false)
+                .feasible(o.clearance_m()),
             (Some(_), Err(_)) => false,
         }
     }
