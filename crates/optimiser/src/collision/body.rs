@@ -55,6 +55,9 @@ pub mod assumed {
     pub const PELVIS_HEIGHT: f64 = 0.10;
 }
 
+/// The names of the exercising arm's segments, in [`PatientBody::arm_solids`]'s order.
+pub const ARM_SEGMENTS: [&str; 3] = ["upper_arm", "forearm", "hand"];
+
 /// The seated patient: the solids that do not move (torso, head, the other arm, …) and the
 /// radii of the exercising arm's three segments.
 #[derive(Debug, Clone, PartialEq)]
@@ -226,9 +229,9 @@ impl PatientBody {
             shape: Shape::Capsule { a, b, radius: r },
         };
         [
-            seg("upper_arm", shoulder, elbow, self.arm_radii[0]),
-            seg("forearm", elbow, wrist, self.arm_radii[1]),
-            seg("hand", wrist, tip, self.arm_radii[2]),
+            seg(ARM_SEGMENTS[0], shoulder, elbow, self.arm_radii[0]),
+            seg(ARM_SEGMENTS[1], elbow, wrist, self.arm_radii[1]),
+            seg(ARM_SEGMENTS[2], wrist, tip, self.arm_radii[2]),
         ]
     }
 }

@@ -318,16 +318,15 @@ impl Collisions {
             .iter()
             .map(|(link, c, _)| c.placed(&(base * robot_frames[*link])))
             .collect();
-        let id = Pose::identity();
         let base_pose = Pose::from_parts(*base, kinematics::Rotation3::identity());
         let mut others: Vec<(Placed, String, Other)> = Vec::new();
-        for (s, kind) in
-            self.arm_solids(arm_frames)
-                .iter()
-                .zip([Other::Plain, Other::Forearm, Other::Hand])
+        for ((p, name), kind) in self
+            .placed_arm(arm_frames)
+            .into_iter()
+            .zip(body::ARM_SEGMENTS)
+            .zip([Other::Plain, Other::Forearm, Other::Hand])
         {
-            let c = Collider::new(s).expect("capsules always prepare");
-            others.push((c.placed(&id), s.name.clone(), kind));
+            others.push((p, name.to_string(), kind));
         }
         for (p, n) in &self.fixed {
             others.push((p.clone(), n.clone(), Other::Plain));
@@ -338,12 +337,7 @@ impl Collisions {
         let mut out = Vec::new();
         for (i, (link, c, touch)) in self.robot.iter().enumerate() {
             for (o, name, kind) in &others {
-                let allowed = match kind {
-                    Other::Hand => *touch != Touch::Nothing,
-                    Other::Forearm => *touch == Touch::HandAndForearm,
-                    Other::Mount => *link <= 1,
-                    Other::Plain | Other::Fixed => false,
-                };
+                let allowed = may_touch(*link, *touch, *kind);
                 out.push(PairDistance {
                     robot: c.name.clone(),
                     other: name.clone(),
@@ -491,7 +485,7 @@ impl Collisions {
         let name = |j: usize| -> String {
             let (na, nm) = (arm.len(), at.mounted.len());
             if j < na {
-                ["upper_arm", "forearm", "hand"][j].to_string()
+                body::ARM_SEGMENTS[j].to_string()
             } else if j < na + nm {
                 self.mounted[j - na].name.clone()
             } else {
@@ -501,13 +495,8 @@ impl Collisions {
         let mut best_pair: Option<(usize, usize)> = None;
         'outer: for (i, (link, _, touch)) in self.robot.iter().enumerate() {
             for (j, (o, kind)) in others.iter().enumerate() {
-                let skip = match kind {
-                    Other::Hand => *touch != Touch::Nothing,
-                    Other::Forearm => *touch == Touch::HandAndForearm,
-                    Other::Mount => *link <= 1,
-                    Other::Fixed => *link == 0,
-                    Other::Plain => false,
-                };
+                // The base's solids against the fixed ones were measured in `at`.
+                let skip = may_touch(*link, *touch, *kind) || (*kind == Other::Fixed && *link == 0);
                 if skip {
                     continue;
                 }
@@ -562,6 +551,17 @@ pub struct AtBase {
     nearest: (f64, String, String),
     /// Base-fixed furniture standing in the patient or other furniture.
     overlap: Option<(String, String)>,
+}
+
+/// The allowed contacts (see the module docs): whether a robot solid on `link` that may touch
+/// `touch` may touch a solid of kind `other` without being checked.
+fn may_touch(link: usize, touch: Touch, other: Other) -> bool {
+    match other {
+        Other::Hand => touch != Touch::Nothing,
+        Other::Forearm => touch == Touch::HandAndForearm,
+        Other::Mount => link <= 1,
+        Other::Plain | Other::Fixed => false,
+    }
 }
 
 /// What a robot solid may touch.
