@@ -14,7 +14,7 @@ use crate::Result;
 use kinematics::geometry::{Point3, Shape, Solid};
 use kinematics::nalgebra::UnitQuaternion;
 use kinematics::{Pose, Rotation3, Vector3};
-use manipulability::{alignment_index, Ellipsoid, EllipsoidPair};
+use manipulability::{alignment_index, Ellipsoid};
 use serde_json::{json, Value};
 
 /// Topic of the frame tree.
@@ -291,11 +291,7 @@ pub fn station_scene(
         }
         let hand = hp.hand.translation.vector;
         if p.closed {
-            let mut jac = kinematics::Matrix6xX::zeros(n);
-            robot.jacobian_into(&p.robot_q, &mut jac)?;
-            let pair = EllipsoidPair::from_jacobian(&jac, station.options().convention);
-            // The chain's Jacobian is in world axes (the base position only translates).
-            let robot_e = pair.get(kind).normalised();
+            let robot_e = station.robot_ellipsoids(&p.robot_q)?.get(kind).normalised();
             let human_e = match kind {
                 manipulability::EllipsoidKind::Velocity => hp.velocity,
                 manipulability::EllipsoidKind::Force => hp.force,

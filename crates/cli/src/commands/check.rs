@@ -121,11 +121,7 @@ pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
             );
         }
         if let Some(t) = spec.min_clearance_m {
-            let nearest = e
-                .poses
-                .iter()
-                .filter_map(|p| p.clearance.as_ref().map(|c| (p.label, c)))
-                .min_by(|a, b| a.1.clearance_m.total_cmp(&b.1.clearance_m));
+            let nearest = e.nearest().map(|(p, c)| (p.label, c));
             let self_hit = e
                 .poses
                 .iter()

@@ -86,14 +86,9 @@ impl OptimumOut {
                 .evaluate(&kinematics::Vector3::from(o.base))
                 .map_err(|e| CliError::failure(e.to_string()))?;
             out.feasible_poses = Some(e.feasible_poses());
-            out.infeasible_poses = Some(e.poses.iter().filter(|p| p.closed && !p.feasible).count());
-            let nearest = e
-                .poses
-                .iter()
-                .filter_map(|p| p.clearance.as_ref())
-                .min_by(|a, b| a.clearance_m.total_cmp(&b.clearance_m));
-            out.min_clearance_m = nearest.map(|c| c.clearance_m);
-            out.nearest = nearest.map(|c| [c.robot.clone(), c.other.clone()]);
+            out.infeasible_poses = Some(e.infeasible_poses());
+            out.min_clearance_m = e.min_clearance();
+            out.nearest = e.nearest().map(|(_, c)| [c.robot.clone(), c.other.clone()]);
         }
         Ok(out)
     }

@@ -241,11 +241,9 @@ fn draw(
         colour: (200, 60, 40),
     }];
     if p.closed {
-        let mut jac = kinematics::Matrix6xX::zeros(robot.dof());
-        robot
-            .jacobian_into(&p.robot_q, &mut jac)
+        let pair = station
+            .robot_ellipsoids(&p.robot_q)
             .map_err(|e| CliError::failure(e.to_string()))?;
-        let pair = manipulability::EllipsoidPair::from_jacobian(&jac, station.options().convention);
         ellipsoids.push(EllipsoidMark {
             centre: hp.hand.translation.vector,
             ellipsoid: pair.velocity.normalised(),

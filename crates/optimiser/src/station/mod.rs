@@ -263,12 +263,26 @@ impl Evaluation {
         self.poses.iter().filter(|p| p.closed && p.feasible).count()
     }
 
-    /// The smallest clearance over the closed poses (m), when collisions are checked.
-    pub fn min_clearance(&self) -> Option<f64> {
+    /// Closed poses that do not keep the margin (scored 0).
+    pub fn infeasible_poses(&self) -> usize {
         self.poses
             .iter()
-            .filter_map(|p| p.clearance.as_ref().map(|c| c.clearance_m))
-            .reduce(f64::min)
+            .filter(|p| p.closed && !p.feasible)
+            .count()
+    }
+
+    /// The closed pose with the smallest clearance and its nearest pair (the first of equals),
+    /// when collisions are checked.
+    pub fn nearest(&self) -> Option<(&PoseScore, &crate::collision::Clearance)> {
+        self.poses
+            .iter()
+            .filter_map(|p| p.clearance.as_ref().map(|c| (p, c)))
+            .min_by(|a, b| a.1.clearance_m.total_cmp(&b.1.clearance_m))
+    }
+
+    /// The smallest clearance over the closed poses (m), when collisions are checked.
+    pub fn min_clearance(&self) -> Option<f64> {
+        self.nearest().map(|(_, c)| c.clearance_m)
     }
 }
 
@@ -521,7 +535,7 @@ impl Station {
         let e = self.evaluate_inner(base, false, exact_clearance)?;
         let clearance = self.collisions.as_ref().map(|_| CellClearance {
             feasible_poses: e.feasible_poses(),
-            infeasible_poses: e.poses.iter().filter(|p| p.closed && !p.feasible).count(),
+            infeasible_poses: e.infeasible_poses(),
             min_clearance_m: if exact_clearance {
                 e.min_clearance()
             } else {
@@ -660,6 +674,14 @@ impl Station {
             feasible,
             clearance,
         })
+    }
+
+    /// The robot's ellipsoids at `q` under the station's convention (not normalised; the
+    /// chain's Jacobian is in world axes, the base position only translating it).
+    pub fn robot_ellipsoids(&self, q: &[f64]) -> Result<EllipsoidPair> {
+        let mut jac = Matrix6xX::zeros(self.robot.dof());
+        self.robot.jacobian_into(q, &mut jac)?;
+        Ok(EllipsoidPair::from_jacobian(&jac, self.options.convention))
     }
 
     /// The robot's tool pose at `q` and the pose's two alignment indices there.
