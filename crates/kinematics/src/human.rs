@@ -67,6 +67,16 @@ pub enum Side {
     Left,
 }
 
+impl Side {
+    /// The side's name as files and reports write it: `right` or `left`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Side::Right => "right",
+            Side::Left => "left",
+        }
+    }
+}
+
 /// Segment lengths of the arm (m), validated: built by [`SegmentLengths::from_height`] or
 /// [`SegmentLengths::new`] (also when deserialised), so every length is in (0, 1.5] m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -254,9 +264,6 @@ impl HumanArm {
     }
 
     fn side_name(&self) -> &'static str {
-        match self.side {
-            Side::Right => "right",
-            Side::Left => "left",
-        }
+        self.side.as_str()
     }
 }

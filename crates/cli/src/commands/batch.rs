@@ -273,13 +273,7 @@ fn csv_row(r: &CaseResult, cols: &Columns) -> String {
         r.index.to_string(),
         csv_field(&opt(p.scenario.as_ref().map(|s| s.display().to_string()))),
         csv_field(&opt(p.robot.clone())),
-        opt(p.side.map(|s| {
-            match s {
-                kinematics::human::Side::Right => "right",
-                kinematics::human::Side::Left => "left",
-            }
-            .to_string()
-        })),
+        opt(p.side.map(|s| s.as_str().to_string())),
         opt(p.height.map(|h| h.to_string())),
         csv_field(&opt(p
             .arm_lengths

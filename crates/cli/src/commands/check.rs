@@ -78,8 +78,8 @@ pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
             s.station.clearance_m = m;
         }
         let label = match p.arm_lengths {
-            Some([a, f, h]) => format!("arm {a}/{f}/{h} m, {}", side(p.side)),
-            None => format!("{:.2} m, {}", p.height, side(p.side)),
+            Some([a, f, h]) => format!("arm {a}/{f}/{h} m, {}", p.side.as_str()),
+            None => format!("{:.2} m, {}", p.height, p.side.as_str()),
         };
         let station = s
             .station()
@@ -187,13 +187,6 @@ pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
         )));
     }
     Ok(())
-}
-
-fn side(s: kinematics::human::Side) -> &'static str {
-    match s {
-        kinematics::human::Side::Right => "right",
-        kinematics::human::Side::Left => "left",
-    }
 }
 
 /// XML text with the five special characters escaped.

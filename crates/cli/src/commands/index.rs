@@ -222,7 +222,7 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     println!(
         "station: {} at base ({x:.4}, {y:.4}, {z:.4}) m; patient {} arm {:.4}/{:.4}/{:.4} m; patient IK {}; policy {}; convention {}",
         args.robot,
-        format!("{:?}", arm.side).to_lowercase(),
+        arm.side.as_str(),
         arm.lengths.arm(),
         arm.lengths.forearm(),
         arm.lengths.hand(),

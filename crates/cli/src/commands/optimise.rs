@@ -352,7 +352,7 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
         "scenario {}: patient {:.2} m ({} arm), robot {}, patient IK {}, policy {}, convention {}",
         scenario.name,
         scenario.patient.height,
-        format!("{:?}", scenario.patient.side).to_lowercase(),
+        scenario.patient.side.as_str(),
         scenario.robot.preset,
         scenario.station.human_ik.as_str(),
         scenario.station.ik_policy.as_str(),

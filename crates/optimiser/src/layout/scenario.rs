@@ -787,10 +787,8 @@ impl Scenario {
             let label = match p.arm_lengths {
                 Some([a, f, h]) => format!("{a}/{f}/{h} m"),
                 None => format!("{:.3} m", p.height),
-            } + match p.side {
-                Side::Right => " right",
-                Side::Left => " left",
-            };
+            } + " "
+                + p.side.as_str();
             members.push(Member {
                 label,
                 station: one.station()?,
