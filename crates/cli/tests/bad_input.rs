@@ -392,6 +392,26 @@ fn scalar_cases() -> Vec<Case> {
             "--seed",
             vec!["-1", "abc"],
         ),
+        (
+            vec!["simulate", "--out", "new.mcap"],
+            "--scene-every",
+            vec!["0", "-1", "abc"],
+        ),
+        (
+            vec!["simulate", "--out", "new.mcap"],
+            "--robot",
+            vec!["ur99", ""],
+        ),
+        (
+            vec!["simulate", "--out", "new.mcap"],
+            "--base",
+            vec!["0,1", "a,b,c", "nan,0,0", "0,0,0,0"],
+        ),
+        (
+            vec!["simulate", "--out", "new.mcap"],
+            "--start-time",
+            vec!["-1", "abc", "99999999999999999999", "18446744073709551"],
+        ),
         (vec!["simulate"], "--cohort", vec!["0", "1000000000", "-5"]),
         (
             vec!["simulate", "--cohort", "2"],

@@ -24,6 +24,10 @@ fn a_session_log_is_byte_for_byte_the_golden_one() {
             "7",
             "--log-every",
             "25",
+            "--scene-every",
+            "25",
+            "--start-time",
+            "1765000000",
             "--out",
         ])
         .arg(&path)

@@ -107,8 +107,8 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
     // Schemas (vendored from foxglove/schemas).
     let schema =
         |text: &str| jsonschema::validator_for(&serde_json::from_str(text).unwrap()).unwrap();
-    let tf_schema = schema(include_str!("../schemas/foxglove/FrameTransforms.json"));
-    let scene_schema = schema(include_str!("../schemas/foxglove/SceneUpdate.json"));
+    let tf_schema = schema(exercise::foxglove::FRAME_TRANSFORMS);
+    let scene_schema = schema(exercise::foxglove::SCENE_UPDATE);
     for (topic, _, m) in &msgs {
         let v = if topic == "/tf" {
             &tf_schema

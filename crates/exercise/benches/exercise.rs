@@ -3,11 +3,12 @@
 //! throughput (messages read per second).
 //!
 //! `cargo bench -p exercise`. Targets: ≥ 5 M steps/s without logging, ≥ 500 k logged steps/s,
-//! ≥ 1 M messages/s read, on one core.
+//! ≥ 200 k logged steps/s with the 3-D scene, ≥ 1 M messages/s read, on one core.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::report::session_metrics;
+use exercise::scene::{SceneSink, SessionScene};
 use exercise::session::{simulate, NullSink};
 use exercise::subject::SubjectParams;
 use exercise::ExerciseConfig;
@@ -29,6 +30,20 @@ fn bench(c: &mut Criterion) {
                 LogOptions::default(),
             )
             .unwrap();
+            simulate(&cfg, &subject, 1, &mut sink).unwrap();
+            sink.finish().unwrap()
+        });
+    });
+    // With the 3-D scene (UR5e joints by closed-form IK at 50 Hz on /tf, /scene, /robot/joints).
+    let robot = kinematics::preset::load("ur5e").unwrap();
+    g.bench_function("simulate_mcap_logged_with_scene_steps", |b| {
+        b.iter(|| {
+            let sink = McapSink::new(
+                Cursor::new(Vec::with_capacity(4 << 20)),
+                LogOptions::default(),
+            )
+            .unwrap();
+            let mut sink = SceneSink::new(sink, SessionScene::new(robot.clone())).unwrap();
             simulate(&cfg, &subject, 1, &mut sink).unwrap();
             sink.finish().unwrap()
         });

@@ -10,16 +10,22 @@
 //! * [`log`] — the MCAP writer (zstd chunks, JSON messages with JSON schemas) and the
 //!   [`log::read_session`] reader, which parses bytes it is given and does no I/O of its own.
 //! * [`report`] — per-repetition and per-mode metrics (Sensors 2023 Tables 2–4).
+//! * [`scene`] — the session in 3-D beside its own channels: the robot's joints (recorded or
+//!   by IK) on `/tf`, the exercise line, stiffness cone and forces on `/scene`, phase changes
+//!   on `/log` ([`foxglove`]: the Foxglove schemas they follow).
 //! * [`rtde`] — a recorded session from the cobot's RTDE CSV log, as the same samples.
 #![warn(missing_docs)]
 
 pub mod cohort;
 pub mod config;
 mod error;
+pub mod foxglove;
+mod json_write;
 pub mod law;
 pub mod log;
 pub mod report;
 pub mod rtde;
+pub mod scene;
 pub mod session;
 pub mod subject;
 

@@ -275,6 +275,7 @@ impl MetricsSink {
         let log = SessionLog {
             config: self.config.unwrap_or_default(),
             samples: self.samples,
+            start_ns: 0,
             messages: 0,
         };
         session_metrics(&log)

@@ -3,7 +3,9 @@
 //! Columns used (others are ignored; the delimiter — comma, semicolon or blank — is detected
 //! from the header): `timestamp` (s), `actual_TCP_pose_0..2` (tip position, m) and `_3..5` (its
 //! orientation as a rotation vector, logged as the handle's orientation), `actual_TCP_force_0..2` (the force on the
-//! tool, taken as the patient's force, N; `_3..5` torques unused).
+//! tool, taken as the patient's force, N; `_3..5` torques unused), and where the recording has
+//! them, `actual_q_0..5` (the joint positions, rad: the 3-D scene's robot then moves as
+//! recorded, [`crate::scene`]).
 //!
 //! The phases are recovered with the exercise's own rules: HOLD until `|F_p| > F_t`, GUIDED until
 //! the tip is within the arrival tolerance of `P_f`, RETURN until it is back within the same
@@ -40,7 +42,17 @@ pub const SAMPLE_SESSION: &str = include_str!("../data/rtde/sample-session.csv")
 /// The most data rows an import takes (about 6 hours at 500 Hz).
 pub const MAX_ROWS: usize = 10_000_000;
 
-/// One recorded row: time (s), tip position (m), force on the tool (N).
+/// The joint-position columns, used when all six are present.
+pub const JOINT_COLUMNS: [&str; 6] = [
+    "actual_q_0",
+    "actual_q_1",
+    "actual_q_2",
+    "actual_q_3",
+    "actual_q_4",
+    "actual_q_5",
+];
+
+/// One recorded row: time (s), tip position (m), force on the tool (N), joints (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RtdeRow {
     /// Time since the start of the recording (s).
@@ -51,6 +63,8 @@ pub struct RtdeRow {
     pub rotation: Vector3,
     /// Force on the tool (N).
     pub force: Vector3,
+    /// Joint positions (rad), where the recording has `actual_q_0..5`.
+    pub joints: Option<[f64; 6]>,
 }
 
 /// Parses RTDE CSV text; `origin` names the file in errors (with the line and column).
@@ -90,30 +104,43 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             ))
         })?;
     }
+    let joint_idx: Option<Vec<usize>> = JOINT_COLUMNS
+        .iter()
+        .map(|col| names.iter().position(|n| n == col))
+        .collect();
     let mut rows = Vec::new();
     let mut t0 = None;
     for (i, line) in lines {
         let cells = split(line);
-        let get = |k: usize| -> Result<f64> {
+        let cell = |at: usize, name: &str| -> Result<f64> {
             let c = cells
-                .get(idx[k])
+                .get(at)
                 .ok_or_else(|| bad(format!("line {}: too few columns", i + 1)))?;
             let v: f64 = c.parse().map_err(|_| {
                 bad(format!(
-                    "line {}: column '{}' = '{c}' is not a number",
-                    i + 1,
-                    REQUIRED_COLUMNS[k]
+                    "line {}: column '{name}' = '{c}' is not a number",
+                    i + 1
                 ))
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
                 Err(bad(format!(
-                    "line {}: column '{}' is not finite",
-                    i + 1,
-                    REQUIRED_COLUMNS[k]
+                    "line {}: column '{name}' is not finite",
+                    i + 1
                 )))
             }
+        };
+        let get = |k: usize| cell(idx[k], REQUIRED_COLUMNS[k]);
+        let joints = match &joint_idx {
+            Some(at) => {
+                let mut q = [0.0; 6];
+                for (j, &a) in at.iter().enumerate() {
+                    q[j] = cell(a, JOINT_COLUMNS[j])?;
+                }
+                Some(q)
+            }
+            None => None,
         };
         let t = get(0)?;
         let start = *t0.get_or_insert(t);
@@ -122,6 +149,7 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             position: Vector3::new(get(1)?, get(2)?, get(3)?),
             rotation: Vector3::new(get(4)?, get(5)?, get(6)?),
             force: Vector3::new(get(7)?, get(8)?, get(9)?),
+            joints,
         });
         for k in [10, 11, 12] {
             get(k)?;
@@ -312,6 +340,7 @@ pub fn replay(
             phase: shown,
             repetition: rep,
             law: out.unwrap_or_else(|| law::LawOutput::inactive(&line, &r.position, f_robot)),
+            joints: r.joints,
         })?;
     }
     Ok(completed)

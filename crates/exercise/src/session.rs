@@ -26,6 +26,9 @@ pub struct Sample {
     pub repetition: u32,
     /// The force law's quantities (zero outside the guided phase).
     pub law: LawOutput,
+    /// The robot's joint positions where recorded (rad; RTDE `actual_q_0..5`), `None` in a
+    /// simulation.
+    pub joints: Option<[f64; 6]>,
 }
 
 /// Where samples go (an MCAP writer, a collector, or nothing).
@@ -154,6 +157,7 @@ pub fn simulate(
             phase,
             repetition: rep,
             law: out,
+            joints: None,
         })?;
         if phase == Phase::Done {
             break;

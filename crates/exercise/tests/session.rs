@@ -323,6 +323,7 @@ fn rtde_tare_removes_the_sensor_offset() {
             position: exercise::Vector3::new(0.4, -0.15, 0.2),
             rotation: exercise::Vector3::zeros(),
             force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
+            joints: None,
         })
         .collect();
     let (tared, offset) = rtde::remove_offset(&rows, rtde::Tare::Auto).unwrap();

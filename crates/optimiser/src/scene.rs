@@ -133,8 +133,10 @@ fn nalgebra_center(a: &Point3, b: &Point3) -> Point3 {
     Point3::from((a.coords + b.coords) / 2.0)
 }
 
-/// A `SceneEntity` of `solids` in `frame`.
-fn entity(ns: u64, frame: &str, id: &str, solids: &[Solid], c: &Value) -> Value {
+/// A `foxglove.SceneEntity` of `solids` in `frame` (frame-locked), every primitive coloured `c`
+/// (`{"r", "g", "b", "a"}` in 0–1; a capsule is drawn as a cylinder and two balls, a hull as
+/// its bounding ball), stamped `ns` (ns since the Unix epoch).
+pub fn solids_entity(ns: u64, frame: &str, id: &str, solids: &[Solid], c: &Value) -> Value {
     let mut e = json!({
         "timestamp": time(ns), "frame_id": frame, "id": id,
         "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": true,
@@ -147,6 +149,45 @@ fn entity(ns: u64, frame: &str, id: &str, solids: &[Solid], c: &Value) -> Value 
         }
     }
     e
+}
+
+/// The robot's collision solids as one `foxglove.SceneEntity` per link, each in its link's
+/// frame (`robot_base`, `robot_link_1` … `robot_link_n`, `robot_tool`), so that a frame tree
+/// on `/tf` moves them: the entities of [`station_scene`] and of a session's scene
+/// (`exercise::scene`).
+pub fn robot_entities(robot: &kinematics::Chain, ns: u64) -> Vec<Value> {
+    let n = robot.dof();
+    let grey = colour(0.75, 0.75, 0.78, 0.9);
+    let mut entities = Vec::new();
+    for link in 0..=n + 1 {
+        let solids: Vec<Solid> = robot
+            .geometry()
+            .iter()
+            .filter(|g| g.link == link)
+            .map(|g| g.solid.clone())
+            .collect();
+        if solids.is_empty() {
+            continue;
+        }
+        let frame = if link == 0 {
+            "robot_base".to_string()
+        } else {
+            frame_name(link, n, "robot_link_", "robot_tool")
+        };
+        entities.push(solids_entity(
+            ns,
+            &frame,
+            &format!("robot/{frame}"),
+            &solids,
+            &grey,
+        ));
+    }
+    entities
+}
+
+/// `{"r", "g", "b", "a"}` for a colour of components in 0–1.
+pub fn rgba(r: f64, g: f64, b: f64, a: f64) -> Value {
+    colour(r, g, b, a)
 }
 
 /// An ellipsoid at `centre` (world) as a scaled, rotated ball (semi-axes scaled by `scale`).
@@ -233,8 +274,6 @@ pub fn station_scene(
             "arm_link_",
             "arm_hand",
         ));
-        let n = robot.dof();
-        let name = |i: usize| frame_name(i, n, "robot_link_", "robot_tool");
         out.push(Message {
             topic: TOPIC_TF,
             schema: "foxglove.FrameTransforms",
@@ -242,39 +281,16 @@ pub fn station_scene(
             body: json!({"transforms": tf}),
         });
         // The solids.
-        let grey = colour(0.75, 0.75, 0.78, 0.9);
         let skin = colour(0.95, 0.75, 0.6, 0.8);
         let wood = colour(0.55, 0.4, 0.25, 0.6);
-        let mut entities = Vec::new();
-        for link in 0..=n + 1 {
-            let solids: Vec<Solid> = robot
-                .geometry()
-                .iter()
-                .filter(|g| g.link == link)
-                .map(|g| g.solid.clone())
-                .collect();
-            if solids.is_empty() {
-                continue;
-            }
-            let frame = if link == 0 {
-                "robot_base".to_string()
-            } else {
-                name(link)
-            };
-            entities.push(entity(
-                ns,
-                &frame,
-                &format!("robot/{frame}"),
-                &solids,
-                &grey,
-            ));
-        }
+        let grey = colour(0.75, 0.75, 0.78, 0.9);
+        let mut entities = robot_entities(robot, ns);
         let mut patient = body.fixed.clone();
         patient.extend(body.arm_solids(hf));
-        entities.push(entity(ns, "world", "patient", &patient, &skin));
-        entities.push(entity(ns, "world", "furniture", furniture, &wood));
+        entities.push(solids_entity(ns, "world", "patient", &patient, &skin));
+        entities.push(solids_entity(ns, "world", "furniture", furniture, &wood));
         // The cloud's targets, the ellipsoids at this pose's hand, and a label.
-        let mut marks = entity(ns, "world", "pose", &[], &grey);
+        let mut marks = solids_entity(ns, "world", "pose", &[], &grey);
         for (j, t) in station.human_poses().iter().enumerate() {
             let c = if j == k {
                 colour(0.1, 0.4, 1.0, 1.0)

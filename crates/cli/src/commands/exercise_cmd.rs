@@ -1,11 +1,14 @@
 //! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (Sensors 2023, docs/models.md §9).
 
+use crate::commands::session_scene::{self, SessionSceneArgs};
 use crate::error::{CliError, CliResult};
 use crate::files::{check_output_file, write_atomic_with, OutputDir};
 use crate::values;
 use clap::Args;
 use exercise::log::{read_session, LogOptions, McapSink};
 use exercise::report::{mode_summary, published, session_metrics, ModeSummary, SessionMetrics};
+use exercise::scene::{SceneSink, SessionScene, ToolOrientation};
+use exercise::session::SampleSink;
 use exercise::subject::SubjectParams;
 use exercise::{cohort, rtde, ExerciseConfig, Mode};
 use serde::Serialize;
@@ -51,6 +54,8 @@ pub(crate) struct SimulateArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    scene: SessionSceneArgs,
 }
 
 /// A simulated subject preset by name (`control`, `patient`).
@@ -113,23 +118,46 @@ fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions>
         .map_err(|e| CliError::input(format!("--log-every: {e}")))
 }
 
-/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink.
+/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink, with the
+/// 3-D channels of `scene` when given. Returns `fill`'s value and the scene steps at which the
+/// robot could not reach the handle.
 fn write_log<T>(
     path: &std::path::Path,
     options: LogOptions,
-    fill: impl FnOnce(&mut McapSink<std::io::BufWriter<&mut std::fs::File>>) -> exercise::Result<T>,
-) -> CliResult<T> {
+    scene: Option<SessionScene>,
+    fill: impl FnOnce(&mut dyn SampleSink) -> exercise::Result<T>,
+) -> CliResult<(T, u64)> {
     write_atomic_with(path, |file| {
-        let run = || -> exercise::Result<T> {
-            let mut sink = McapSink::new(std::io::BufWriter::new(&mut *file), options)?;
-            let value = fill(&mut sink)?;
-            sink.finish()?
-                .flush()
-                .map_err(|e| exercise::Error::Mcap(e.into()))?;
-            Ok(value)
+        let run = || -> exercise::Result<(T, u64)> {
+            let sink = McapSink::new(std::io::BufWriter::new(&mut *file), options)?;
+            let (value, unreached, out) = match scene {
+                Some(scene) => {
+                    let mut sink = SceneSink::new(sink, scene)?;
+                    let value = fill(&mut sink)?;
+                    let unreached = sink.unreached_steps();
+                    (value, unreached, sink.finish()?)
+                }
+                None => {
+                    let mut sink = sink;
+                    let value = fill(&mut sink)?;
+                    (value, 0, sink.finish()?)
+                }
+            };
+            let mut out = out;
+            out.flush().map_err(|e| exercise::Error::Mcap(e.into()))?;
+            Ok((value, unreached))
         };
         run().map_err(|e| CliError::from(e.at(path)))
     })
+}
+
+/// A line on the robot's reach in the scene, when it missed the handle.
+fn print_unreached(unreached: u64) {
+    if unreached > 0 {
+        println!(
+            "3-D scene: the robot could not reach the handle pose at {unreached} scene step(s) (joints held; /robot/joints says reached: false; place it with --base or pick another --robot)"
+        );
+    }
 }
 
 /// Runs `simulate`.
@@ -149,9 +177,11 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
             "--out FILE.mcap is required (or --cohort N)",
         ));
     };
-    let options = log_options(args, 1)?;
     check_output_file(out)?;
-    let outcome = write_log(out, options, |sink| {
+    let start_ns = args.scene.start_ns(session_scene::now_ns)?;
+    let options = log_options(args, 1)?.start_time_ns(start_ns);
+    let scene = args.scene.scene(ToolOrientation::FlangeDown, start_ns)?;
+    let (outcome, unreached) = write_log(out, options, scene, |sink| {
         exercise::session::simulate(&cfg, &subject, args.seed, sink)
     })?;
     let bytes = std::fs::read(out)
@@ -174,6 +204,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         cfg.rate_hz
     );
     print_repetitions(&m);
+    print_unreached(unreached);
     println!(
         "wrote {} ({} bytes, {} messages)",
         out.display(),
@@ -429,6 +460,8 @@ pub(crate) struct ImportArgs {
     /// The MCAP file to write.
     #[arg(long, value_name = "FILE.mcap")]
     out: PathBuf,
+    #[command(flatten)]
+    scene: SessionSceneArgs,
 }
 
 /// Runs `import-rtde`.
@@ -460,9 +493,18 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         .map_err(|e| CliError::input(e.to_string()))?;
     let (rows, offset) = rtde::remove_offset(&rows, tare)
         .map_err(|e| CliError::input(format!("{}: {e}", args.file.display())))?;
-    let completed = write_log(&args.out, LogOptions::default(), |sink| {
-        rtde::replay(&rows, &cfg, args.threshold, sink)
-    })?;
+    let duration = rows[rows.len() - 1].t;
+    let start_ns = args
+        .scene
+        .start_ns(|| session_scene::recording_start_ns(&args.file, duration))?;
+    let scene = args.scene.scene(ToolOrientation::Recorded, start_ns)?;
+    let (completed, unreached) = write_log(
+        &args.out,
+        LogOptions::default().start_time_ns(start_ns),
+        scene,
+        |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
+    )?;
+    print_unreached(unreached);
     println!(
         "imported {} rows ({:.1} s) from {} (force sensor offset removed: {:.2}, {:.2}, {:.2} N): {completed} completed repetition(s); wrote {}",
         rows.len(),

@@ -9,4 +9,5 @@ pub(crate) mod index;
 pub(crate) mod optimise;
 pub(crate) mod robots;
 pub(crate) mod scene;
+pub(crate) mod session_scene;
 pub(crate) mod workspace_cmd;

@@ -10,8 +10,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// The Foxglove schemas the messages follow (vendored, MIT: schemas/foxglove/README.md).
-const FRAME_TRANSFORMS: &str = include_str!("../../schemas/foxglove/FrameTransforms.json");
-const SCENE_UPDATE: &str = include_str!("../../schemas/foxglove/SceneUpdate.json");
+const FRAME_TRANSFORMS: &str = exercise::foxglove::FRAME_TRANSFORMS;
+const SCENE_UPDATE: &str = exercise::foxglove::SCENE_UPDATE;
 
 /// Options of `scene`.
 #[derive(Debug, Args)]

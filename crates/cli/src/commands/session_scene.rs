@@ -1,0 +1,147 @@
+//! The 3-D scene of a session log (`simulate`, `import-rtde`; docs/scenes.md): which robot, where
+//! it stands, the station's patient and furniture, the rate and the log's clock.
+
+use crate::error::{CliError, CliResult};
+use crate::values;
+use clap::Args;
+use exercise::scene::{PatientArm, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
+use kinematics::{Pose, Rotation3, Vector3};
+use std::path::PathBuf;
+
+/// Options of a session's 3-D scene.
+#[derive(Debug, Args)]
+pub(crate) struct SessionSceneArgs {
+    /// Robot the 3-D scene moves along the handle (preset name; default: the scenario's robot
+    /// with --base, ur5e otherwise).
+    #[arg(long)]
+    robot: Option<String>,
+    /// Put the exercise in a station: the robot base at X,Y,Z (m, patient frame) beside the
+    /// scenario's seated patient, whose arm then follows the handle, and its furniture.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    base: Option<String>,
+    /// The station's scenario (with --base; default: the embedded thesis scenario).
+    #[arg(long, value_name = "FILE.toml", requires = "base")]
+    scenario: Option<PathBuf>,
+    /// Write the 3-D channels every K-th control step (default 10: 50 Hz at 500 Hz).
+    #[arg(long, value_name = "K")]
+    scene_every: Option<u32>,
+    /// Leave the 3-D channels (/tf, /scene, /log, /robot/joints) out.
+    #[arg(long, conflicts_with_all = ["robot", "base", "scenario", "scene_every"])]
+    no_scene: bool,
+    /// Log time of the session's start, seconds since the Unix epoch (default: now; for an
+    /// import, the file's modification time minus the recording's length).
+    #[arg(long, value_name = "SECONDS")]
+    start_time: Option<u64>,
+}
+
+impl SessionSceneArgs {
+    /// The log's start (ns since the Unix epoch): `--start-time`, else `default_ns`.
+    pub(crate) fn start_ns(&self, default_ns: impl FnOnce() -> CliResult<u64>) -> CliResult<u64> {
+        match self.start_time {
+            Some(s) => s
+                .checked_mul(1_000_000_000)
+                .ok_or_else(|| CliError::input(format!("--start-time: {s} is too far away"))),
+            None => default_ns(),
+        }
+    }
+
+    /// The scene to draw (none with `--no-scene`), its entities stamped `start_ns`.
+    pub(crate) fn scene(
+        &self,
+        tool: ToolOrientation,
+        start_ns: u64,
+    ) -> CliResult<Option<SessionScene>> {
+        if self.no_scene {
+            return Ok(None);
+        }
+        let every = self.scene_every.unwrap_or(DEFAULT_SCENE_EVERY);
+        let scene = match &self.base {
+            None => {
+                let chain = crate::robot::load_preset(self.robot.as_deref().unwrap_or("ur5e"))?;
+                let entities = optimiser::scene::robot_entities(&chain, start_ns);
+                SessionScene::new(chain).entities(entities)
+            }
+            Some(base) => self.station_scene(&values::exactly::<3>("--base", base)?, start_ns)?,
+        };
+        let scene = scene
+            .tool(tool)
+            .every(every)
+            .map_err(|e| CliError::input(format!("--scene-every: {e}")))?;
+        Ok(Some(scene))
+    }
+
+    /// The robot at `base` in the scenario's station, with the patient's arm.
+    fn station_scene(&self, base: &[f64; 3], start_ns: u64) -> CliResult<SessionScene> {
+        let scenario = crate::commands::optimise::load_scenario(
+            self.scenario.as_deref(),
+            &crate::commands::optimise::Overrides {
+                height: None,
+                robot: self.robot.as_deref(),
+                human_ik: None,
+                ik_policy: None,
+            },
+        )?;
+        let input = |e: optimiser::Error| CliError::input(e.to_string());
+        let robot = scenario.robot_chain().map_err(input)?;
+        let spec = scenario.collision_spec().map_err(input)?;
+        let base = Vector3::from(*base);
+        let (body, furniture) = crate::commands::scene::station_props(&spec, &base);
+        let arm = scenario
+            .arm()
+            .and_then(|a| a.chain())
+            .map_err(|e| CliError::input(format!("patient: {e}")))?;
+        let mut entities = optimiser::scene::robot_entities(&robot, start_ns);
+        let skin = optimiser::scene::rgba(0.95, 0.75, 0.6, 0.8);
+        let wood = optimiser::scene::rgba(0.55, 0.4, 0.25, 0.6);
+        entities.push(optimiser::scene::solids_entity(
+            start_ns,
+            "world",
+            "patient",
+            &body.fixed,
+            &skin,
+        ));
+        entities.push(optimiser::scene::solids_entity(
+            start_ns,
+            "world",
+            "furniture",
+            &furniture,
+            &wood,
+        ));
+        let seed = optimiser::station::human_ik::Q0_DEG
+            .map(f64::to_radians)
+            .to_vec();
+        let tip = arm.dof() + 1;
+        let robot_seed = scenario.station_options().robot_seed;
+        let initial = (robot.dof() == robot_seed.len()).then(|| robot_seed.to_vec());
+        let mut scene = SessionScene::new(robot)
+            .placed(Pose::from_parts(base.into(), Rotation3::identity()))
+            .entities(entities)
+            .patient_arm(PatientArm {
+                chain: arm,
+                seed,
+                drawn_frames: vec![0, 4, 6, tip],
+            });
+        if let Some(q) = initial {
+            scene = scene.initial_joints(q);
+        }
+        Ok(scene)
+    }
+}
+
+/// Now, in nanoseconds since the Unix epoch (whole seconds).
+pub(crate) fn now_ns() -> CliResult<u64> {
+    crate::commands::scene::now_ns()
+}
+
+/// When a recording in `path` lasting `duration_s` started: its modification time minus its
+/// length (the recorder writes to the end), whole seconds.
+pub(crate) fn recording_start_ns(path: &std::path::Path, duration_s: f64) -> CliResult<u64> {
+    let modified = std::fs::metadata(path)
+        .and_then(|m| m.modified())
+        .map_err(|e| CliError::input(format!("{}: modification time: {e}", path.display())))?;
+    let end = modified
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_err(|e| CliError::input(format!("{}: modification time: {e}", path.display())))?
+        .as_secs_f64();
+    Ok(((end - duration_s).max(0.0)).floor() as u64 * 1_000_000_000)
+}

@@ -1,0 +1,440 @@
+//! Sessions in 3-D (`simulate`, `import-rtde`): every message validates against the schema its
+//! channel embeds (Foxglove's own, vendored, or the project's `rehab.*` with their required
+//! fields), the frame tree puts the robot's tool on the logged handle pose and matches `fk` of
+//! the logged joints, the patient's hand follows the handle, phase changes are logged, and a
+//! recording's own joints drive the robot.
+
+use kinematics::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+struct Msg {
+    topic: String,
+    log_time: u64,
+    schema: String,
+    body: serde_json::Value,
+}
+
+fn messages(path: &Path) -> Vec<Msg> {
+    let bytes = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            let schema = m.channel.schema.as_ref().unwrap();
+            Msg {
+                topic: m.channel.topic.clone(),
+                log_time: m.log_time,
+                schema: String::from_utf8(schema.data.to_vec()).unwrap(),
+                body: serde_json::from_slice(&m.data).unwrap(),
+            }
+        })
+        .collect()
+}
+
+/// Validates every message against the schema of its channel; the Foxglove ones must be the
+/// vendored files.
+fn validate_all(msgs: &[Msg]) {
+    let mut validators = BTreeMap::new();
+    for m in msgs {
+        let v = validators.entry(m.schema.clone()).or_insert_with(|| {
+            jsonschema::validator_for(&serde_json::from_str(&m.schema).unwrap()).unwrap()
+        });
+        let errors: Vec<String> = v.iter_errors(&m.body).map(|e| e.to_string()).collect();
+        assert!(errors.is_empty(), "{}: {errors:?}", m.topic);
+    }
+    let vendored = [
+        ("/tf", exercise::foxglove::FRAME_TRANSFORMS),
+        ("/scene", exercise::foxglove::SCENE_UPDATE),
+        ("/log", exercise::foxglove::LOG),
+        ("/handle/pose", exercise::foxglove::POSE_IN_FRAME),
+    ];
+    for (topic, text) in vendored {
+        let m = msgs.iter().find(|m| m.topic == topic).unwrap();
+        assert_eq!(m.schema, text, "{topic} embeds the vendored schema");
+    }
+}
+
+type Iso = Isometry3<f64>;
+
+fn vec3(v: &serde_json::Value) -> Vector3<f64> {
+    let f = |k: &str| v[k].as_f64().unwrap();
+    Vector3::new(f("x"), f("y"), f("z"))
+}
+
+fn quat(r: &serde_json::Value) -> UnitQuaternion<f64> {
+    let f = |k: &str| r[k].as_f64().unwrap();
+    UnitQuaternion::from_quaternion(Quaternion::new(f("w"), f("x"), f("y"), f("z")))
+}
+
+/// A transform buffer that keeps the latest transform of every child frame, as Foxglove does.
+#[derive(Default)]
+struct Tree(BTreeMap<String, (String, Iso)>);
+
+impl Tree {
+    fn add(&mut self, tf: &serde_json::Value) {
+        for t in tf["transforms"].as_array().unwrap() {
+            let iso = Iso::from_parts(
+                Translation3::from(vec3(&t["translation"])),
+                quat(&t["rotation"]),
+            );
+            self.0.insert(
+                t["child_frame_id"].as_str().unwrap().into(),
+                (t["parent_frame_id"].as_str().unwrap().into(), iso),
+            );
+        }
+    }
+
+    fn world(&self, frame: &str) -> Iso {
+        let mut pose = Iso::identity();
+        let mut at = frame.to_string();
+        while at != "world" {
+            let (parent, t) = self.0.get(&at).unwrap_or_else(|| panic!("no {at}"));
+            pose = t * pose;
+            at = parent.clone();
+        }
+        pose
+    }
+}
+
+fn simulate(dir: &Path, name: &str, extra: &[&str]) -> (Vec<Msg>, String) {
+    let out = dir.join(name);
+    let mut args = vec![
+        "simulate",
+        "--reps",
+        "2",
+        "--start-time",
+        "1765000000",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let text = ok(&args);
+    (messages(&out), text)
+}
+
+#[test]
+fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows_its_schema() {
+    let d = tempfile::tempdir().unwrap();
+    let (msgs, _) = simulate(d.path(), "s.mcap", &[]);
+    validate_all(&msgs);
+    // The log starts at the given clock time.
+    let t0 = 1_765_000_000_000_000_000u64;
+    assert_eq!(msgs.iter().map(|m| m.log_time).min(), Some(t0));
+    // The handle pose by time, and the tree along the session.
+    let handle: BTreeMap<u64, Vector3<f64>> = msgs
+        .iter()
+        .filter(|m| m.topic == "/handle/pose")
+        .map(|m| (m.log_time, vec3(&m.body["pose"]["position"])))
+        .collect();
+    let mut tree = Tree::default();
+    let mut checked = 0;
+    let mut joints_seen = Vec::new();
+    for m in &msgs {
+        match m.topic.as_str() {
+            "/tf" => tree.add(&m.body),
+            "/robot/joints" => {
+                assert_eq!(m.body["source"], "ik");
+                assert_eq!(m.body["reached"], true);
+                let tool = tree.world("robot_tool");
+                let want = handle[&m.log_time];
+                let off = (tool.translation.vector - want).norm();
+                assert!(off < 1e-9, "tool {off} m from the handle at {}", m.log_time);
+                // Flange down: the tool's z axis points along −z.
+                let z = tool.rotation * Vector3::z();
+                assert!((z + Vector3::z()).norm() < 1e-9, "{z:?}");
+                checked += 1;
+                joints_seen.push((m.log_time, m.body["positions"].clone(), tool));
+            }
+            _ => {}
+        }
+    }
+    // 2 repetitions at 50 Hz: a few hundred scene steps.
+    assert!(checked > 200, "{checked} scene steps");
+    // The joint path is continuous (the nearest branch every step): no joint jumps more than
+    // 0.2 rad between scene steps 20 ms apart.
+    for w in joints_seen.windows(2) {
+        let (a, b) = (w[0].1.as_array().unwrap(), w[1].1.as_array().unwrap());
+        for (x, y) in a.iter().zip(b) {
+            let jump = (x.as_f64().unwrap() - y.as_f64().unwrap()).abs();
+            assert!(jump < 0.2, "joint jump {jump} rad at {}", w[1].0);
+        }
+    }
+    // Independently: fk of three logged configurations gives the composed tool pose.
+    for k in [0, checked / 2, checked - 1] {
+        let (_, q, tool) = &joints_seen[k];
+        let deg: Vec<String> = q
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap().to_degrees().to_string())
+            .collect();
+        let fk: serde_json::Value = serde_json::from_str(&ok(&[
+            "fk",
+            "--robot",
+            "ur5e",
+            "--q",
+            &deg.join(","),
+            "--json",
+        ]))
+        .unwrap();
+        for i in 0..3 {
+            let want = fk["position"][i].as_f64().unwrap();
+            assert!((tool.translation.vector[i] - want).abs() < 1e-9);
+        }
+    }
+    // Each phase change is a foxglove.Log line, the same count as /exercise/events.
+    let events = msgs
+        .iter()
+        .filter(|m| m.topic == "/exercise/events")
+        .count();
+    let logs: Vec<&Msg> = msgs.iter().filter(|m| m.topic == "/log").collect();
+    assert_eq!(logs.len(), events);
+    assert!(logs[0].body["message"]
+        .as_str()
+        .unwrap()
+        .contains("hold → guided"));
+    // The exercise is drawn once: line, cone, the robot's solids in its link frames.
+    let first_scene = msgs.iter().find(|m| m.topic == "/scene").unwrap();
+    let ids: Vec<&str> = first_scene.body["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["id"].as_str().unwrap())
+        .collect();
+    assert!(ids.contains(&"exercise/line") && ids.contains(&"robot/robot_link_3"));
+    let line = first_scene.body["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["id"] == "exercise/line")
+        .unwrap();
+    // The cone: length |P_f − P_i| = 0.3 m, base diameter 2σ·0.3 = 0.2 m, apex at P_f.
+    let cone = &line["cylinders"][0];
+    assert!((cone["size"]["z"].as_f64().unwrap() - 0.3).abs() < 1e-12);
+    assert!((cone["size"]["x"].as_f64().unwrap() - 0.2).abs() < 1e-12);
+    assert_eq!(cone["top_scale"], 0.0);
+    // Forces as arrows at the handle: during guidance, the patient's arrow's length is
+    // 0.01 m/N times the logged patient force.
+    let forces: BTreeMap<u64, Vector3<f64>> = msgs
+        .iter()
+        .filter(|m| m.topic == "/patient/force")
+        .map(|m| (m.log_time, vec3(&m.body)))
+        .collect();
+    let mut arrows = 0;
+    for m in msgs.iter().filter(|m| m.topic == "/scene").skip(1) {
+        let e = &m.body["entities"][0];
+        assert_eq!(e["id"], "exercise/forces");
+        if let Some(a) = e["arrows"].as_array().unwrap().first() {
+            let f = forces[&m.log_time];
+            let len = a["shaft_length"].as_f64().unwrap() + a["head_length"].as_f64().unwrap();
+            assert!((len - 0.01 * f.norm()).abs() < 1e-9);
+            let dir = quat(&a["pose"]["orientation"]) * Vector3::x();
+            assert!((dir - f.normalize()).norm() < 1e-9);
+            arrows += 1;
+        }
+    }
+    assert!(arrows > 100);
+    // Without the scene, none of its channels.
+    let (plain, _) = simulate(d.path(), "plain.mcap", &["--no-scene"]);
+    assert!(plain
+        .iter()
+        .all(|m| !["/tf", "/scene", "/log", "/robot/joints"].contains(&m.topic.as_str())));
+    // The same seed and start give the same file.
+    let (again, _) = simulate(d.path(), "again.mcap", &[]);
+    assert_eq!(
+        std::fs::read(d.path().join("s.mcap")).unwrap(),
+        std::fs::read(d.path().join("again.mcap")).unwrap()
+    );
+    assert_eq!(again.len(), msgs.len());
+}
+
+#[test]
+fn in_a_station_the_patients_hand_follows_the_handle() {
+    let d = tempfile::tempdir().unwrap();
+    // The thesis station; a lateral reach in front of the patient (robot frame).
+    let (msgs, _) = simulate(
+        d.path(),
+        "station.mcap",
+        &[
+            "--base",
+            "-0.2,1.1,0",
+            "--start",
+            "-0.05,-0.65,0",
+            "--target",
+            "0.4,-0.65,0",
+        ],
+    );
+    validate_all(&msgs);
+    let base = Vector3::new(-0.2, 1.1, 0.0);
+    let handle: BTreeMap<u64, Vector3<f64>> = msgs
+        .iter()
+        .filter(|m| m.topic == "/handle/pose")
+        .map(|m| (m.log_time, vec3(&m.body["pose"]["position"]) + base))
+        .collect();
+    let mut tree = Tree::default();
+    let mut worst: f64 = 0.0;
+    let mut steps = 0;
+    for m in &msgs {
+        match m.topic.as_str() {
+            "/tf" => tree.add(&m.body),
+            "/robot/joints" => {
+                let want = handle[&m.log_time];
+                let tool = tree.world("robot_tool").translation.vector;
+                assert!((tool - want).norm() < 1e-9);
+                let hand = tree.world("arm_hand").translation.vector;
+                worst = worst.max((hand - want).norm());
+                steps += 1;
+            }
+            _ => {}
+        }
+    }
+    assert!(steps > 200);
+    // Position-only IK of the arm within its joint limits: the hand on the handle (1 mm).
+    assert!(worst < 1e-3, "hand up to {worst} m from the handle");
+    let first_scene = msgs.iter().find(|m| m.topic == "/scene").unwrap();
+    let ids: Vec<&str> = first_scene.body["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["id"].as_str().unwrap())
+        .collect();
+    assert!(ids.contains(&"patient") && ids.contains(&"furniture"));
+    let arm = msgs.iter().filter(|m| m.topic == "/scene").nth(5).unwrap();
+    assert_eq!(arm.body["entities"][1]["id"], "patient/arm");
+}
+
+#[test]
+fn a_recordings_own_joints_drive_the_robot() {
+    let d = tempfile::tempdir().unwrap();
+    // A recording whose TCP poses are fk of its joints: a slow sweep of the UR5e.
+    let robot = kinematics::preset::load("ur5e").unwrap();
+    let mut csv = String::from("timestamp actual_q_0 actual_q_1 actual_q_2 actual_q_3 actual_q_4 actual_q_5 actual_TCP_pose_0 actual_TCP_pose_1 actual_TCP_pose_2 actual_TCP_pose_3 actual_TCP_pose_4 actual_TCP_pose_5 actual_TCP_force_0 actual_TCP_force_1 actual_TCP_force_2 actual_TCP_force_3 actual_TCP_force_4 actual_TCP_force_5\n");
+    for k in 0..500 {
+        let s = k as f64 / 499.0;
+        let q = [-0.3 + 0.6 * s, -1.9, 1.9, -1.57, -1.57, 0.2];
+        let p = robot.fk(&q).unwrap();
+        let rv = UnitQuaternion::from_rotation_matrix(&p.rotation).scaled_axis();
+        let f = if k > 50 { 8.0 } else { 0.0 };
+        csv += &format!(
+            "{} {} {} {} {} {} {} {} {} {} {} {} {} 0 {f} 0 0 0 0\n",
+            k as f64 * 0.008,
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            q[4],
+            q[5],
+            p.translation.x,
+            p.translation.y,
+            p.translation.z,
+            rv.x,
+            rv.y,
+            rv.z
+        );
+    }
+    let file = d.path().join("rec.csv");
+    std::fs::write(&file, csv).unwrap();
+    let out = d.path().join("rec.mcap");
+    ok(&[
+        "import-rtde",
+        file.to_str().unwrap(),
+        "--start",
+        "0.4,-0.15,0.2",
+        "--target",
+        "0.4,0.15,0.2",
+        "--tare",
+        "none",
+        "--start-time",
+        "1765000000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let msgs = messages(&out);
+    validate_all(&msgs);
+    let mut tree = Tree::default();
+    let poses: BTreeMap<u64, (Vector3<f64>, UnitQuaternion<f64>)> = msgs
+        .iter()
+        .filter(|m| m.topic == "/handle/pose")
+        .map(|m| {
+            (
+                m.log_time,
+                (
+                    vec3(&m.body["pose"]["position"]),
+                    quat(&m.body["pose"]["orientation"]),
+                ),
+            )
+        })
+        .collect();
+    let mut steps = 0;
+    for m in &msgs {
+        match m.topic.as_str() {
+            "/tf" => tree.add(&m.body),
+            "/robot/joints" => {
+                assert_eq!(m.body["source"], "recorded");
+                let tool = tree.world("robot_tool");
+                let (p, r) = poses[&m.log_time];
+                assert!((tool.translation.vector - p).norm() < 1e-9);
+                assert!(tool.rotation.angle_to(&r) < 1e-6);
+                steps += 1;
+            }
+            _ => {}
+        }
+    }
+    // 4 s at 125 Hz, every 10th row: 50 scene steps (and the last row).
+    assert!((50..=51).contains(&steps), "{steps}");
+}
+
+#[test]
+fn an_import_without_joints_solves_them_and_its_clock_starts_before_the_file_was_written() {
+    let d = tempfile::tempdir().unwrap();
+    let file = d.path().join("sample.csv");
+    std::fs::write(&file, exercise::rtde::SAMPLE_SESSION).unwrap();
+    let out = d.path().join("sample.mcap");
+    ok(&[
+        "import-rtde",
+        file.to_str().unwrap(),
+        "--start",
+        "0.4,-0.15,0.2",
+        "--target",
+        "0.4,0.15,0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let msgs = messages(&out);
+    validate_all(&msgs);
+    let modified = std::fs::metadata(&file)
+        .unwrap()
+        .modified()
+        .unwrap()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs();
+    let start = msgs.iter().map(|m| m.log_time).min().unwrap() / 1_000_000_000;
+    let end = msgs.iter().map(|m| m.log_time).max().unwrap() / 1_000_000_000;
+    assert!(
+        start < modified && end <= modified + 1,
+        "{start} {end} {modified}"
+    );
+    let joints: Vec<&Msg> = msgs.iter().filter(|m| m.topic == "/robot/joints").collect();
+    assert!(joints.iter().all(|m| m.body["source"] == "ik"));
+    assert!(joints.iter().all(|m| m.body["reached"] == true));
+}
