@@ -286,3 +286,96 @@ fn the_scene_shows_force_ellipsoids_when_asked() {
     // eigenvalues, the velocity one's their inverses: normalised, the shapes differ.
     assert_ne!(size_of("velocity"), size_of("force"));
 }
+
+/// `optimise --out` puts each plane's I_av map into station.mcap as a `foxglove.Grid` whose
+/// cells are the plane CSV's values (read back from the base64 bytes), placed at the plane's
+/// height, and marks each optimum where summary.json puts it.
+#[test]
+fn the_optimisation_maps_are_grids_with_the_csv_values_and_the_optima_marked() {
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path().join("out");
+    let o = run(&["optimise", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let msgs = messages(&dir.join("station.mcap"));
+    let grid_schema = jsonschema::validator_for(
+        &serde_json::from_str::<serde_json::Value>(exercise::foxglove::GRID).unwrap(),
+    )
+    .unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    let mut grids = 0;
+    for plane in summary["planes"].as_array().unwrap() {
+        let name = plane["name"].as_str().unwrap();
+        let z = plane["z"].as_f64().unwrap();
+        let csv = std::fs::read_to_string(dir.join(format!("plane-{name}.csv"))).unwrap();
+        let rows: Vec<Vec<f64>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        for (k, objective) in ["velocity", "force"].iter().enumerate() {
+            let topic = format!("/map/{name}/{objective}");
+            let (_, _, g) = msgs.iter().find(|(t, _, _)| *t == topic).unwrap();
+            let errors: Vec<String> = grid_schema.iter_errors(g).map(|e| e.to_string()).collect();
+            assert!(errors.is_empty(), "{topic}: {errors:?}");
+            let data = base64_decode(g["data"].as_str().unwrap());
+            let cols = g["column_count"].as_u64().unwrap() as usize;
+            let stride = g["cell_stride"].as_u64().unwrap() as usize;
+            let (dx, dy) = (
+                g["cell_size"]["x"].as_f64().unwrap(),
+                g["cell_size"]["y"].as_f64().unwrap(),
+            );
+            let corner = &g["pose"]["position"];
+            assert!((corner["z"].as_f64().unwrap() - z).abs() < 1e-12);
+            assert_eq!(data.len(), rows.len() * stride);
+            // Every CSV row is the cell at its (x, y).
+            for r in &rows {
+                let ix = ((r[0] - corner["x"].as_f64().unwrap()) / dx).floor() as usize;
+                let iy = ((r[1] - corner["y"].as_f64().unwrap()) / dy).floor() as usize;
+                let at = (iy * cols + ix) * stride;
+                let v = f32::from_le_bytes(data[at..at + 4].try_into().unwrap());
+                assert!(
+                    (f64::from(v) - r[3 + k]).abs() < 1e-6,
+                    "{topic} at {r:?}: {v}"
+                );
+            }
+            grids += 1;
+        }
+    }
+    assert_eq!(grids, 4);
+    // The optima: one marker per plane and objective, at summary.json's refined bases.
+    let (_, _, optima) = msgs.iter().find(|(t, _, _)| t == "/map/optima").unwrap();
+    let balls = optima["entities"][0]["spheres"].as_array().unwrap();
+    assert_eq!(balls.len(), 4);
+    let first = &summary["planes"][0]["refined"]["velocity"]["base"];
+    let p = &balls[0]["pose"]["position"];
+    for (i, k) in ["x", "y", "z"].iter().enumerate() {
+        assert!((p[k].as_f64().unwrap() - first[i].as_f64().unwrap()).abs() < 1e-12);
+    }
+}
+
+/// Standard base64 (RFC 4648, with padding), written out here so the test does not share the
+/// encoder it checks.
+fn base64_decode(text: &str) -> Vec<u8> {
+    let value = |c: u8| -> u32 {
+        match c {
+            b'A'..=b'Z' => u32::from(c - b'A'),
+            b'a'..=b'z' => u32::from(c - b'a') + 26,
+            b'0'..=b'9' => u32::from(c - b'0') + 52,
+            b'+' => 62,
+            b'/' => 63,
+            _ => panic!("not base64: {c}"),
+        }
+    };
+    let bytes = text.trim_end_matches('=').as_bytes();
+    let mut out = Vec::with_capacity(bytes.len() * 3 / 4);
+    for chunk in bytes.chunks(4) {
+        let mut n = 0u32;
+        for (i, &c) in chunk.iter().enumerate() {
+            n |= value(c) << (18 - 6 * i);
+        }
+        let take = chunk.len() - 1;
+        out.extend_from_slice(&n.to_be_bytes()[1..1 + take]);
+    }
+    out
+}

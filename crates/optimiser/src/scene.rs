@@ -21,12 +21,19 @@ use serde_json::{json, Value};
 pub const TOPIC_TF: &str = "/tf";
 /// Topic of the solids.
 pub const TOPIC_SCENE: &str = "/scene";
+/// Topic of the markers at the optima of the I_av maps.
+pub const TOPIC_OPTIMA: &str = "/map/optima";
+
+/// The topic of one plane's I_av map for one objective: `/map/{plane}/{objective}`.
+pub fn map_topic(plane: &str, objective: &str) -> String {
+    format!("/map/{plane}/{objective}")
+}
 
 /// One message: topic, schema name, log time (ns), JSON body.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Message {
     /// Topic.
-    pub topic: &'static str,
+    pub topic: String,
     /// Foxglove schema name.
     pub schema: &'static str,
     /// Log time (ns since the Unix epoch).
@@ -275,7 +282,7 @@ pub fn station_scene(
             "arm_hand",
         ));
         out.push(Message {
-            topic: TOPIC_TF,
+            topic: TOPIC_TF.into(),
             schema: "foxglove.FrameTransforms",
             log_time_ns: ns,
             body: json!({"transforms": tf}),
@@ -335,11 +342,121 @@ pub fn station_scene(
         }));
         entities.push(marks);
         out.push(Message {
-            topic: TOPIC_SCENE,
+            topic: TOPIC_SCENE.into(),
             schema: "foxglove.SceneUpdate",
             log_time_ns: ns,
             body: json!({"deletions": [], "entities": entities}),
         });
     }
     Ok(out)
+}
+
+/// The I_av maps of the planes as `foxglove.Grid` messages, one per plane and objective on
+/// [`map_topic`], stamped `ns`, and one `foxglove.SceneUpdate` on [`TOPIC_OPTIMA`] marking each
+/// optimum (the refined one where refinement ran, else the best cell) with a ball and a label.
+///
+/// A grid lies in the plane `z` of its plane (frame `world`, the patient frame), its corner at
+/// the first cell's lower corner, one cell per grid base (`cell_size` = the grid step), columns
+/// along x and rows along y. Each cell packs the objective's value as `FLOAT32` field `i_av`
+/// (0 for an excluded cell) and a colour (`red`, `green`, `blue`, `alpha` as `UINT8`: red → green
+/// by the value, excluded cells transparent), so the 3-D panel shows it coloured as it is or
+/// colour-mapped by `i_av`.
+///
+/// # Examples
+/// ```
+/// use optimiser::layout::{self, Scenario};
+/// let scenario = Scenario::thesis();
+/// let station = scenario.station().unwrap();
+/// let planes = layout::optimise(&scenario.problem(&station)).unwrap();
+/// let messages = optimiser::scene::map_grids(&planes, 0);
+/// // Two planes × two objectives, and the optima's markers.
+/// assert_eq!(messages.len(), 5);
+/// assert_eq!(messages[0].schema, "foxglove.Grid");
+/// ```
+pub fn map_grids(results: &[crate::layout::PlaneResult], ns: u64) -> Vec<Message> {
+    use base64::Engine as _;
+    const STRIDE: usize = 8;
+    let mut out = Vec::new();
+    let mut marks = solids_entity(ns, "world", "optima", &[], &colour(1.0, 1.0, 1.0, 1.0));
+    for p in results {
+        let map = &p.map;
+        let (nx, ny) = (map.xs.len(), map.ys.len());
+        let step = |v: &[f64]| if v.len() > 1 { v[1] - v[0] } else { 0.1 };
+        let (dx, dy) = (step(&map.xs), step(&map.ys));
+        for o in &p.objectives {
+            let mut data = vec![0u8; nx * ny * STRIDE];
+            for (ix, _) in map.xs.iter().enumerate() {
+                for iy in 0..ny {
+                    let cell = &map.cells[ix * ny + iy];
+                    let v = o.objective.of(cell.scores.velocity, cell.scores.force);
+                    let at = (iy * nx + ix) * STRIDE;
+                    data[at..at + 4].copy_from_slice(&(v as f32).to_le_bytes());
+                    let t = v.clamp(0.0, 1.0);
+                    let rgba = if cell.excluded {
+                        [0, 0, 0, 0]
+                    } else {
+                        [
+                            (255.0 * (2.0 * (1.0 - t)).min(1.0)).round() as u8,
+                            (255.0 * (2.0 * t).min(1.0)).round() as u8,
+                            25,
+                            200,
+                        ]
+                    };
+                    data[at + 4..at + 8].copy_from_slice(&rgba);
+                }
+            }
+            let corner = Vector3::new(map.xs[0] - dx / 2.0, map.ys[0] - dy / 2.0, map.plane.z);
+            let field = |name: &str, offset: usize, kind: u8| json!({"name": name, "offset": offset, "type": kind});
+            out.push(Message {
+                topic: map_topic(&map.plane.name, &o.name),
+                schema: "foxglove.Grid",
+                log_time_ns: ns,
+                body: json!({
+                    "timestamp": time(ns),
+                    "frame_id": "world",
+                    "pose": pose(&Pose::from_parts(corner.into(), Rotation3::identity())),
+                    "column_count": nx,
+                    "cell_size": {"x": dx, "y": dy},
+                    "row_stride": nx * STRIDE,
+                    "cell_stride": STRIDE,
+                    // FLOAT32 = 7, UINT8 = 1 (foxglove.NumericType).
+                    "fields": [
+                        field("i_av", 0, 7),
+                        field("red", 4, 1),
+                        field("green", 5, 1),
+                        field("blue", 6, 1),
+                        field("alpha", 7, 1),
+                    ],
+                    "data": base64::engine::general_purpose::STANDARD.encode(&data),
+                }),
+            });
+            let best = o.refined.as_ref().unwrap_or(&o.grid);
+            let at = Vector3::from(best.base);
+            let ball = Pose::from_parts(at.into(), Rotation3::identity());
+            marks["spheres"]
+                .as_array_mut()
+                .expect("a list")
+                .push(json!({
+                    "pose": pose(&ball), "size": vec3(&Vector3::repeat(0.05)),
+                    "color": colour(0.1, 0.4, 1.0, 1.0),
+                }));
+            let label = Pose::from_parts(
+                (at + Vector3::new(0.0, 0.0, 0.08)).into(),
+                Rotation3::identity(),
+            );
+            marks["texts"].as_array_mut().expect("a list").push(json!({
+                "pose": pose(&label), "billboard": true, "font_size": 14.0,
+                "scale_invariant": true, "color": colour(1.0, 1.0, 1.0, 1.0),
+                "text": format!("plane {} {}: I_av {:.4} at ({:.3}, {:.3}, {:.3})",
+                    map.plane.name, o.name, best.value, at.x, at.y, at.z),
+            }));
+        }
+    }
+    out.push(Message {
+        topic: TOPIC_OPTIMA.into(),
+        schema: "foxglove.SceneUpdate",
+        log_time_ns: ns,
+        body: json!({"deletions": [], "entities": [marks]}),
+    });
+    out
 }

@@ -307,7 +307,13 @@ fn simulate_cohort(
         Some(m) => vec![m],
         None => vec![Mode::Easy, Mode::Medium, Mode::Hard],
     };
-    let log = log_options(args, 5)?;
+    if args.scene.draws_a_scene() {
+        return Err(CliError::input(
+            "--robot/--base/--scenario/--scene-every: a cohort's logs carry the session channels only; draw one subject's session in 3-D without --cohort",
+        ));
+    }
+    let start_ns = args.scene.start_ns(session_scene::now_ns)?;
+    let log = log_options(args, 5)?.start_time_ns(start_ns);
     let pool = crate::threads::pool(args.threads)?;
     let staging = match &args.out {
         Some(dir) => Some(OutputDir::create(dir)?),

@@ -452,14 +452,21 @@ fn write_outputs(
             .collision_spec()
             .map_err(|e| CliError::input(e.to_string()))?;
         let (body, furniture) = crate::commands::scene::station_props(&spec, &base);
-        let (bytes, _) = crate::commands::scene::scene_mcap(
-            problem.station,
-            &base,
-            &body,
-            &furniture,
-            manipulability::EllipsoidKind::Velocity,
-            crate::commands::scene::now_ns()?,
-        )?;
+        let start_ns = crate::commands::scene::now_ns()?;
+        // The I_av maps of every plane, with their optima marked, then the station.
+        let mut messages = optimiser::scene::map_grids(results, start_ns);
+        messages.extend(
+            optimiser::scene::station_scene(
+                problem.station,
+                &base,
+                &body,
+                &furniture,
+                manipulability::EllipsoidKind::Velocity,
+                start_ns,
+            )
+            .map_err(|e| CliError::input(e.to_string()))?,
+        );
+        let bytes = crate::commands::scene::messages_mcap(&messages)?;
         out.write("station.mcap", &bytes)?;
     }
     for p in results {

@@ -9,10 +9,6 @@ use optimiser::collision::ObstacleFrame;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// The Foxglove schemas the messages follow (vendored, MIT: schemas/foxglove/README.md).
-const FRAME_TRANSFORMS: &str = exercise::foxglove::FRAME_TRANSFORMS;
-const SCENE_UPDATE: &str = exercise::foxglove::SCENE_UPDATE;
-
 /// Options of `scene`.
 #[derive(Debug, Args)]
 pub(crate) struct SceneArgs {
@@ -138,6 +134,24 @@ pub(crate) fn scene_mcap(
 ) -> CliResult<(Vec<u8>, usize)> {
     let messages = optimiser::scene::station_scene(station, base, body, furniture, kind, start_ns)
         .map_err(|e| CliError::input(e.to_string()))?;
+    Ok((messages_mcap(&messages)?, messages.len()))
+}
+
+/// The vendored Foxglove schema of a message's schema name.
+fn schema_text(name: &str) -> CliResult<&'static str> {
+    match name {
+        "foxglove.FrameTransforms" => Ok(exercise::foxglove::FRAME_TRANSFORMS),
+        "foxglove.SceneUpdate" => Ok(exercise::foxglove::SCENE_UPDATE),
+        "foxglove.Grid" => Ok(exercise::foxglove::GRID),
+        other => Err(CliError::failure(format!(
+            "scene: no schema for message type {other}"
+        ))),
+    }
+}
+
+/// Messages as an MCAP file in memory: one channel per topic, each with the vendored schema
+/// of its messages' type (a schema stored once).
+pub(crate) fn messages_mcap(messages: &[optimiser::scene::Message]) -> CliResult<Vec<u8>> {
     let fail = |e: mcap::McapError| CliError::failure(format!("scene: cannot write MCAP: {e}"));
     let mut w = mcap::WriteOptions::new()
         .compression(Some(mcap::Compression::Zstd))
@@ -146,33 +160,33 @@ pub(crate) fn scene_mcap(
         .library(concat!("rehab-layout scene ", env!("CARGO_PKG_VERSION")))
         .create(std::io::Cursor::new(Vec::new()))
         .map_err(fail)?;
-    let mut channels = BTreeMap::new();
-    for (topic, name, schema) in [
-        (
-            optimiser::scene::TOPIC_TF,
-            "foxglove.FrameTransforms",
-            FRAME_TRANSFORMS,
-        ),
-        (
-            optimiser::scene::TOPIC_SCENE,
-            "foxglove.SceneUpdate",
-            SCENE_UPDATE,
-        ),
-    ] {
-        let sid = w
-            .add_schema(name, "jsonschema", schema.as_bytes())
-            .map_err(fail)?;
+    let mut schemas: BTreeMap<&str, u16> = BTreeMap::new();
+    let mut channels: BTreeMap<&str, u16> = BTreeMap::new();
+    for m in messages {
+        if channels.contains_key(m.topic.as_str()) {
+            continue;
+        }
+        let sid = match schemas.get(m.schema) {
+            Some(id) => *id,
+            None => {
+                let id = w
+                    .add_schema(m.schema, "jsonschema", schema_text(m.schema)?.as_bytes())
+                    .map_err(fail)?;
+                schemas.insert(m.schema, id);
+                id
+            }
+        };
         let cid = w
-            .add_channel(sid, topic, "json", &BTreeMap::new())
+            .add_channel(sid, &m.topic, "json", &BTreeMap::new())
             .map_err(fail)?;
-        channels.insert(topic, cid);
+        channels.insert(&m.topic, cid);
     }
     for (seq, m) in messages.iter().enumerate() {
         crate::finite::check(&m.body)
             .map_err(|p| CliError::failure(format!("{}: a non-finite number at {p}", m.topic)))?;
         let data = serde_json::to_vec(&m.body).map_err(|e| CliError::failure(e.to_string()))?;
         let header = mcap::records::MessageHeader {
-            channel_id: channels[m.topic],
+            channel_id: channels[m.topic.as_str()],
             sequence: u32::try_from(seq).unwrap_or(u32::MAX),
             log_time: m.log_time_ns,
             publish_time: m.log_time_ns,
@@ -180,7 +194,7 @@ pub(crate) fn scene_mcap(
         w.write_to_known_channel(&header, &data).map_err(fail)?;
     }
     w.finish().map_err(fail)?;
-    Ok((w.into_inner().into_inner(), messages.len()))
+    Ok(w.into_inner().into_inner())
 }
 
 /// The SVG drawing of pose `label`.

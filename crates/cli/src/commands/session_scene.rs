@@ -45,6 +45,14 @@ impl SessionSceneArgs {
         }
     }
 
+    /// Whether an option of the scene itself was given (robot, station, rate).
+    pub(crate) fn draws_a_scene(&self) -> bool {
+        self.robot.is_some()
+            || self.base.is_some()
+            || self.scenario.is_some()
+            || self.scene_every.is_some()
+    }
+
     /// The scene to draw (none with `--no-scene`), its entities stamped `start_ns`.
     pub(crate) fn scene(
         &self,
