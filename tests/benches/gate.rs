@@ -1,0 +1,169 @@
+#![allow(missing_docs)] // gungraun's macros generate undocumented items
+//! The performance gate: instruction counts (Valgrind's callgrind, through gungraun) of the hot
+//! paths — FK, Jacobian, the UR closed-form IK, one station evaluation, a simulated session —
+//! each held under its committed baseline (`benches/gate-baseline.toml`) plus a tolerance.
+//!
+//! Instruction counts do not move with the machine's load (wall-clock benchmarks on a 2-core CI
+//! machine vary by ±15–20 %), so a limit of a few per cent holds. Run with
+//! `scripts/perf-gate.sh` (installs Valgrind and gungraun-runner when missing); a count above
+//! its limit makes the run exit with code 3. After a change that is meant to cost more (or
+//! less), `scripts/perf-gate.sh --update` rewrites the baseline: say why in the commit.
+//! docs/performance.md shows how to add a gate for your own station checks.
+
+use exercise::session::{simulate, NullSink};
+use exercise::subject::SubjectParams;
+use exercise::ExerciseConfig;
+use gungraun::{
+    library_benchmark, library_benchmark_group, main, Callgrind, EventKind, LibraryBenchmarkConfig,
+};
+use kinematics::ik::ur::UrSolver;
+use kinematics::{preset, Chain, Matrix6xX, Pose};
+use optimiser::layout::Scenario;
+use optimiser::station::{IkPolicy, Station};
+use std::hint::black_box;
+
+/// The committed baselines, `name = instructions`, and the tolerance.
+const BASELINE: &str = include_str!("gate-baseline.toml");
+
+#[derive(serde::Deserialize)]
+struct Baseline {
+    /// Allowed rise over a baseline, per cent.
+    tolerance_percent: f64,
+    /// Instructions per benchmark.
+    instructions: std::collections::BTreeMap<String, u64>,
+}
+
+/// The configuration of benchmark `name`: a hard limit on its instructions at the baseline
+/// plus the tolerance (no limit for a benchmark not in the baseline yet).
+fn limit(name: &str) -> LibraryBenchmarkConfig {
+    let b: Baseline = toml::from_str(BASELINE).expect("benches/gate-baseline.toml parses");
+    let mut config = LibraryBenchmarkConfig::default();
+    if let Some(&n) = b.instructions.get(name) {
+        let max = (n as f64 * (1.0 + b.tolerance_percent / 100.0)).ceil() as u64;
+        config.tool(Callgrind::default().hard_limits([(EventKind::Ir, max)]));
+    }
+    config
+}
+
+const Q_UR: [f64; 6] = [0.3, -1.2, 1.4, -0.9, 1.1, 0.4];
+const Q_PANDA: [f64; 7] = [0.2, -0.4, 0.3, -2.0, 0.1, 1.8, 0.5];
+
+/// Setups hand the benchmarks `'static` references (leaked: the process is one-shot), so that
+/// no drop of a chain or station is counted with the call measured.
+fn leak<T>(value: T) -> &'static T {
+    Box::leak(Box::new(value))
+}
+
+fn robot(name: &str) -> &'static Chain {
+    leak(preset::load(name).expect("a preset"))
+}
+
+#[library_benchmark(config = limit("fk_ur5e"))]
+#[bench::q(args = ("ur5e"), setup = robot)]
+fn fk_ur5e(chain: &Chain) -> Pose {
+    black_box(chain.fk(black_box(&Q_UR)).unwrap())
+}
+
+#[library_benchmark(config = limit("fk_panda"))]
+#[bench::q(args = ("panda"), setup = robot)]
+fn fk_panda(chain: &Chain) -> Pose {
+    black_box(chain.fk(black_box(&Q_PANDA)).unwrap())
+}
+
+fn with_jacobian(name: &str) -> (&'static Chain, &'static mut Matrix6xX) {
+    let chain = robot(name);
+    let j = Box::leak(Box::new(Matrix6xX::zeros(chain.dof())));
+    (chain, j)
+}
+
+#[library_benchmark(config = limit("jacobian_ur5e"))]
+#[bench::q(args = ("ur5e"), setup = with_jacobian)]
+fn jacobian_ur5e((chain, j): (&Chain, &mut Matrix6xX)) -> Pose {
+    black_box(chain.jacobian_into(black_box(&Q_UR), j).unwrap())
+}
+
+#[library_benchmark(config = limit("jacobian_panda"))]
+#[bench::q(args = ("panda"), setup = with_jacobian)]
+fn jacobian_panda((chain, j): (&Chain, &mut Matrix6xX)) -> Pose {
+    black_box(chain.jacobian_into(black_box(&Q_PANDA), j).unwrap())
+}
+
+fn ur_problem() -> (&'static UrSolver, Pose) {
+    let chain = robot("ur5e");
+    let target = chain.fk(&Q_UR).unwrap();
+    (leak(UrSolver::new(chain).unwrap()), target)
+}
+
+#[library_benchmark(config = limit("ur_ik_all_branches"))]
+#[bench::q(setup = ur_problem)]
+fn ur_ik_all_branches((solver, target): (&UrSolver, Pose)) -> kinematics::ik::ur::UrIkResult {
+    black_box(solver.solve(black_box(&target)))
+}
+
+/// The thesis station (patient IK solved in setup), one policy.
+fn station(policy: IkPolicy) -> &'static Station {
+    let mut scenario = Scenario::thesis();
+    scenario.station.ik_policy = policy;
+    leak(scenario.station().expect("the thesis station"))
+}
+
+#[library_benchmark(config = limit("station_evaluation_seeded"))]
+#[bench::thesis_base(args = (IkPolicy::Seeded), setup = station)]
+fn station_evaluation_seeded(s: &Station) -> f64 {
+    let base = kinematics::Vector3::new(-0.2, 1.1, 0.0);
+    black_box(s.scores(black_box(&base)).unwrap().velocity)
+}
+
+#[library_benchmark(config = limit("station_evaluation_best"))]
+#[bench::thesis_base(args = (IkPolicy::Best), setup = station)]
+fn station_evaluation_best(s: &Station) -> f64 {
+    let base = kinematics::Vector3::new(-0.2, 1.1, 0.0);
+    black_box(s.scores(black_box(&base)).unwrap().velocity)
+}
+
+fn one_repetition() -> (ExerciseConfig, SubjectParams) {
+    let cfg = ExerciseConfig {
+        repetitions: 1,
+        ..ExerciseConfig::default()
+    };
+    (cfg, SubjectParams::patient())
+}
+
+#[library_benchmark(config = limit("session_one_repetition"))]
+#[bench::patient(setup = one_repetition)]
+fn session_one_repetition((cfg, subject): (ExerciseConfig, SubjectParams)) -> u64 {
+    black_box(simulate(&cfg, &subject, 1, &mut NullSink).unwrap().steps)
+}
+
+#[library_benchmark(config = limit("session_one_repetition_logged"))]
+#[bench::patient(setup = one_repetition)]
+fn session_one_repetition_logged((cfg, subject): (ExerciseConfig, SubjectParams)) -> usize {
+    let mut sink = exercise::log::McapSink::new(
+        std::io::Cursor::new(Vec::with_capacity(1 << 20)),
+        exercise::log::LogOptions::default(),
+    )
+    .unwrap();
+    simulate(&cfg, &subject, 1, &mut sink).unwrap();
+    black_box(sink.finish().unwrap().into_inner().len())
+}
+
+library_benchmark_group!(
+    name = kinematics_group;
+    benchmarks = fk_ur5e, fk_panda, jacobian_ur5e, jacobian_panda, ur_ik_all_branches
+);
+
+library_benchmark_group!(
+    name = station_group;
+    benchmarks = station_evaluation_seeded, station_evaluation_best
+);
+
+library_benchmark_group!(
+    name = session_group;
+    benchmarks = session_one_repetition, session_one_repetition_logged
+);
+
+main!(
+    library_benchmark_groups = kinematics_group,
+    station_group,
+    session_group
+);
