@@ -535,6 +535,8 @@ fn simulate_then_report_reads_the_log_back() {
         "2",
         "--seed",
         "4",
+        "--start-time",
+        "1765000000",
         "--out",
         log.to_str().unwrap(),
     ]);
@@ -562,7 +564,7 @@ fn simulate_then_report_reads_the_log_back() {
         }
         assert!(r["robot_force_max_n"].as_f64().unwrap() <= 50.0 + 1e-9);
     }
-    // Same seed, same bytes.
+    // Same seed and start, same bytes.
     let log2 = dir.join("s2.mcap");
     run(&[
         "simulate",
@@ -574,6 +576,8 @@ fn simulate_then_report_reads_the_log_back() {
         "2",
         "--seed",
         "4",
+        "--start-time",
+        "1765000000",
         "--out",
         log2.to_str().unwrap(),
     ]);

@@ -33,6 +33,95 @@ pub struct Chain {
     dh: Option<DhTable>,
     /// Collision solids attached to the link frames (empty unless set).
     geometry: Vec<LinkSolid>,
+    /// How each joint's origin and motion are applied ([`OriginStep`], [`Motion`]; derived
+    /// from `joints`).
+    steps: Vec<(OriginStep, Motion)>,
+}
+
+/// How a joint moves, decided once per chain rather than once per FK.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Motion {
+    /// Revolute about its local z axis (every DH joint): two columns turn by one sine/cosine.
+    AboutZ,
+    /// Revolute about another axis.
+    Revolute,
+    /// Prismatic along its axis.
+    Prismatic,
+}
+
+impl Motion {
+    fn of(j: &Joint) -> Self {
+        let a = j.axis;
+        match j.kind {
+            JointKind::Revolute if a.x == 0.0 && a.y == 0.0 && a.z == 1.0 => Motion::AboutZ,
+            JointKind::Revolute => Motion::Revolute,
+            JointKind::Prismatic => Motion::Prismatic,
+        }
+    }
+}
+
+/// The sines and cosines of a walk along the chain are computed this many joints at a time,
+/// ahead of the matrix products: no pose is spilled around a call in the products' loop.
+const SINCOS_BATCH: usize = 8;
+
+fn steps_of(joints: &[Joint]) -> Vec<(OriginStep, Motion)> {
+    joints
+        .iter()
+        .map(|j| (OriginStep::of(&j.origin), Motion::of(j)))
+        .collect()
+}
+
+/// How a joint's fixed origin transform is applied in the FK loop: a rotation about x (every
+/// DH origin: `Rx(α)` with its translation) costs 12 flops for the rotation instead of a full
+/// 3 × 3 product; any other origin takes the general product. Derived from the joints, never
+/// set on its own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum OriginStep {
+    /// The origin's rotation is `Rx` with these `cos α`, `sin α` (its first row and column are
+    /// exactly `e_x`).
+    AboutX { c: f64, s: f64 },
+    /// A general origin.
+    General,
+}
+
+impl OriginStep {
+    fn of(origin: &Pose) -> Self {
+        let m = origin.rotation.matrix();
+        let about_x = m[(0, 0)] == 1.0
+            && m[(1, 0)] == 0.0
+            && m[(2, 0)] == 0.0
+            && m[(0, 1)] == 0.0
+            && m[(0, 2)] == 0.0
+            && m[(1, 1)] == m[(2, 2)]
+            && m[(2, 1)] == -m[(1, 2)];
+        if about_x {
+            OriginStep::AboutX {
+                c: m[(1, 1)],
+                s: m[(2, 1)],
+            }
+        } else {
+            OriginStep::General
+        }
+    }
+}
+
+/// `t ← t · origin`, through `step` (see [`OriginStep`]).
+#[inline(always)]
+fn apply_origin(t: &mut Pose, origin: &Pose, step: OriginStep) {
+    match step {
+        OriginStep::AboutX { c, s } => {
+            let o = origin.translation.vector;
+            let m = t.rotation.matrix_mut_unchecked();
+            let p = &mut t.translation.vector;
+            for r in 0..3 {
+                let (x, y, z) = (m[(r, 0)], m[(r, 1)], m[(r, 2)]);
+                p[r] += x * o.x + y * o.y + z * o.z;
+                m[(r, 1)] = y * c + z * s;
+                m[(r, 2)] = z * c - y * s;
+            }
+        }
+        OriginStep::General => *t *= *origin,
+    }
 }
 
 impl Chain {
@@ -78,6 +167,7 @@ impl Chain {
             tool: Pose::identity(),
             tip: flange,
             root: joints[0].origin,
+            steps: steps_of(&joints),
             joints,
             dh: None,
             geometry: Vec::new(),
@@ -281,13 +371,46 @@ impl Chain {
     /// The loop of [`Chain::fk`], for a `q` whose length has been checked.
     #[inline]
     fn end_pose(&self, q: &[f64]) -> Pose {
+        self.walk(q, |_, _| {}, |_, _| {}) * self.tip
+    }
+
+    /// Walks the chain for a `q` whose length has been checked: for each joint `i`, its frame
+    /// before its motion (`base · origin_1 · motion_1 ⋯ origin_i`: the joint's axis frame) goes
+    /// to `at_axis(i, ·)`, the frame after it to `moved(i, ·)`; returns the last moved frame.
+    ///
+    /// The sines and cosines are taken [`SINCOS_BATCH`] joints at a time before the products
+    /// (`libm::sincos`: one argument reduction for both).
+    #[inline(always)]
+    fn walk(
+        &self,
+        q: &[f64],
+        mut at_axis: impl FnMut(usize, &Pose),
+        mut moved: impl FnMut(usize, &Pose),
+    ) -> Pose {
+        let n = q.len();
         let mut t = self.root;
-        turn(&mut t, &self.joints[0], q[0]);
-        for (j, &v) in self.joints[1..].iter().zip(&q[1..]) {
-            t *= j.origin;
-            turn(&mut t, j, v);
+        let mut start = 0;
+        while start < n {
+            let end = (start + SINCOS_BATCH).min(n);
+            let mut sc = [(0.0, 1.0); SINCOS_BATCH];
+            for i in start..end {
+                if self.steps[i].1 == Motion::AboutZ {
+                    sc[i - start] = libm::sincos(q[i] + self.joints[i].offset);
+                }
+            }
+            for i in start..end {
+                let (origin, motion) = self.steps[i];
+                let j = &self.joints[i];
+                if i > 0 {
+                    apply_origin(&mut t, &j.origin, origin);
+                }
+                at_axis(i, &t);
+                apply_motion(&mut t, j, motion, sc[i - start], q[i]);
+                moved(i, &t);
+            }
+            start = end;
         }
-        t * self.tip
+        t
     }
 
     /// Every frame along the chain, for drawing and collision checks.
@@ -300,14 +423,9 @@ impl Chain {
     pub fn link_frames(&self, q: &[f64]) -> Result<Vec<Pose>> {
         self.check_len(q)?;
         let mut frames = Vec::with_capacity(self.joints.len() + 2);
-        let mut t = self.base;
-        frames.push(t);
-        for (j, &v) in self.joints.iter().zip(q) {
-            t *= j.origin;
-            turn(&mut t, j, v);
-            frames.push(t);
-        }
-        frames.push(t * self.tip);
+        frames.push(self.base);
+        let last = self.walk(q, |_, _| {}, |_, t| frames.push(*t));
+        frames.push(last * self.tip);
         Ok(frames)
     }
 
@@ -340,17 +458,18 @@ impl Chain {
                 got: out.ncols(),
             });
         }
-        let mut t = self.base;
-        for (i, (j, &v)) in self.joints.iter().zip(q).enumerate() {
-            t *= j.origin;
-            let z = t.rotation * j.axis.into_inner();
-            let p = t.translation.vector;
-            // Store axis (angular rows) and joint origin (linear rows); fixed up below.
-            out.fixed_view_mut::<3, 1>(0, i).copy_from(&p);
-            out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
-            turn(&mut t, j, v);
-        }
-        let end = t * self.tip;
+        let last = self.walk(
+            q,
+            |i, t| {
+                let z = t.rotation * self.joints[i].axis.into_inner();
+                let p = t.translation.vector;
+                // Store axis (angular rows) and joint origin (linear rows); fixed up below.
+                out.fixed_view_mut::<3, 1>(0, i).copy_from(&p);
+                out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
+            },
+            |_, _| {},
+        );
+        let end = last * self.tip;
         let pe = end.translation.vector;
         for (i, j) in self.joints.iter().enumerate() {
             let z = Vector3::new(out[(3, i)], out[(4, i)], out[(5, i)]);
@@ -407,6 +526,7 @@ impl Chain {
         Chain {
             name: self.name.clone(),
             root: base * joints[0].origin,
+            steps: steps_of(&joints),
             joints,
             flange,
             base,
@@ -462,17 +582,15 @@ impl Chain {
     }
 }
 
-/// Applies joint `j`'s motion for value `v` to `t` in place: `t ← t · motion(v + offset)`.
+/// Applies joint `j`'s motion for value `v` to `t` in place: `t ← t · motion(v + offset)`,
+/// `sc` the sine and cosine of `v + offset` for an [`Motion::AboutZ`] joint.
 ///
 /// A revolute joint about its local z axis (every DH joint) turns two columns of the rotation
-/// matrix (12 flops and one `sin_cos`) instead of a full matrix product.
+/// matrix (12 flops) instead of a full matrix product.
 #[inline(always)]
-fn turn(t: &mut Pose, j: &Joint, v: f64) {
-    let a = v + j.offset;
-    let axis = j.axis;
-    match j.kind {
-        JointKind::Revolute if axis.x == 0.0 && axis.y == 0.0 && axis.z == 1.0 => {
-            let (s, c) = a.sin_cos();
+fn apply_motion(t: &mut Pose, j: &Joint, motion: Motion, (s, c): (f64, f64), v: f64) {
+    match motion {
+        Motion::AboutZ => {
             let m = t.rotation.matrix_mut_unchecked();
             for r in 0..3 {
                 let (x, y) = (m[(r, 0)], m[(r, 1)]);
@@ -480,8 +598,10 @@ fn turn(t: &mut Pose, j: &Joint, v: f64) {
                 m[(r, 1)] = c * y - s * x;
             }
         }
-        JointKind::Revolute => t.rotation *= Rotation3::from_axis_angle(&axis, a),
-        JointKind::Prismatic => t.translation.vector += t.rotation * (axis.into_inner() * a),
+        Motion::Revolute => t.rotation *= Rotation3::from_axis_angle(&j.axis, v + j.offset),
+        Motion::Prismatic => {
+            t.translation.vector += t.rotation * (j.axis.into_inner() * (v + j.offset));
+        }
     }
 }
 

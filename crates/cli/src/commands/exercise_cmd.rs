@@ -33,7 +33,7 @@ pub(crate) struct SimulateArgs {
     /// Target point P_f X,Y,Z (m).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     target: Option<String>,
-    /// Random seed (the same seed gives the same log, byte for byte).
+    /// Random seed (the same seed and --start-time give the same log, byte for byte).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Exercise configuration (TOML; every field optional, see data/exercise/README.md).
