@@ -100,25 +100,35 @@ fn ur_ik_all_branches((solver, target): (&UrSolver, Pose)) -> kinematics::ik::ur
     black_box(solver.solve(black_box(&target)))
 }
 
-/// The thesis station (patient IK solved in setup), one policy.
-fn station(policy: IkPolicy) -> &'static Station {
+/// The thesis station (patient IK solved in setup), one policy, and a one-thread rayon pool
+/// made of the calling thread: the evaluation's parallel loops then run where callgrind counts
+/// (it counts the benchmark function's own thread).
+fn station(policy: IkPolicy) -> (&'static Station, &'static rayon::ThreadPool) {
     let mut scenario = Scenario::thesis();
     scenario.station.ik_policy = policy;
-    leak(scenario.station().expect("the thesis station"))
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .use_current_thread()
+        .build()
+        .expect("a one-thread pool");
+    (
+        leak(scenario.station().expect("the thesis station")),
+        leak(pool),
+    )
 }
 
 #[library_benchmark(config = limit("station_evaluation_seeded"))]
 #[bench::thesis_base(args = (IkPolicy::Seeded), setup = station)]
-fn station_evaluation_seeded(s: &Station) -> f64 {
+fn station_evaluation_seeded((s, pool): (&Station, &rayon::ThreadPool)) -> f64 {
     let base = kinematics::Vector3::new(-0.2, 1.1, 0.0);
-    black_box(s.scores(black_box(&base)).unwrap().velocity)
+    pool.install(|| black_box(s.scores(black_box(&base)).unwrap().velocity))
 }
 
 #[library_benchmark(config = limit("station_evaluation_best"))]
 #[bench::thesis_base(args = (IkPolicy::Best), setup = station)]
-fn station_evaluation_best(s: &Station) -> f64 {
+fn station_evaluation_best((s, pool): (&Station, &rayon::ThreadPool)) -> f64 {
     let base = kinematics::Vector3::new(-0.2, 1.1, 0.0);
-    black_box(s.scores(black_box(&base)).unwrap().velocity)
+    pool.install(|| black_box(s.scores(black_box(&base)).unwrap().velocity))
 }
 
 fn one_repetition() -> (ExerciseConfig, SubjectParams) {

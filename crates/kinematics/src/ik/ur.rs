@@ -138,6 +138,10 @@ pub struct UrSolver {
     s1: f64,
     s4: f64,
     s5: f64,
+    /// `(sin α, cos α)` of each row, exact (α is a multiple of 90°).
+    alpha_sc: [(f64, f64); 6],
+    /// `(sin, cos)` of joint 5's offset (for the wrist label).
+    offset5_sc: (f64, f64),
 }
 
 impl UrSolver {
@@ -189,13 +193,18 @@ impl UrSolver {
             s1: sign(rows[0].alpha),
             s4: sign(rows[3].alpha),
             s5: sign(rows[4].alpha),
+            alpha_sc: rows.map(|r| (r.alpha.sin().round(), r.alpha.cos().round())),
+            offset5_sc: rows[4].offset.sin_cos(),
         })
     }
 
     /// Every solution for a target tool pose in the world frame.
     ///
     /// # Performance
-    /// About thirty trigonometric calls and one allocation (the solution list).
+    /// About 25 inverse-trigonometric calls (`atan2`, `asin`, `acos`, one per angle found);
+    /// every sine and cosine follows from those by identities (`sin(acos c) = √((1−c)(1+c))`,
+    /// angle sums; a `sin_cos` only for a singular wrist's offset). One allocation (the
+    /// solution list).
     pub fn solve(&self, target: &Pose) -> UrIkResult {
         let t = self.base_inv * target * self.tip_inv;
         let r = t.rotation;
@@ -216,26 +225,41 @@ impl UrSolver {
         let p5 = p - z6 * d6;
         let rxy = p5.x.hypot(p5.y);
         let psi = p5.y.atan2(p5.x);
-        let theta1s: [f64; 2] = if rxy < 1e-12 && big_d.abs() < 1e-12 {
+        // Each shoulder solution with its sine, cosine and cos(θ1 − ψ) (the shoulder label).
+        let shoulders: [(f64, f64, f64, f64); 2] = if rxy < 1e-12 && big_d.abs() < 1e-12 {
             out.shoulder_singular = true;
-            [0.0, std::f64::consts::PI]
+            let side = |t: f64| (t - psi).cos();
+            [
+                (0.0, 0.0, 1.0, side(0.0)),
+                (std::f64::consts::PI, 0.0, -1.0, side(std::f64::consts::PI)),
+            ]
         } else {
             let ratio = self.s1 * big_d / rxy;
             if ratio.abs() > 1.0 + 1e-12 {
                 out.unreachable = Some(Unreachable::InsideShoulderCylinder);
                 return out;
             }
-            let asn = ratio.clamp(-1.0, 1.0).asin();
-            [psi + asn, psi + std::f64::consts::PI - asn]
+            let ratio = ratio.clamp(-1.0, 1.0);
+            let asn = ratio.asin();
+            let (sp, cp) = (p5.y / rxy, p5.x / rxy);
+            let (sa, ca) = (ratio, sin_of_acos(ratio));
+            // θ1 = ψ + asn and ψ + π − asn, by the angle-sum identities.
+            [
+                (psi + asn, sp * ca + cp * sa, cp * ca - sp * sa, ca),
+                (
+                    psi + std::f64::consts::PI - asn,
+                    cp * sa - sp * ca,
+                    -(cp * ca + sp * sa),
+                    -ca,
+                ),
+            ]
         };
         let mut wrist_failed = 0;
-        for theta1 in theta1s {
-            let (st1, ct1) = theta1.sin_cos();
+        for (theta1, st1, ct1, cos_from_psi) in shoulders {
             let z1 = Vector3::new(self.s1 * st1, -self.s1 * ct1, 0.0);
             let shoulder = {
-                let side = self.s1
-                    * (if big_d == 0.0 { 1.0 } else { big_d.signum() })
-                    * (theta1 - psi).cos();
+                let side =
+                    self.s1 * (if big_d == 0.0 { 1.0 } else { big_d.signum() }) * cos_from_psi;
                 if side >= 0.0 {
                     Shoulder::Right
                 } else {
@@ -248,40 +272,55 @@ impl UrSolver {
                 wrist_failed += 1;
                 continue;
             }
-            let a5 = c5.clamp(-1.0, 1.0).acos();
+            let c5 = c5.clamp(-1.0, 1.0);
+            let a5 = c5.acos();
+            let s5_abs = sin_of_acos(c5);
             // R6ᵀ z1, the shoulder axis seen from the tool.
             let w = r.transpose() * z1;
-            let a1_inv = dh_standard(r1, theta1).inverse();
-            for theta5 in [a5, -a5] {
-                let s5v = theta5.sin();
+            let a1_inv = dh_standard(r1, (st1, ct1), self.alpha_sc[0]).inverse();
+            for (theta5, s5v) in [(a5, s5_abs), (-a5, -s5_abs)] {
                 let singular = s5v.abs() < WRIST_SINGULAR_EPS;
-                let theta6 = if singular {
-                    r6.offset
+                let (theta6, sc6) = if singular {
+                    (r6.offset, r6.offset.sin_cos())
                 } else {
                     let sg = s5v.signum();
-                    (-self.s4 * w.y * sg).atan2(self.s4 * w.x * sg)
+                    let (y, x) = (-self.s4 * w.y * sg, self.s4 * w.x * sg);
+                    let h = (x * x + y * y).sqrt();
+                    (y.atan2(x), (y / h, x / h))
                 };
-                let a56 = dh_standard(r5, theta5) * dh_standard(r6, theta6);
+                let a56 = dh_standard(r5, (s5v, c5), self.alpha_sc[4])
+                    * dh_standard(r6, sc6, self.alpha_sc[5]);
                 let t14 = a1_inv * t * a56.inverse();
                 let (px, py) = (t14.translation.x, t14.translation.y);
                 let c3 = (px * px + py * py - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
                 if c3.abs() > 1.0 + 1e-12 {
                     continue;
                 }
-                let a3v = c3.clamp(-1.0, 1.0).acos();
+                let c3 = c3.clamp(-1.0, 1.0);
+                let a3v = c3.acos();
+                let s3_abs = sin_of_acos(c3);
                 let r14 = t14.rotation;
                 let theta234 = r14[(1, 0)].atan2(r14[(0, 0)]);
-                for theta3 in [a3v, -a3v] {
-                    let (s3, c3v) = theta3.sin_cos();
-                    // θ2 = atan2(py, px) − atan2(a3 s3, a2 + a3 c3), and its cosine and sine
-                    // from the two directions, for the elbow label.
-                    let (vx, vy) = (a2 + a3 * c3v, a3 * s3);
-                    let theta2 = py.atan2(px) - vy.atan2(vx);
-                    let (nu, nv) = ((px * px + py * py).sqrt(), (vx * vx + vy * vy).sqrt());
-                    let (c2, s2) = (
-                        (px * vx + py * vy) / (nu * nv),
-                        (py * vx - px * vy) / (nu * nv),
-                    );
+                let wrist_sine = {
+                    // sin(θ5 − offset5): the sign of the wrist joint's value.
+                    let (so, co) = self.offset5_sc;
+                    s5v * co - c5 * so
+                };
+                let wrist = if wrist_sine >= 0.0 {
+                    Wrist::NoFlip
+                } else {
+                    Wrist::Flip
+                };
+                let nu = (px * px + py * py).sqrt();
+                for (theta3, s3) in [(a3v, s3_abs), (-a3v, -s3_abs)] {
+                    // θ2 = atan2(py, px) − atan2(a3 s3, a2 + a3 c3): the angle from the
+                    // direction v = (a2 + a3 c3, a3 s3) to p, one atan2 of their cross and dot
+                    // products; its cosine and sine serve the elbow label.
+                    let (vx, vy) = (a2 + a3 * c3, a3 * s3);
+                    let (dot, cross) = (px * vx + py * vy, py * vx - px * vy);
+                    let theta2 = cross.atan2(dot);
+                    let nv = (vx * vx + vy * vy).sqrt();
+                    let (c2, s2) = (dot / (nu * nv), cross / (nu * nv));
                     let theta4 = theta234 - theta2 - theta3;
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
                     let mut q = [0.0; 6];
@@ -289,11 +328,6 @@ impl UrSolver {
                         q[i] = wrap_near(thetas[i] - self.rows[i].offset);
                     }
                     let elbow = elbow_label(c2, s2, a2, px, py, self.s1);
-                    let wrist = if q[4].sin() >= 0.0 {
-                        Wrist::NoFlip
-                    } else {
-                        Wrist::Flip
-                    };
                     out.solutions.push(UrSolution {
                         q,
                         branch: Branch {
@@ -338,13 +372,16 @@ fn wrap_near(a: f64) -> f64 {
     w
 }
 
-/// The standard-DH matrix `Rz(θ) Tz(d) Tx(a) Rx(α)` of a row for the full angle θ, written out
-/// (one `sin_cos` for θ; α is 0 or ±90° here, so its sine and cosine are read off exactly).
+/// `sin(acos c)` for `c` in [−1, 1]: `√((1 − c)(1 + c))`, accurate near `c = ±1` too.
 #[inline]
-fn dh_standard(row: &DhRow, theta: f64) -> Pose {
-    let (st, ct) = theta.sin_cos();
-    // α is a multiple of 90° (checked by `UrSolver::new`), so these are exact.
-    let (sa, ca) = (row.alpha.sin().round(), row.alpha.cos().round());
+fn sin_of_acos(c: f64) -> f64 {
+    ((1.0 - c) * (1.0 + c)).max(0.0).sqrt()
+}
+
+/// The standard-DH matrix `Rz(θ) Tz(d) Tx(a) Rx(α)` of a row for the full angle θ given its
+/// sine and cosine, written out (α is a multiple of 90° here, `(sin α, cos α)` exact).
+#[inline]
+fn dh_standard(row: &DhRow, (st, ct): (f64, f64), (sa, ca): (f64, f64)) -> Pose {
     let m = crate::Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca);
     Pose::from_parts(
         crate::Translation3::new(row.a * ct, row.a * st, row.d),
