@@ -73,6 +73,16 @@ fn validate_all(msgs: &[Msg]) {
     }
 }
 
+/// The ids of a SceneUpdate's entities.
+fn entity_ids(m: &Msg) -> Vec<&str> {
+    m.body["entities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["id"].as_str().unwrap())
+        .collect()
+}
+
 type Iso = Isometry3<f64>;
 
 fn vec3(v: &serde_json::Value) -> Vector3<f64> {
@@ -214,12 +224,7 @@ fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows
         .contains("hold → guided"));
     // The exercise is drawn once: line, cone, the robot's solids in its link frames.
     let first_scene = msgs.iter().find(|m| m.topic == "/scene").unwrap();
-    let ids: Vec<&str> = first_scene.body["entities"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e["id"].as_str().unwrap())
-        .collect();
+    let ids = entity_ids(first_scene);
     assert!(ids.contains(&"exercise/line") && ids.contains(&"robot/robot_link_3"));
     let line = first_scene.body["entities"]
         .as_array()
@@ -311,12 +316,7 @@ fn in_a_station_the_patients_hand_follows_the_handle() {
     // Position-only IK of the arm within its joint limits: the hand on the handle (1 mm).
     assert!(worst < 1e-3, "hand up to {worst} m from the handle");
     let first_scene = msgs.iter().find(|m| m.topic == "/scene").unwrap();
-    let ids: Vec<&str> = first_scene.body["entities"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e["id"].as_str().unwrap())
-        .collect();
+    let ids = entity_ids(first_scene);
     assert!(ids.contains(&"patient") && ids.contains(&"furniture"));
     let arm = msgs.iter().filter(|m| m.topic == "/scene").nth(5).unwrap();
     assert_eq!(arm.body["entities"][1]["id"], "patient/arm");
