@@ -53,22 +53,27 @@ const POSE_SCHEMA: &str = crate::foxglove::POSE_IN_FRAME;
 const VECTOR_SCHEMA: &str = concat!(
     r#"{"title":"rehab.Vector3Stamped","description":"A force on the handle (N) in the robot frame","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","frame_id":{"type":"string"},"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}},"required":["timestamp","frame_id","x","y","z"]}"#
+    r#","frame_id":{"type":"string","description":"always robot: the robot base frame"},"x":{"type":"number","description":"N"},"y":{"type":"number","description":"N"},"z":{"type":"number","description":"N"}},"required":["timestamp","frame_id","x","y","z"]}"#
 );
 const STATE_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseState","description":"The exercise's state at one control step","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","phase":{"type":"string","enum":["hold","guided","return","done"]},"repetition":{"type":"integer","minimum":1},"mode":{"type":"string","enum":["easy","medium","hard"]},"dist_m":{"type":"number","minimum":0},"d_m":{"type":"number","minimum":0},"k_n_per_m":{"type":"number","minimum":0},"f_parallel_n":{"type":"number"},"f_perp_n":{"type":"number","minimum":0},"saturated":{"type":"boolean"}},"required":["timestamp","phase","repetition","mode","dist_m","d_m","k_n_per_m","f_parallel_n","f_perp_n","saturated"]}"#
+    r#","phase":{"type":"string","enum":["hold","guided","return","done"],"description":"hold: the robot holds the handle at P_i until the patient pushes harder than the threshold; guided: the patient moves it under the force law; return: the robot brings it back to P_i; done: the last sample"},"#,
+    r#""repetition":{"type":"integer","minimum":1,"description":"1-based repetition"},"mode":{"type":"string","enum":["easy","medium","hard"],"description":"easy: the robot helps along r; medium: free along r; hard: it resists"},"#,
+    r#""dist_m":{"type":"number","minimum":0,"description":"distance of the handle from the line r (m), in every phase"},"d_m":{"type":"number","minimum":0,"description":"distance from P_f to the handle's projection on r (m), in every phase"},"#,
+    r#""k_n_per_m":{"type":"number","minimum":0,"description":"the cone's stiffness (N/m); 0 outside the guided phase"},"f_parallel_n":{"type":"number","description":"robot force along r after saturation (N, + towards P_f); 0 outside the guided phase"},"#,
+    r#""f_perp_n":{"type":"number","minimum":0,"description":"magnitude of the robot force towards r (N); 0 outside the guided phase"},"saturated":{"type":"boolean","description":"whether the robot's total force was capped at the saturation"}},"#,
+    r#""required":["timestamp","phase","repetition","mode","dist_m","d_m","k_n_per_m","f_parallel_n","f_perp_n","saturated"]}"#
 );
 const EVENT_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseEvent","description":"A phase transition","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","from":{"type":"string","enum":["hold","guided","return","done"]},"to":{"type":"string","enum":["hold","guided","return","done"]},"repetition":{"type":"integer","minimum":1}},"required":["timestamp","from","to","repetition"]}"#
+    r#","from":{"type":"string","enum":["hold","guided","return","done"],"description":"the phase left"},"to":{"type":"string","enum":["hold","guided","return","done"],"description":"the phase entered"},"repetition":{"type":"integer","minimum":1,"description":"the repetition the new phase belongs to"}},"required":["timestamp","from","to","repetition"]}"#
 );
 const CONFIG_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseConfig","description":"The exercise configuration, the subject and the seed, once at the start","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","config":{"type":"object"},"subject":{"type":"object"},"seed":{"type":"integer","minimum":0}},"required":["timestamp","config","subject","seed"]}"#
+    r#","config":{"type":"object","description":"the exercise configuration (data/exercise/README.md: every field, SI units)"},"subject":{"type":"object","description":"the simulated subject's parameters, or the recording's threshold"},"seed":{"type":"integer","minimum":0,"description":"the simulation's random seed (0 for a recording)"}},"required":["timestamp","config","subject","seed"]}"#
 );
 
 /// The schemas of the session channels, `(topic, schema name, JSON schema)`: Foxglove's own
