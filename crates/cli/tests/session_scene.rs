@@ -401,6 +401,39 @@ fn a_recordings_own_joints_drive_the_robot() {
     }
     // 4 s at 125 Hz, every 10th row: 50 scene steps (and the last row).
     assert!((50..=51).contains(&steps), "{steps}");
+    // Replayed on another robot, the recorded joints miss the recorded TCP: said in the
+    // output, on /robot/joints and once on /log.
+    let other = d.path().join("other.mcap");
+    let text = ok(&[
+        "import-rtde",
+        file.to_str().unwrap(),
+        "--start",
+        "0.4,-0.15,0.2",
+        "--target",
+        "0.4,0.15,0.2",
+        "--tare",
+        "none",
+        "--robot",
+        "ur10e",
+        "--start-time",
+        "1765000000",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(
+        text.contains("the recorded joints put the robot's tool"),
+        "{text}"
+    );
+    let msgs = messages(&other);
+    assert!(msgs
+        .iter()
+        .filter(|m| m.topic == "/robot/joints")
+        .all(|m| m.body["reached"] == false && m.body["residual_m"].as_f64().unwrap() > 0.01));
+    let warnings: Vec<&Msg> = msgs
+        .iter()
+        .filter(|m| m.topic == "/log" && m.body["level"] == 3)
+        .collect();
+    assert_eq!(warnings.len(), 1);
 }
 
 #[test]

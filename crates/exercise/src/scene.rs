@@ -58,6 +58,11 @@ pub const TOPIC_JOINTS: &str = "/robot/joints";
 /// Default: the 3-D channels every 10th control step (50 Hz at 500 Hz).
 pub const DEFAULT_SCENE_EVERY: u32 = 10;
 
+/// How far the robot's tool, at a recording's joints, may lie from the recorded TCP for the
+/// two to count as the same pose (m): beyond it the scene's robot (or its tool) is not the one
+/// that made the recording.
+pub const RECORDED_TCP_TOLERANCE_M: f64 = 1e-3;
+
 /// Arrow length per newton of force (m/N).
 pub const ARROW_M_PER_N: f64 = 0.01;
 
@@ -305,7 +310,8 @@ impl<W: Write + Seek> SceneSink<W> {
     }
 
     /// Scene steps at which the robot could not reach the handle pose (its joints then stay
-    /// where they were, and `/robot/joints` says `reached: false`).
+    /// where they were), or at which a recording's joints put its tool more than
+    /// [`RECORDED_TCP_TOLERANCE_M`] from the recorded TCP; `/robot/joints` says `reached: false`.
     pub fn unreached_steps(&self) -> u64 {
         self.unreached
     }
@@ -316,8 +322,10 @@ impl<W: Write + Seek> SceneSink<W> {
         if let Some(q) = s.joints {
             if q.len() == self.q.len() {
                 self.q.copy_from_slice(&q);
+                // The recorded joints reach the recorded TCP only for the robot (and tool) that
+                // made the recording: say so when they do not.
                 let at = self.tool_pose_error(s)?;
-                return Ok((true, at));
+                return Ok((at <= RECORDED_TCP_TOLERANCE_M, at));
             }
         }
         let rotation = self.tool_rotation(s);
@@ -427,10 +435,17 @@ impl<W: Write + Seek> SceneSink<W> {
             self.unreached += 1;
             if !self.warned {
                 self.warned = true;
-                let text = format!(
-                    "the robot cannot reach the handle at t = {:.3} s ({:.3}, {:.3}, {:.3}) m: its joints stay where they were",
-                    s.t, s.position.x, s.position.y, s.position.z
-                );
+                let text = if s.joints.is_some() {
+                    format!(
+                        "at t = {:.3} s the recorded joints put the robot's tool {residual:.4} m from the recorded TCP: is the scene's robot (and its tool) the one that made the recording?",
+                        s.t
+                    )
+                } else {
+                    format!(
+                        "the robot cannot reach the handle at t = {:.3} s ({:.3}, {:.3}, {:.3}) m: its joints stay where they were",
+                        s.t, s.position.x, s.position.y, s.position.z
+                    )
+                };
                 self.log(s.t, 3, &text)?;
             }
         } else {

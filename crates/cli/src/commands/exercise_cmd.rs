@@ -152,8 +152,17 @@ fn write_log<T>(
 }
 
 /// A line on the robot's reach in the scene, when it missed the handle.
-fn print_unreached(unreached: u64) {
-    if unreached > 0 {
+/// `recorded`: the rows carried the robot's joints.
+fn print_unreached(unreached: u64, recorded: bool) {
+    if unreached == 0 {
+        return;
+    }
+    if recorded {
+        println!(
+            "3-D scene: at {unreached} scene step(s) the recorded joints put the robot's tool more than {} m from the recorded TCP (/robot/joints says reached: false): give the --robot that made the recording",
+            exercise::scene::RECORDED_TCP_TOLERANCE_M
+        );
+    } else {
         println!(
             "3-D scene: the robot could not reach the handle pose at {unreached} scene step(s) (joints held; /robot/joints says reached: false; place it with --base or pick another --robot)"
         );
@@ -204,7 +213,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         cfg.rate_hz
     );
     print_repetitions(&m);
-    print_unreached(unreached);
+    print_unreached(unreached, false);
     println!(
         "wrote {} ({} bytes, {} messages)",
         out.display(),
@@ -510,7 +519,7 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         scene,
         |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
     )?;
-    print_unreached(unreached);
+    print_unreached(unreached, rows.iter().any(|r| r.joints.is_some()));
     println!(
         "imported {} rows ({:.1} s) from {} (force sensor offset removed: {:.2}, {:.2}, {:.2} N): {completed} completed repetition(s); wrote {}",
         rows.len(),
