@@ -71,8 +71,29 @@ pub type Translation3 = nalgebra::Translation3<f64>;
 pub type Matrix6xX = nalgebra::Matrix6xX<f64>;
 
 /// Wraps an angle into `(−π, π]`.
+///
+/// # Examples
+/// ```
+/// use kinematics::wrap_angle;
+/// use std::f64::consts::PI;
+/// assert_eq!(wrap_angle(-0.1), -0.1); // already in range: unchanged
+/// assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+/// assert!((wrap_angle(-PI) - PI).abs() < 1e-12); // −π maps to π
+/// ```
 pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    // Within two turns (nearly every call: differences of joint angles), one or two exact
+    // subtractions; an angle already in (−π, π] comes back unchanged, bit for bit.
+    if a.abs() <= 2.0 * TAU {
+        let mut w = a;
+        while w > PI {
+            w -= TAU;
+        }
+        while w <= -PI {
+            w += TAU;
+        }
+        return w;
+    }
     let mut w = a.rem_euclid(TAU);
     if w > PI {
         w -= TAU;
@@ -149,4 +170,34 @@ pub fn rotation_vector(r: &Rotation3) -> Vector3 {
         return v * 2.0;
     }
     v * (2.0 * n.atan2(w) / n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_angle;
+    use std::f64::consts::PI;
+
+    /// Against `atan2(sin a, cos a)` (an independent wrap), on both paths (within two turns and
+    /// beyond), and angles already in range come back bit for bit.
+    #[test]
+    fn wrap_angle_agrees_with_atan2_and_keeps_angles_in_range() {
+        for k in -4000..=4000 {
+            let a = k as f64 * 0.01 + 0.003;
+            let w = wrap_angle(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
+            let want = a.sin().atan2(a.cos());
+            let d = (w - want).abs();
+            assert!(
+                d < 1e-12 || (d - 2.0 * PI).abs() < 1e-12,
+                "{a}: {w} vs {want}"
+            );
+            if a > -PI && a <= PI {
+                assert_eq!(w.to_bits(), a.to_bits());
+            }
+        }
+        for a in [1e6, -1e6, 123.456, -987.654] {
+            let w = wrap_angle(a);
+            assert!((w - a.sin().atan2(a.cos())).abs() < 1e-9, "{a}");
+        }
+    }
 }

@@ -325,7 +325,7 @@ impl UrSolver {
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
                     let mut q = [0.0; 6];
                     for i in 0..6 {
-                        q[i] = wrap_near(thetas[i] - self.rows[i].offset);
+                        q[i] = wrap_angle(thetas[i] - self.rows[i].offset);
                     }
                     let elbow = elbow_label(c2, s2, a2, px, py, self.s1);
                     out.solutions.push(UrSolution {
@@ -352,24 +352,6 @@ impl UrSolver {
         }
         out
     }
-}
-
-/// [`wrap_angle`] for angles within a few turns of (−π, π] (every angle here is a sum or
-/// difference of a few `atan2`/`acos` results and offsets): subtraction instead of `fmod`.
-#[inline]
-fn wrap_near(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    if a.abs() > 8.0 * PI {
-        return wrap_angle(a);
-    }
-    let mut w = a;
-    while w > PI {
-        w -= TAU;
-    }
-    while w <= -PI {
-        w += TAU;
-    }
-    w
 }
 
 /// `sin(acos c)` for `c` in [−1, 1]: `√((1 − c)(1 + c))`, accurate near `c = ±1` too.

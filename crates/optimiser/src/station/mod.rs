@@ -726,11 +726,9 @@ impl Station {
         let pick = match self.options.ik_policy {
             IkPolicy::Nearest => sols
                 .iter()
-                .min_by(|a, b| {
-                    robot_ik::joint_distance2(&a.q, seed)
-                        .total_cmp(&robot_ik::joint_distance2(&b.q, seed))
-                })
-                .map(|s| (s, None)),
+                .map(|s| (robot_ik::joint_distance2(&s.q, seed), s))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, s)| (s, None)),
             IkPolicy::Best | IkPolicy::Limits => {
                 let mut scored = Vec::with_capacity(sols.len());
                 for s in &sols {

@@ -384,8 +384,9 @@ impl<'a> PointSolver<'a> {
                 .iter()
                 .filter(|s| self.chain.within_limits(&s.q, 1e-9))
                 .filter(|s| self.clear(&s.q))
-                .min_by(|a, b| dist2(&a.q, seed).total_cmp(&dist2(&b.q, seed)))
-                .map(|s| s.q.to_vec());
+                .map(|s| (dist2(&s.q, seed), s))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, s)| s.q.to_vec());
         }
         // A warm start converges in a few iterations when the neighbour's branch continues;
         // otherwise one cold attempt from the default seed (and one deterministic restart).
