@@ -54,7 +54,16 @@ fn good_log() -> Vec<u8> {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("good.mcap");
         let out = Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-            .args(["simulate", "--reps", "1", "--log-every", "50", "--out"])
+            .args([
+                "simulate",
+                "--reps",
+                "1",
+                "--log-every",
+                "50",
+                "--start-time",
+                "1765000000",
+                "--out",
+            ])
             .arg(&path)
             .output()
             .unwrap();
@@ -1254,7 +1263,14 @@ fn log_cases() -> Vec<Case> {
             .with("t.mcap", log[..cut].to_vec()),
         );
     }
-    for at in [40usize, 200, log.len() / 3] {
+    // Corruption anywhere, the summary section at the end included (its CRC is checked).
+    for at in [
+        40usize,
+        200,
+        log.len() / 3,
+        log.len() * 2 / 3,
+        log.len() - 200,
+    ] {
         let mut m = log.clone();
         for b in &mut m[at..at + 16] {
             *b ^= 0x5a;

@@ -480,9 +480,9 @@ pub const MAX_RECORD_BYTES: usize = 64 << 20;
 
 /// Parses a session log from its bytes; `origin` names it in errors. Does no I/O.
 ///
-/// Reads with mcap's sans-I/O linear reader and a record-length limit
-/// ([`MAX_RECORD_BYTES`]), so corrupt or hostile bytes give an error, never an exhausted
-/// memory.
+/// Reads with mcap's sans-I/O linear reader, a record-length limit ([`MAX_RECORD_BYTES`]) and
+/// every CRC checked, so corrupt or hostile bytes give an error, never an exhausted memory nor
+/// a log read in part.
 ///
 /// # Returns
 /// An error for bytes that are not MCAP or are truncated, a log without the configuration or
@@ -492,8 +492,14 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
         origin: origin.to_string(),
         reason,
     };
+    // Every CRC the writer stores is checked (chunks, the data section, the summary), so a
+    // damaged byte anywhere in the file is an error, not a log read in part.
     let mut reader = LinearReader::new_with_options(
-        LinearReaderOptions::default().with_record_length_limit(MAX_RECORD_BYTES),
+        LinearReaderOptions::default()
+            .with_record_length_limit(MAX_RECORD_BYTES)
+            .with_validate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true),
     );
     let mut topics: BTreeMap<u16, String> = BTreeMap::new();
     let mut config = None;
