@@ -337,22 +337,21 @@ impl<W: Write + Seek> SceneSink<W> {
                 .solve(&target)
                 .solutions
                 .into_iter()
-                .map(|sol| {
-                    let q: Vec<f64> = sol
+                .filter_map(|sol| {
+                    // The branch continued from the previous joints (no 2π jump), or as solved
+                    // where that leaves the limits; none if neither is within them.
+                    let continued: Vec<f64> = sol
                         .q
                         .iter()
                         .zip(prev)
                         .map(|(&b, &a)| a + wrapped(b, a))
                         .collect();
-                    let q = if robot.within_limits(&q, 1e-9) {
-                        q
-                    } else {
-                        sol.q.to_vec()
-                    };
+                    let q = [continued, sol.q.to_vec()]
+                        .into_iter()
+                        .find(|q| robot.within_limits(q, 1e-9))?;
                     let d: f64 = q.iter().zip(prev).map(|(b, a)| (b - a).powi(2)).sum();
-                    (d, q)
+                    Some((d, q))
                 })
-                .filter(|(_, q)| robot.within_limits(q, 1e-9))
                 .min_by(|a, b| a.0.total_cmp(&b.0));
             if let Some((_, q)) = best {
                 self.q = q;

@@ -192,9 +192,26 @@ pub fn robot_entities(robot: &kinematics::Chain, ns: u64) -> Vec<Value> {
     entities
 }
 
-/// `{"r", "g", "b", "a"}` for a colour of components in 0–1.
-pub fn rgba(r: f64, g: f64, b: f64, a: f64) -> Value {
-    colour(r, g, b, a)
+/// The patient's solids (skin-coloured, entity `patient`) and the furniture (wood, entity
+/// `furniture`) as `foxglove.SceneEntity` values in `world`: the station scene's and a
+/// session's scene's.
+pub fn patient_and_furniture(ns: u64, patient: &[Solid], furniture: &[Solid]) -> [Value; 2] {
+    [
+        solids_entity(
+            ns,
+            "world",
+            "patient",
+            patient,
+            &colour(0.95, 0.75, 0.6, 0.8),
+        ),
+        solids_entity(
+            ns,
+            "world",
+            "furniture",
+            furniture,
+            &colour(0.55, 0.4, 0.25, 0.6),
+        ),
+    ]
 }
 
 /// An ellipsoid at `centre` (world) as a scaled, rotated ball (semi-axes scaled by `scale`).
@@ -288,14 +305,11 @@ pub fn station_scene(
             body: json!({"transforms": tf}),
         });
         // The solids.
-        let skin = colour(0.95, 0.75, 0.6, 0.8);
-        let wood = colour(0.55, 0.4, 0.25, 0.6);
         let grey = colour(0.75, 0.75, 0.78, 0.9);
         let mut entities = robot_entities(robot, ns);
         let mut patient = body.fixed.clone();
         patient.extend(body.arm_solids(hf));
-        entities.push(solids_entity(ns, "world", "patient", &patient, &skin));
-        entities.push(solids_entity(ns, "world", "furniture", furniture, &wood));
+        entities.extend(patient_and_furniture(ns, &patient, furniture));
         // The cloud's targets, the ellipsoids at this pose's hand, and a label.
         let mut marks = solids_entity(ns, "world", "pose", &[], &grey);
         for (j, t) in station.human_poses().iter().enumerate() {

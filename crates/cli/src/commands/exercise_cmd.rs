@@ -187,7 +187,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         ));
     };
     check_output_file(out)?;
-    let start_ns = args.scene.start_ns(session_scene::now_ns)?;
+    let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
     let options = log_options(args, 1)?.start_time_ns(start_ns);
     let scene = args.scene.scene(ToolOrientation::FlangeDown, start_ns)?;
     let (outcome, unreached) = write_log(out, options, scene, |sink| {
@@ -321,7 +321,7 @@ fn simulate_cohort(
             "--robot/--base/--scenario/--scene-every: a cohort's logs carry the session channels only; draw one subject's session in 3-D without --cohort",
         ));
     }
-    let start_ns = args.scene.start_ns(session_scene::now_ns)?;
+    let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
     let log = log_options(args, 5)?.start_time_ns(start_ns);
     let pool = crate::threads::pool(args.threads)?;
     let staging = match &args.out {

@@ -99,21 +99,10 @@ impl SessionSceneArgs {
             .and_then(|a| a.chain())
             .map_err(|e| CliError::input(format!("patient: {e}")))?;
         let mut entities = optimiser::scene::robot_entities(&robot, start_ns);
-        let skin = optimiser::scene::rgba(0.95, 0.75, 0.6, 0.8);
-        let wood = optimiser::scene::rgba(0.55, 0.4, 0.25, 0.6);
-        entities.push(optimiser::scene::solids_entity(
+        entities.extend(optimiser::scene::patient_and_furniture(
             start_ns,
-            "world",
-            "patient",
             &body.fixed,
-            &skin,
-        ));
-        entities.push(optimiser::scene::solids_entity(
-            start_ns,
-            "world",
-            "furniture",
             &furniture,
-            &wood,
         ));
         let seed = optimiser::station::human_ik::Q0_DEG
             .map(f64::to_radians)
@@ -134,11 +123,6 @@ impl SessionSceneArgs {
         }
         Ok(scene)
     }
-}
-
-/// Now, in nanoseconds since the Unix epoch (whole seconds).
-pub(crate) fn now_ns() -> CliResult<u64> {
-    crate::commands::scene::now_ns()
 }
 
 /// When a recording in `path` lasting `duration_s` started: its modification time minus its
