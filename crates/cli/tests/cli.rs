@@ -385,9 +385,21 @@ fn index_bad_input_is_a_clear_error() {
             "--robot",
             "panda",
             "--ik-policy",
-            "best",
+            "nearest",
         ],
         "UR-family",
+    );
+    fails_with(
+        &[
+            "index",
+            "--base",
+            "0,1,0",
+            "--robot",
+            "panda",
+            "--robot-seed",
+            "0,0,0",
+        ],
+        "--robot-seed: 3 values for 'panda', which has 7 joints",
     );
     fails_with(
         &["index", "--base", "0,1,0", "--human-q", "/nonexistent.csv"],

@@ -42,6 +42,7 @@ mod joint;
 #[cfg(feature = "presets")]
 pub mod preset;
 mod reach;
+pub mod redundancy;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 

@@ -225,11 +225,11 @@ fn far_base_closes_no_pose_and_scores_zero() {
 }
 
 #[test]
-fn closed_form_policies_need_a_ur_robot() {
+fn nearest_needs_a_ur_robot() {
     let e = Station::new(
         &arm(),
         preset::load("panda").unwrap(),
-        StationOptions::default().with_policy(IkPolicy::Best),
+        StationOptions::default().with_policy(IkPolicy::Nearest),
     );
     assert!(e.unwrap_err().to_string().contains("UR-family"));
 }
@@ -275,7 +275,7 @@ fn postures_csv_errors_name_line_and_reason() {
 fn left_arm_station_mirrors_the_right_one() {
     let robot = preset::load("ur5e-thesis").unwrap();
     let opts = StationOptions::default().with_policy(IkPolicy::Best);
-    let right = Station::new(&arm(), robot.clone(), opts).unwrap();
+    let right = Station::new(&arm(), robot.clone(), opts.clone()).unwrap();
     let left = Station::new(
         &HumanArm::from_height(1.70, Side::Left).unwrap(),
         robot,

@@ -20,9 +20,14 @@ pub(crate) struct IndexArgs {
     base: String,
     #[command(flatten)]
     patient: PatientArgs,
-    /// Robot preset (a UR-family arm for the closed-form policies).
+    /// Robot preset or URDF file: any arm of 6 joints or more (ur5e-thesis, ur5e, panda, …;
+    /// `nearest` needs a UR-family arm).
     #[arg(long, default_value = "ur5e-thesis")]
     robot: String,
+    /// The seeded policy's start, one angle per robot joint (degrees); default: q0_ur for a
+    /// 6-joint arm, the middle of the joint ranges for others.
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true)]
+    robot_seed: Option<String>,
     /// Arm postures for the 18 cloud points from a CSV file (label,q1..q7 in degrees),
     /// for example data/thesis/table12.csv; default: solve the patient's IK.
     #[arg(long, value_name = "FILE.csv")]
@@ -33,9 +38,10 @@ pub(crate) struct IndexArgs {
     #[arg(long, value_parser = values::named::<HumanIkMethod>, default_value = "thesis")]
     human_ik: HumanIkMethod,
     /// Robot branch policy (docs/models.md §5.3): seeded (the thesis's local solve from
-    /// q0_ur = [0,-90,0,0,-90,0] deg, fminunc-like), nearest (the closed-form branch nearest
-    /// q0_ur), best (the branch that maximises the pose's mean index), limits (best among the
-    /// branches inside the joint limits).
+    /// q0_ur = [0,-90,0,0,-90,0] deg, fminunc-like; bounded numerical IK from the seed for a
+    /// 7-joint arm), nearest (the closed-form branch nearest q0_ur), best (the branch, or for a
+    /// 7-joint arm the posture over its self-motion, that maximises the pose's mean index),
+    /// limits (best within the joint limits).
     #[arg(long, value_parser = values::named::<IkPolicy>, default_value = "seeded")]
     ik_policy: IkPolicy,
     /// Ellipsoid names (docs/models.md §6): thesis (velocity semi-axes 1/sqrt(mu), force
@@ -72,6 +78,9 @@ struct PoseOut {
     human_q_deg: Vec<f64>,
     robot_q_deg: Vec<f64>,
     branch: Option<String>,
+    /// A 7-joint robot's arm angle (degrees; `kinematics::redundancy::arm_angle`), when closed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    arm_angle_deg: Option<f64>,
     /// Whether the pose keeps the margin (true without a collision check).
     feasible: bool,
     /// Distance of the nearest checked pair (m), when collisions are checked and the pose closes.
@@ -139,8 +148,24 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     let arm = args.patient.arm()?;
     let robot = optimiser::collision::with_handle(load_preset(&args.robot)?, args.handle)
         .map_err(|e| CliError::input(format!("--handle: {e}")))?;
+    let robot_seed = match &args.robot_seed {
+        Some(text) => {
+            let seed = values::numbers("--robot-seed", text)?;
+            if seed.len() != robot.dof() {
+                return Err(CliError::input(format!(
+                    "--robot-seed: {} values for '{}', which has {} joints",
+                    seed.len(),
+                    args.robot,
+                    robot.dof()
+                )));
+            }
+            Some(seed.into_iter().map(f64::to_radians).collect())
+        }
+        None => None,
+    };
     let options = StationOptions {
         human_ik: args.human_ik,
+        robot_seed,
         ..StationOptions::default()
             .with_policy(args.ik_policy)
             .with_convention(args.convention)
@@ -149,9 +174,9 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         Some(path) => {
             let q = postures::read_csv(path, &arm.chain()?)
                 .map_err(|e| CliError::input(e.to_string()))?;
-            Station::with_postures(&arm, &q, robot, options)
+            Station::with_postures(&arm, &q, robot, options.clone())
         }
-        None => Station::new(&arm, robot, options),
+        None => Station::new(&arm, robot, options.clone()),
     }
     .map_err(|e| CliError::input(e.to_string()))?;
     let checked = args.collision == CollisionMode::Check;
@@ -202,6 +227,7 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
                 human_q_deg: h.q.iter().map(|v| v.to_degrees()).collect(),
                 robot_q_deg: p.robot_q.iter().map(|v| v.to_degrees()).collect(),
                 branch: p.branch.map(|b| b.to_string()),
+                arm_angle_deg: p.arm_angle.map(f64::to_degrees),
                 feasible: p.feasible,
                 clearance_m: p.clearance.as_ref().map(|c| c.clearance_m),
                 nearest: p
@@ -241,7 +267,11 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             p.label,
             if p.closed { "yes" } else { "no" },
             p.gap_m * 1000.0,
-            p.branch.as_deref().unwrap_or("-"),
+            match (&p.branch, p.arm_angle_deg) {
+                (Some(b), _) => b.clone(),
+                (None, Some(psi)) => format!("arm angle {psi:.1}°"),
+                (None, None) => "-".into(),
+            },
             p.velocity,
             p.force
         );

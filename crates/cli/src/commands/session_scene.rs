@@ -108,8 +108,11 @@ impl SessionSceneArgs {
             .map(f64::to_radians)
             .to_vec();
         let tip = arm.dof() + 1;
-        let robot_seed = scenario.station_options().robot_seed;
-        let initial = (robot.dof() == robot_seed.len()).then(|| robot_seed.to_vec());
+        let robot_seed = scenario
+            .station_options()
+            .robot_seed
+            .unwrap_or_else(|| optimiser::station::redundant::default_seed(&robot));
+        let initial = (robot.dof() == robot_seed.len()).then_some(robot_seed);
         let mut scene = SessionScene::new(robot)
             .placed(Pose::from_parts(base.into(), Rotation3::identity()))
             .entities(entities)

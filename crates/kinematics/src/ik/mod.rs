@@ -3,11 +3,14 @@
 //! * [`solve`] — bounded numerical IK for any chain: damped least squares with an adaptive
 //!   (Levenberg–Marquardt) damping, joint limits enforced at every step.
 //! * [`ur`] — all closed-form solutions of the Universal Robots family.
+//! * [`spread_starts`] — deterministic starts over the joint ranges for multi-start searches.
 
 mod numerical;
+mod starts;
 pub mod ur;
 
 pub use numerical::{solve, IkMode, IkOptions, IkSolution, MAX_IK_ITERATIONS, MAX_IK_RESTARTS};
+pub use starts::spread_starts;
 
 use crate::{Pose, Vector3};
 

@@ -170,6 +170,11 @@ pub struct StationSpec {
     pub collision: CollisionMode,
     /// The clearance margin when collisions are checked (m).
     pub clearance_m: f64,
+    /// The robot's seed for the `seeded` policy (degrees, one per robot joint); default: the
+    /// thesis's `q0_ur` for a 6-joint arm, the middle of the joint ranges for others
+    /// ([`crate::station::redundant::default_seed`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot_seed_deg: Option<Vec<f64>>,
 }
 
 /// Whether a scenario checks collisions.
@@ -351,6 +356,7 @@ impl Default for StationSpec {
             human_ik: HumanIkMethod::default(),
             collision: CollisionMode::Off,
             clearance_m: crate::collision::DEFAULT_CLEARANCE_M,
+            robot_seed_deg: None,
         }
     }
 }
@@ -434,6 +440,14 @@ impl Scenario {
         })?;
         if self.planes.is_empty() {
             return bad("plane", "at least one [[plane]] is needed".into());
+        }
+        if let Some(seed) = &self.station.robot_seed_deg {
+            if seed.is_empty() || !seed.iter().all(|v| v.is_finite()) {
+                return bad(
+                    "station.robot_seed_deg",
+                    "must be finite angles, one per robot joint".into(),
+                );
+            }
         }
         for (i, p) in self.planes.iter().enumerate() {
             match (p.z, p.z_arm_lengths) {
@@ -837,6 +851,11 @@ impl Scenario {
             ik_policy: self.station.ik_policy,
             closure_tolerance: self.station.closure_tolerance_m,
             human_ik: self.station.human_ik,
+            robot_seed: self
+                .station
+                .robot_seed_deg
+                .as_ref()
+                .map(|d| d.iter().map(|v| v.to_radians()).collect()),
             ..StationOptions::default()
         }
     }

@@ -5,10 +5,12 @@
 //! * [`nelder_mead`] — Nelder–Mead with Matlab `fminsearch`'s defaults and stopping rule.
 //! * [`toolbox_cost`] — the Robotics Toolbox's `ikcon`/`ikunc` pose cost and its gradient.
 //! * [`steps`] — evenly spaced grid axes, counted before anything is allocated.
+//! * [`self_motion`] — climbing a score over a redundant arm's self-motion, the pose held.
 //! * [`csv`] — CSV rows of finite numbers for the data files the crate writes.
 
 pub mod csv;
 pub mod fminunc;
 pub mod nelder_mead;
+pub mod self_motion;
 pub mod steps;
 pub mod toolbox_cost;

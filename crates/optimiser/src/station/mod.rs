@@ -14,6 +14,7 @@
 pub mod cloud;
 pub mod human_ik;
 pub mod postures;
+pub mod redundant;
 pub mod robot_ik;
 
 use crate::{Error, Result};
@@ -59,7 +60,7 @@ impl Default for Objective {
 }
 
 /// Settings of a station (builder style: start from `StationOptions::default()`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StationOptions {
     /// Names of the ellipsoids (thesis by default).
     pub convention: Convention,
@@ -69,8 +70,9 @@ pub struct StationOptions {
     pub objective: Objective,
     /// Closure tolerance (m).
     pub closure_tolerance: f64,
-    /// Seed of the `Seeded` and `Nearest` policies (rad).
-    pub robot_seed: [f64; 6],
+    /// Seed of the `Seeded` and `Nearest` policies (rad), one value per robot joint; `None`:
+    /// the robot's default ([`redundant::default_seed`]).
+    pub robot_seed: Option<Vec<f64>>,
     /// How the patient's IK is solved.
     pub human_ik: HumanIkMethod,
 }
@@ -108,7 +110,7 @@ impl Default for StationOptions {
             ik_policy: IkPolicy::Seeded,
             objective: Objective::default(),
             closure_tolerance: CLOSURE_TOLERANCE,
-            robot_seed: robot_ik::Q0_UR_DEG.map(f64::to_radians),
+            robot_seed: None,
             human_ik: HumanIkMethod::default(),
         }
     }
@@ -139,9 +141,10 @@ impl StationOptions {
         self
     }
 
-    /// With another seed for the `seeded` and `nearest` policies (rad).
-    pub fn with_robot_seed(mut self, seed: [f64; 6]) -> Self {
-        self.robot_seed = seed;
+    /// With another seed for the `seeded` and `nearest` policies (rad), one value per robot
+    /// joint.
+    pub fn with_robot_seed(mut self, seed: Vec<f64>) -> Self {
+        self.robot_seed = Some(seed);
         self
     }
 
@@ -164,8 +167,10 @@ impl StationOptions {
         if !(c.is_finite() && c > 0.0 && c <= 0.1) {
             return bad("closure_tolerance", format!("{c} m is not in (0, 0.1] m"));
         }
-        if !self.robot_seed.iter().all(|v| v.is_finite()) {
-            return bad("robot_seed", "must be six finite angles".into());
+        if let Some(seed) = &self.robot_seed {
+            if !seed.iter().all(|v| v.is_finite()) {
+                return bad("robot_seed", "must be finite angles".into());
+            }
         }
         if let Objective::Weighted(w) = self.objective {
             if !(0.0..=1.0).contains(&w) {
@@ -217,6 +222,11 @@ pub struct PoseScore {
     pub robot_q: Vec<f64>,
     /// The closed-form branch the configuration lies on, when labelled and matched.
     pub branch: Option<Branch>,
+    /// The redundancy of a 7-joint robot's configuration: its arm angle
+    /// ([`kinematics::redundancy::arm_angle`], rad), from [`Station::evaluate`] when the pose
+    /// closes; `None` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arm_angle: Option<f64>,
     /// Whether the pose keeps the clearance margin (always true without a collision check;
     /// false also scores the pose 0).
     pub feasible: bool,
@@ -297,6 +307,10 @@ impl Evaluation {
 pub struct Station {
     robot: Chain,
     solver: Option<UrSolver>,
+    /// The seed of the `seeded` and `nearest` policies, one value per robot joint.
+    robot_seed: Vec<f64>,
+    /// The `best` policy's spread starts, for a robot without a closed form.
+    starts: Vec<Vec<f64>>,
     robot_reach: f64,
     reach_bound: f64,
     poses: Vec<HumanPose>,
@@ -400,22 +414,43 @@ impl Station {
             return Err(Error::InvalidInput {
                 field: "ik_policy".into(),
                 reason: format!(
-                    "policy '{}' needs a UR-family robot (closed-form IK); '{}' is not one",
+                    "policy '{}' needs a UR-family robot (closed-form IK); '{}' is not one \
+                     (seeded, best and limits work with any arm)",
                     options.ik_policy.as_str(),
                     robot.name()
                 ),
             });
         }
-        if robot.dof() != 6 && options.ik_policy == IkPolicy::Seeded {
+        if robot.dof() < 6 {
             return Err(Error::InvalidInput {
                 field: "robot".into(),
                 reason: format!(
-                    "the station needs a 6-joint robot, '{}' has {}",
+                    "the station needs an arm of 6 joints or more to reach a hand pose, '{}' has {}",
                     robot.name(),
                     robot.dof()
                 ),
             });
         }
+        let robot_seed = match &options.robot_seed {
+            Some(seed) if seed.len() != robot.dof() => {
+                return Err(Error::InvalidInput {
+                    field: "robot_seed".into(),
+                    reason: format!(
+                        "{} values for '{}', which has {} joints",
+                        seed.len(),
+                        robot.name(),
+                        robot.dof()
+                    ),
+                })
+            }
+            Some(seed) => seed.clone(),
+            None => redundant::default_seed(&robot),
+        };
+        let starts = if solver.is_none() {
+            kinematics::ik::spread_starts(&robot, redundant::BEST_STARTS)
+        } else {
+            Vec::new()
+        };
         let mut jac = Matrix6xX::zeros(human.dof());
         let mut poses = Vec::with_capacity(solved.len());
         for (label, target, q, ik) in solved {
@@ -440,6 +475,8 @@ impl Station {
             reach_bound: robot.reach_bound() + robot.base().translation.vector.norm(),
             robot,
             solver,
+            robot_seed,
+            starts,
             poses,
             options,
             collisions: None,
@@ -621,8 +658,9 @@ impl Station {
                 gap_m: target.translation.vector.norm() - self.reach_bound,
                 velocity: 0.0,
                 force: 0.0,
-                robot_q: self.options.robot_seed.to_vec(),
+                robot_q: self.robot_seed.clone(),
                 branch: None,
+                arm_angle: None,
                 feasible: true,
                 clearance: None,
             });
@@ -663,6 +701,11 @@ impl Station {
             (None, true, Some(s)) if closed => robot_ik::label(s, &target, &q, 1e-3),
             _ => None,
         };
+        let arm_angle = if label && closed {
+            kinematics::redundancy::arm_angle(&self.robot, &q)?
+        } else {
+            None
+        };
         Ok(PoseScore {
             label: hp.label,
             closed,
@@ -671,6 +714,7 @@ impl Station {
             force,
             robot_q: q,
             branch,
+            arm_angle,
             feasible,
             clearance,
         })
@@ -712,64 +756,159 @@ impl Station {
         exact: bool,
         jac: &mut Matrix6xX,
     ) -> Result<RobotAnswer> {
-        let seed = &self.options.robot_seed;
-        if self.options.ik_policy == IkPolicy::Seeded {
+        let seed = &self.robot_seed;
+        let policy = self.options.ik_policy;
+        if policy == IkPolicy::Seeded {
+            let q = if self.robot.dof() == 6 {
+                robot_ik::seeded(&self.robot, self.robot_reach, target, seed)
+            } else {
+                redundant::seeded(&self.robot, target, seed)?
+            };
             return Ok(RobotAnswer {
-                q: robot_ik::seeded(&self.robot, self.robot_reach, target, seed),
+                q,
                 branch: None,
                 indices: None,
                 clearance: None,
             });
         }
-        let solver = self.solver.as_ref().expect("checked in assemble");
+        let Some(solver) = self.solver.as_ref() else {
+            // `best` and `limits` on an arm without a closed form (`nearest` was refused).
+            return self.best_numerical(target, hp, geometry, exact, jac);
+        };
         let sols = solver.solve(target).solutions;
-        let pick = match self.options.ik_policy {
-            IkPolicy::Nearest => sols
+        if policy == IkPolicy::Nearest {
+            return Ok(sols
                 .iter()
                 .map(|s| (robot_ik::joint_distance2(&s.q, seed), s))
                 .min_by(|a, b| a.0.total_cmp(&b.0))
-                .map(|(_, s)| (s, None)),
-            IkPolicy::Best | IkPolicy::Limits => {
-                let mut scored = Vec::with_capacity(sols.len());
-                for s in &sols {
-                    if self.options.ik_policy == IkPolicy::Limits
-                        && !self.robot.within_limits(&s.q, 1e-9)
-                    {
-                        continue;
-                    }
-                    let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
-                    scored.push((s, (v, f), self.options.objective.of(v, f)));
-                }
-                // Best first (the first of equals, in the solver's order); with collisions
-                // checked, the best branch that keeps the margin, else the best of all (which
-                // the check then scores 0).
-                scored.sort_by(|a, b| b.2.total_cmp(&a.2));
-                let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
-                    return Ok(match scored.first() {
-                        Some((s, vf, _)) => RobotAnswer::on_branch(s, Some(*vf), None),
-                        None => RobotAnswer::seed(seed),
-                    });
-                };
-                let mut first = None;
-                for (s, vf, _) in &scored {
-                    let frames = self.robot.link_frames(&s.q)?;
-                    let cl = c.check_at(at, &frames, arm, exact);
-                    let keeps = cl.feasible(c.clearance_m());
-                    let answer = RobotAnswer::on_branch(s, Some(*vf), Some(cl));
-                    if keeps {
-                        return Ok(answer);
-                    }
-                    first.get_or_insert(answer);
-                }
-                return Ok(first.unwrap_or_else(|| RobotAnswer::seed(seed)));
+                .map_or_else(
+                    // No branch: keep the seed; the closure check scores the pose 0.
+                    || RobotAnswer::seed(seed),
+                    |(_, s)| RobotAnswer::on_branch(s, None, None),
+                ));
+        }
+        let mut scored = Vec::with_capacity(sols.len());
+        for s in &sols {
+            if policy == IkPolicy::Limits && !self.robot.within_limits(&s.q, 1e-9) {
+                continue;
             }
-            IkPolicy::Seeded => unreachable!("handled above"),
+            let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
+            scored.push(Candidate {
+                q: s.q.to_vec(),
+                branch: Some(s.branch),
+                indices: (v, f),
+                score: self.options.objective.of(v, f),
+            });
+        }
+        self.pick(scored, geometry, exact)
+    }
+
+    /// The `best` policy on an arm without a closed form: the self-motion of the arm searched
+    /// whole. For a 7-joint arm every distinct solution from the seed and the spread starts
+    /// ([`redundant::solutions`]) that lies on no curve traced yet has its self-motion curve
+    /// traced ([`crate::numerics::self_motion::trace`]), every configuration on it scored; the
+    /// best is climbed ([`crate::numerics::self_motion::climb`]) to polish it, then
+    /// [`Station::pick`] chooses (the best that keeps the clearance margin, when checked).
+    /// Arms of 6 joints score their solutions; arms of 8 or more climb from them.
+    fn best_numerical(
+        &self,
+        target: &Pose,
+        hp: &HumanPose,
+        geometry: PoseGeometry<'_>,
+        exact: bool,
+        jac: &mut Matrix6xX,
+    ) -> Result<RobotAnswer> {
+        use crate::numerics::self_motion;
+        let objective = self.options.objective;
+        let mut scored: Vec<Candidate> = Vec::new();
+        let mut tjac = Matrix6xX::zeros(self.robot.dof());
+        let mut score_into = |q: &[f64], scored: &mut Vec<Candidate>| -> Result<f64> {
+            let (_, (v, f)) = self.indices_at(hp, q, &mut tjac)?;
+            let m = objective.of(v, f);
+            scored.push(Candidate {
+                q: q.to_vec(),
+                branch: None,
+                indices: (v, f),
+                score: m,
+            });
+            Ok(m)
         };
-        Ok(match pick {
-            Some((s, indices)) => RobotAnswer::on_branch(s, indices, None),
-            // No branch: keep the seed; the closure check scores the pose 0.
-            None => RobotAnswer::seed(seed),
-        })
+        for q in redundant::solutions(&self.robot, target, &self.robot_seed, &self.starts)? {
+            if self.robot.dof() != 7 {
+                score_into(&q, &mut scored)?;
+                continue;
+            }
+            let on_a_curve = scored
+                .iter()
+                .any(|c| self_motion::distance(&c.q, &q) < 2.0 * self_motion::TRACE_STEP);
+            if !on_a_curve {
+                self_motion::trace(&self.robot, target, &q, |q| score_into(q, &mut scored))?;
+            }
+        }
+        scored.sort_by(|a, b| b.score.total_cmp(&a.score));
+        if let Some(top) = scored.first_mut() {
+            let q = self_motion::climb(&self.robot, target, &top.q, |q| {
+                let (_, (v, f)) = self.indices_at(hp, q, jac)?;
+                Ok(objective.of(v, f))
+            })?;
+            let (_, (v, f)) = self.indices_at(hp, &q, jac)?;
+            *top = Candidate {
+                q,
+                branch: None,
+                indices: (v, f),
+                score: objective.of(v, f),
+            };
+        }
+        self.pick(scored, geometry, exact)
+    }
+
+    /// The best candidate (the first of equals, in the given order); with collisions checked,
+    /// the best that keeps the margin, else the best of all (which the check then scores 0);
+    /// the seed when there is none.
+    fn pick(
+        &self,
+        mut scored: Vec<Candidate>,
+        geometry: PoseGeometry<'_>,
+        exact: bool,
+    ) -> Result<RobotAnswer> {
+        scored.sort_by(|a, b| b.score.total_cmp(&a.score));
+        let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
+            return Ok(match scored.into_iter().next() {
+                Some(best) => best.answer(None),
+                None => RobotAnswer::seed(&self.robot_seed),
+            });
+        };
+        let mut first = None;
+        for candidate in scored {
+            let frames = self.robot.link_frames(&candidate.q)?;
+            let cl = c.check_at(at, &frames, arm, exact);
+            let keeps = cl.feasible(c.clearance_m());
+            let answer = candidate.answer(Some(cl));
+            if keeps {
+                return Ok(answer);
+            }
+            first.get_or_insert(answer);
+        }
+        Ok(first.unwrap_or_else(|| RobotAnswer::seed(&self.robot_seed)))
+    }
+}
+
+/// A configuration a scoring policy considers, with its indices and objective.
+struct Candidate {
+    q: Vec<f64>,
+    branch: Option<Branch>,
+    indices: (f64, f64),
+    score: f64,
+}
+
+impl Candidate {
+    fn answer(self, clearance: Option<crate::collision::Clearance>) -> RobotAnswer {
+        RobotAnswer {
+            q: self.q,
+            branch: self.branch,
+            indices: Some(self.indices),
+            clearance,
+        }
     }
 }
 

@@ -14,15 +14,22 @@ pub const Q0_UR_DEG: [f64; 6] = [0.0, -90.0, 0.0, 0.0, -90.0, 0.0];
 #[serde(rename_all = "lowercase")]
 pub enum IkPolicy {
     /// The thesis's behaviour: a local quasi-Newton solve of the toolbox pose cost from
-    /// `q0_ur` at every pose ([`crate::numerics::fminunc`], imitating `ikunc`/`fminunc`).
+    /// `q0_ur` at every pose ([`crate::numerics::fminunc`], imitating `ikunc`/`fminunc`), for a
+    /// 6-joint arm; for other arms the bounded numerical IK from the seed
+    /// ([`super::redundant::seeded`]).
     #[default]
     Seeded,
-    /// The closed-form branch nearest `q0_ur` in joint space (fast, approximate).
+    /// The closed-form branch nearest `q0_ur` in joint space (fast, approximate; UR-family
+    /// arms only).
     Nearest,
     /// The closed-form branch that maximises the pose's objective index: what the station can
-    /// achieve when the robot controller chooses its configuration.
+    /// achieve when the robot controller chooses its configuration. For a robot without a
+    /// closed form (a 7-joint arm): the best posture over the arm's whole self-motion, every
+    /// curve found from the seed and [`super::redundant::BEST_STARTS`] spread starts traced
+    /// ([`crate::numerics::self_motion::trace`]).
     Best,
-    /// Like `Best`, among the branches inside the robot's joint limits only.
+    /// Like `Best`, among the branches inside the robot's joint limits only (the numerical
+    /// solutions of `Best` always are: there the two are the same).
     Limits,
 }
 
@@ -37,9 +44,10 @@ impl IkPolicy {
         }
     }
 
-    /// Whether the policy needs the closed-form solver.
+    /// Whether the policy needs the closed-form solver (`nearest` only: a branch is a closed-form
+    /// notion).
     pub fn needs_closed_form(self) -> bool {
-        !matches!(self, IkPolicy::Seeded)
+        matches!(self, IkPolicy::Nearest)
     }
 }
 

@@ -504,72 +504,12 @@ pub fn build_map_with(
     })
 }
 
-/// Climbs `index` in the null space of the Jacobian from `q`, holding the pose `target` and the
-/// joint limits; never returns a configuration with a lower index than `q`.
-///
-/// # Behavior
-/// Projected gradient ascent: the index's gradient (central differences) projected by
-/// `I − J⁺J`, a step of at most 0.1 rad, then the pose restored by the numerical IK from the
-/// moved configuration; a step is kept only if the pose holds (1e-6) and the index rises.
-/// For a non-redundant arm the null space is empty and `q` comes back unchanged.
+/// Climbs `index` over the self-motion from `q`, holding the pose `target` and the joint
+/// limits ([`crate::numerics::self_motion::climb`]); never returns a configuration with a lower
+/// index than `q`. For a non-redundant arm `q` comes back unchanged.
 pub fn maximise(chain: &Chain, target: &Pose, q: &[f64], index: &MapIndex) -> Result<Vec<f64>> {
-    let n = chain.dof();
-    if n <= 6 {
-        return Ok(q.to_vec());
-    }
-    let mut jac = Matrix6xX::zeros(n);
-    let mut best = q.to_vec();
-    let mut m_best = index.value(chain, &best, &mut jac)?;
-    let opts = IkOptions::default()
-        .with_tolerances(1e-7, 1e-7)
-        .with_max_iterations(30)
-        .with_restarts(0);
-    for _ in 0..40 {
-        let mut grad = vec![0.0; n];
-        let h = 1e-6;
-        for i in 0..n {
-            let (mut a, mut b) = (best.clone(), best.clone());
-            a[i] += h;
-            b[i] -= h;
-            grad[i] =
-                (index.value(chain, &a, &mut jac)? - index.value(chain, &b, &mut jac)?) / (2.0 * h);
-        }
-        chain.jacobian_into(&best, &mut jac)?;
-        let j = kinematics::nalgebra::DMatrix::from_column_slice(6, n, jac.as_slice());
-        let jjt = &j * j.transpose() + kinematics::nalgebra::DMatrix::identity(6, 6) * 1e-9;
-        let Some(inv) = jjt.try_inverse() else { break };
-        let g = kinematics::nalgebra::DVector::from_vec(grad);
-        let step = &g - j.transpose() * (inv * (&j * &g));
-        let norm = step.norm();
-        if norm < 1e-12 {
-            break;
-        }
-        let mut alpha = 0.1 / norm.max(1.0);
-        let mut improved = false;
-        for _ in 0..6 {
-            let mut trial: Vec<f64> = best
-                .iter()
-                .zip(step.iter())
-                .map(|(v, s)| v + alpha * s)
-                .collect();
-            chain.clamp_to_limits(&mut trial);
-            let s = ik::solve(chain, target, &trial, &opts)?;
-            if s.converged {
-                let m = index.value(chain, &s.q, &mut jac)?;
-                if m > m_best + 1e-12 {
-                    best = s.q;
-                    m_best = m;
-                    improved = true;
-                    break;
-                }
-            }
-            alpha *= 0.5;
-        }
-        if !improved {
-            break;
-        }
-    }
-    Ok(best)
+    let mut jac = Matrix6xX::zeros(chain.dof());
+    crate::numerics::self_motion::climb(chain, target, q, |q| index.value(chain, q, &mut jac))
 }
 
 /// One sample of a path: its index and configuration.
