@@ -86,4 +86,39 @@ impl Chain {
         }
         out
     }
+
+    /// The origin of the last joint's moving frame when the tool is at `tool`. For a revolute
+    /// last joint it does not depend on that joint's value (the joint turns the tool about an
+    /// axis through this point), so a fixed tool pose fixes it: the wrist point of a map of
+    /// fixed orientation.
+    ///
+    /// # Examples
+    /// ```
+    /// let panda = kinematics::preset::load("panda").unwrap();
+    /// let q = [0.1, -0.3, 0.2, -2.0, 0.3, 1.5, 0.7];
+    /// let frames = panda.link_frames(&q).unwrap();
+    /// let w = panda.last_joint_origin(&panda.fk(&q).unwrap());
+    /// assert!((w - frames[7].translation.vector).norm() < 1e-12);
+    /// ```
+    pub fn last_joint_origin(&self, tool: &Pose) -> Vector3 {
+        (tool * (self.flange() * self.tool()).inverse())
+            .translation
+            .vector
+    }
+
+    /// Spheres `(centre, radius)` bounding [`Chain::last_joint_origin`]: those of
+    /// [`Chain::reach_spheres`] without the flange and tool offsets (empty when the last joint
+    /// is prismatic or the chain has a prismatic joint). A fixed tool pose whose last joint
+    /// origin lies outside one of them is unreachable.
+    pub fn last_joint_spheres(&self) -> Vec<(Vector3, f64)> {
+        let revolute = self.joints().iter().all(|j| j.kind == JointKind::Revolute);
+        if !revolute || self.dof() == 0 {
+            return Vec::new();
+        }
+        let tail = self.flange().translation.vector.norm() + self.tool().translation.vector.norm();
+        self.reach_spheres()
+            .into_iter()
+            .map(|(c, r)| (c, r - tail))
+            .collect()
+    }
 }

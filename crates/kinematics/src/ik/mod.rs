@@ -9,7 +9,9 @@ mod numerical;
 mod starts;
 pub mod ur;
 
-pub use numerical::{solve, IkMode, IkOptions, IkSolution, MAX_IK_ITERATIONS, MAX_IK_RESTARTS};
+pub use numerical::{
+    solve, IkMode, IkOptions, IkSolution, MAX_IK_ITERATIONS, MAX_IK_RESTARTS, MAX_STALL_WINDOW,
+};
 pub use starts::spread_starts;
 
 use crate::{Pose, Vector3};

@@ -41,7 +41,16 @@ pub struct IkOptions {
     /// deterministic pseudo-random configurations inside the limits and keep the best answer
     /// (the seed's own basin always comes first). 0 = only the seed.
     pub restarts: usize,
+    /// Give a descent up when its squared error has fallen by less than 1 % over this many
+    /// iterations (0 = never): a start headed for a local minimum short of the target stops
+    /// early, which multi-start searches over unreachable targets rely on. At most
+    /// [`MAX_STALL_WINDOW`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub stall_window: usize,
 }
+
+/// The longest [`IkOptions::stall_window`].
+pub const MAX_STALL_WINDOW: usize = 1000;
 
 impl Default for IkOptions {
     fn default() -> Self {
@@ -55,6 +64,7 @@ impl Default for IkOptions {
             min_damping: 1e-9,
             respect_limits: true,
             restarts: 20,
+            stall_window: 0,
         }
     }
 }
@@ -100,6 +110,12 @@ impl IkOptions {
         self
     }
 
+    /// The same options with another stall window ([`IkOptions::stall_window`]).
+    pub fn with_stall_window(mut self, iterations: usize) -> Self {
+        self.stall_window = iterations;
+        self
+    }
+
     /// The same options, respecting the joint limits or not.
     pub fn with_limits_respected(mut self, respect: bool) -> Self {
         self.respect_limits = respect;
@@ -138,6 +154,12 @@ impl IkOptions {
             return bad(
                 "max_iterations",
                 format!("{} is outside 1–{MAX_IK_ITERATIONS}", self.max_iterations),
+            );
+        }
+        if self.stall_window > MAX_STALL_WINDOW {
+            return bad(
+                "stall_window",
+                format!("{} is more than {MAX_STALL_WINDOW}", self.stall_window),
             );
         }
         if self.restarts > MAX_IK_RESTARTS {
@@ -277,10 +299,18 @@ fn solve_local(
     let mut damping_scale = 1.0;
     let mut iterations = 0;
     let mut frozen = [false; crate::MAX_DOF];
+    // The cost at the start of each of the last `stall_window` iterations (a ring).
+    let mut history = vec![0.0; options.stall_window];
 
     while iterations < options.max_iterations {
         if within_tolerance(target, &pose, options) {
             break;
+        }
+        if let Some(slot) = history.get_mut(iterations % options.stall_window.max(1)) {
+            if iterations >= options.stall_window && cost > 0.99 * *slot {
+                break;
+            }
+            *slot = cost;
         }
         iterations += 1;
         let lambda = damping_scale * (0.5 * cost + options.min_damping);
@@ -393,7 +423,11 @@ fn dls_step(
     }
     if options.mode == IkMode::Position {
         let jp = jw.fixed_rows::<3>(0);
-        let m: Matrix3<f64> = jp * jp.transpose() + Matrix3::identity() * lambda;
+        let mut m = Matrix3::identity() * lambda;
+        for c in jp.column_iter() {
+            let c: Vector3 = c.into_owned();
+            m += c * c.transpose();
+        }
         let e3 = err.fixed_rows::<3>(0).into_owned();
         let y = m
             .cholesky()
@@ -401,7 +435,13 @@ fn dls_step(
             .unwrap_or_else(Vector3::zeros);
         step.gemv_tr(1.0, &jp, &y, 0.0);
     } else {
-        let m: Matrix6<f64> = &*jw * jw.transpose() + Matrix6::identity() * lambda;
+        // Σ_i j_i j_iᵀ column by column: for 6 × n with small n this beats a general matrix
+        // product (which packs its operands for large ones).
+        let mut m = Matrix6::identity() * lambda;
+        for c in jw.column_iter() {
+            let c: Vector6<f64> = c.fixed_rows::<6>(0).into_owned();
+            m += c * c.transpose();
+        }
         let y = m
             .cholesky()
             .map(|c| c.solve(err))
