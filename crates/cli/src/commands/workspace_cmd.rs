@@ -37,8 +37,9 @@ pub(crate) struct ArmArgs {
     )]
     direction: String,
     /// Redundancy resolution.
-    /// (seed: whatever the IK reaches from its warm start; maximise: then climb the index in
-    /// the null space, for redundant arms.)
+    /// (seed: the first solution of the point's fixed list of starts — the closed-form branch
+    /// nearest the middle of the joint ranges for UR arms; maximise: the best over every start
+    /// or branch, climbed over the self-motion for redundant arms.) In a map and in `place`.
     #[arg(long, value_parser = values::named::<Redundancy>, default_value = "seed")]
     redundancy: Redundancy,
     /// Obstacles in the robot's base frame (a TOML file of `[[obstacle]]` entries, the scenario

@@ -81,3 +81,59 @@ pub fn product(field: &str, lengths: &[usize], max_points: usize) -> Result<usiz
         ),
     })
 }
+
+/// The multiples of `step` within `[lo, hi]`, `k·step` for `k = ⌈lo/step⌉ … ⌊hi/step⌋` (a
+/// 10⁻⁹ step's slack at both ends): a round-number grid whose points do not depend on the
+/// range they are listed for — the point 0.35 of a 5 cm lattice is the same number in
+/// `[0, 1]` and in `[0.3, 0.4]`.
+///
+/// # Errors
+/// [`Error::InvalidInput`] as for [`count`], and when the range holds no multiple of the step.
+///
+/// # Examples
+/// ```
+/// use optimiser::numerics::steps::lattice;
+/// let wide = lattice(("x", "step"), -0.93, 0.93, 0.05, 100).unwrap();
+/// assert_eq!((wide.len(), wide[0], wide[36]), (37, -0.9, 0.9));
+/// assert_eq!(wide[35], 0.85); // not 0.8500000000000001
+/// let narrow = lattice(("x", "step"), 0.31, 0.36, 0.05, 100).unwrap();
+/// assert_eq!(narrow, vec![wide[25]]);
+/// assert!(lattice(("x", "step"), 0.31, 0.34, 0.05, 100).is_err());
+/// ```
+pub fn lattice(
+    fields: (&str, &str),
+    lo: f64,
+    hi: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<Vec<f64>> {
+    count(fields, lo, hi, step, max_points)?;
+    let first = (lo / step - 1e-9).ceil();
+    let last = (hi / step + 1e-9).floor();
+    if last < first {
+        return Err(Error::InvalidInput {
+            field: fields.0.to_string(),
+            reason: format!("[{lo:?}, {hi:?}] holds no multiple of the step {step:?}"),
+        });
+    }
+    let n = (last - first) as usize + 1;
+    if n > max_points {
+        return Err(Error::InvalidInput {
+            field: fields.1.to_string(),
+            reason: format!("{n} values over {}, more than {max_points}", fields.0),
+        });
+    }
+    Ok((0..n)
+        .map(|i| {
+            // k·step, snapped to 12 decimals where that is within rounding (19 × 0.05 is
+            // 0.9500000000000001 in floating point; the lattice's point is 0.95).
+            let v = (first + i as f64) * step;
+            let snapped = (v * 1e12).round() / 1e12;
+            if (snapped - v).abs() <= 1e-12 * v.abs().max(1.0) {
+                snapped
+            } else {
+                v
+            }
+        })
+        .collect())
+}

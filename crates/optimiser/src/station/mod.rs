@@ -23,6 +23,7 @@ use kinematics::ik::ur::{Branch, UrSolver};
 use kinematics::{Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
 use manipulability::{alignment_index, Convention, Ellipsoid, EllipsoidPair};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 pub use robot_ik::IkPolicy;
 
@@ -794,7 +795,7 @@ impl Station {
             }
             let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
             scored.push(Candidate {
-                q: s.q.to_vec(),
+                q: Cow::Borrowed(&s.q[..]),
                 branch: Some(s.branch),
                 indices: (v, f),
                 score: self.options.objective.of(v, f),
@@ -820,13 +821,13 @@ impl Station {
     ) -> Result<RobotAnswer> {
         use crate::numerics::self_motion;
         let objective = self.options.objective;
-        let mut scored: Vec<Candidate> = Vec::new();
+        let mut scored: Vec<Candidate<'_>> = Vec::new();
         let mut tjac = Matrix6xX::zeros(self.robot.dof());
-        let mut score_into = |q: &[f64], scored: &mut Vec<Candidate>| -> Result<f64> {
+        let mut score_into = |q: &[f64], scored: &mut Vec<Candidate<'_>>| -> Result<f64> {
             let (_, (v, f)) = self.indices_at(hp, q, &mut tjac)?;
             let m = objective.of(v, f);
             scored.push(Candidate {
-                q: q.to_vec(),
+                q: Cow::Owned(q.to_vec()),
                 branch: None,
                 indices: (v, f),
                 score: m,
@@ -853,7 +854,7 @@ impl Station {
             })?;
             let (_, (v, f)) = self.indices_at(hp, &q, jac)?;
             *top = Candidate {
-                q,
+                q: Cow::Owned(q),
                 branch: None,
                 indices: (v, f),
                 score: objective.of(v, f),
@@ -867,7 +868,7 @@ impl Station {
     /// the seed when there is none.
     fn pick(
         &self,
-        mut scored: Vec<Candidate>,
+        mut scored: Vec<Candidate<'_>>,
         geometry: PoseGeometry<'_>,
         exact: bool,
     ) -> Result<RobotAnswer> {
@@ -893,18 +894,19 @@ impl Station {
     }
 }
 
-/// A configuration a scoring policy considers, with its indices and objective.
-struct Candidate {
-    q: Vec<f64>,
+/// A configuration a scoring policy considers, with its indices and objective (borrowed from
+/// the closed form's solutions: only the one picked is copied).
+struct Candidate<'a> {
+    q: Cow<'a, [f64]>,
     branch: Option<Branch>,
     indices: (f64, f64),
     score: f64,
 }
 
-impl Candidate {
+impl Candidate<'_> {
     fn answer(self, clearance: Option<crate::collision::Clearance>) -> RobotAnswer {
         RobotAnswer {
-            q: self.q,
+            q: self.q.into_owned(),
             branch: self.branch,
             indices: Some(self.indices),
             clearance,

@@ -155,11 +155,13 @@ impl MapIndex {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Redundancy {
-    /// Whatever the IK reaches from its (warm) seed — what CAD&A 2023 mapped.
+    /// The first solution the search meets — what CAD&A 2023 mapped: in a map, the first start
+    /// of the point's fixed list that converges ([`PointSolver::solve_point`]); along a path,
+    /// the solution continued from the previous sample.
     #[default]
     Seed,
-    /// Then climb the index in the null space, holding the pose, within the limits: the best
-    /// the arm can do at that point.
+    /// The best over the solutions found, then climbed over the self-motion, holding the pose,
+    /// within the limits: the best the arm can do at that point.
     Maximise,
 }
 
@@ -308,19 +310,34 @@ impl WorkspaceMap {
     }
 }
 
-/// An IK solver for fixed-orientation targets: closed form (nearest branch to a warm start)
-/// where the robot has one, otherwise the bounded numerical solver warm-started.
+/// An IK solver for fixed-orientation targets: closed form where the robot has one, otherwise
+/// the bounded numerical solver — from a warm start along a path ([`PointSolver::solve`]), or
+/// by a search that depends on the point alone ([`PointSolver::solve_point`], for maps).
 pub struct PointSolver<'a> {
     chain: &'a Chain,
     closed_form: Option<UrSolver>,
     /// Spheres `(centre, radius)` outside which the tool cannot be (see [`Chain::reach_spheres`]).
     spheres: Vec<(Vector3, f64)>,
+    /// Spheres outside which the last joint's origin cannot be ([`Chain::last_joint_spheres`]).
+    wrist_spheres: Vec<(Vector3, f64)>,
     options: IkOptions,
     default_seed: Vec<f64>,
+    /// The point search's starts after the default seed ([`MAP_STARTS`] of them).
+    starts: Vec<Vec<f64>>,
     /// Obstacles a configuration must clear, when given, with their share that does not
     /// depend on the configuration (the base stays at the origin), measured once.
     obstacles: Option<(&'a crate::collision::Collisions, crate::collision::AtBase)>,
 }
+
+/// Starts of a point's search besides the default seed ([`PointSolver::solve_point`]):
+/// Halton configurations spread over the joint ranges ([`kinematics::ik::spread_starts`]).
+pub const MAP_STARTS: usize = 16;
+
+/// Iterations of one start of the point search, and of a warm start.
+const START_ITERATIONS: usize = 60;
+const WARM_ITERATIONS: usize = 25;
+/// A start whose error falls by less than 1 % over this many iterations is given up.
+const STALL_WINDOW: usize = 5;
 
 impl<'a> PointSolver<'a> {
     /// Prepares a solver for `chain`.
@@ -331,13 +348,20 @@ impl<'a> PointSolver<'a> {
                 *v = 0.5 * (l.lower.max(-std::f64::consts::PI) + l.upper.min(std::f64::consts::PI));
             }
         }
+        let closed_form = UrSolver::new(chain).ok();
         Self {
             chain,
-            closed_form: UrSolver::new(chain).ok(),
+            starts: if closed_form.is_some() {
+                Vec::new()
+            } else {
+                kinematics::ik::spread_starts(chain, MAP_STARTS)
+            },
+            closed_form,
             spheres: chain.reach_spheres(),
+            wrist_spheres: chain.last_joint_spheres(),
             options: IkOptions::default()
                 .with_tolerances(1e-6, 1e-6)
-                .with_max_iterations(60)
+                .with_max_iterations(START_ITERATIONS)
                 .with_restarts(1),
             default_seed: seed,
             obstacles: None,
@@ -370,36 +394,141 @@ impl<'a> PointSolver<'a> {
         &self.default_seed
     }
 
-    /// A configuration reaching `target` (within the limits), near `warm` when given.
-    pub fn solve(&self, target: &Pose, warm: Option<&[f64]>) -> Option<Vec<f64>> {
+    /// Whether no configuration can reach the pose: its position outside the reach spheres,
+    /// or its last joint's origin outside theirs.
+    fn out_of_reach(&self, target: &Pose) -> bool {
         let p = target.translation.vector;
-        if self.spheres.iter().any(|(c, r)| (p - c).norm() > *r) {
+        let w = self.chain.last_joint_origin(target);
+        self.spheres.iter().any(|(c, r)| (p - c).norm() > *r)
+            || self.wrist_spheres.iter().any(|(c, r)| (w - c).norm() > *r)
+    }
+
+    /// The closed-form branches within the limits that clear the obstacles.
+    fn branches(&self, cf: &UrSolver, target: &Pose) -> Vec<Vec<f64>> {
+        cf.solve(target)
+            .solutions
+            .iter()
+            .filter(|s| self.chain.within_limits(&s.q, 1e-9))
+            .filter(|s| self.clear(&s.q))
+            .map(|s| s.q.to_vec())
+            .collect()
+    }
+
+    /// A converged, clear solution of the numerical IK from `start` with `iterations`.
+    fn solve_from(&self, target: &Pose, start: &[f64], iterations: usize) -> Option<Vec<f64>> {
+        let quick = self
+            .options
+            .with_max_iterations(iterations)
+            .with_restarts(0)
+            .with_stall_window(STALL_WINDOW);
+        let s = ik::solve(self.chain, target, start, &quick).ok()?;
+        (s.converged && self.clear(&s.q)).then_some(s.q)
+    }
+
+    /// A configuration reaching `target` (within the limits), near `warm` when given: the
+    /// closed-form branch nearest `warm` (or the default seed), else the numerical IK from
+    /// `warm`, then from the default seed (with one deterministic restart). For paths, where
+    /// the neighbour's configuration should continue.
+    pub fn solve(&self, target: &Pose, warm: Option<&[f64]>) -> Option<Vec<f64>> {
+        if self.out_of_reach(target) {
             return None;
         }
         if let Some(cf) = &self.closed_form {
             let seed = warm.unwrap_or(&self.default_seed);
-            return cf
-                .solve(target)
-                .solutions
-                .iter()
-                .filter(|s| self.chain.within_limits(&s.q, 1e-9))
-                .filter(|s| self.clear(&s.q))
-                .map(|s| (dist2(&s.q, seed), s))
+            return self
+                .branches(cf, target)
+                .into_iter()
+                .map(|q| (dist2(&q, seed), q))
                 .min_by(|a, b| a.0.total_cmp(&b.0))
-                .map(|(_, s)| s.q.to_vec());
+                .map(|(_, q)| q);
         }
-        // A warm start converges in a few iterations when the neighbour's branch continues;
-        // otherwise one cold attempt from the default seed (and one deterministic restart).
         if let Some(w) = warm {
-            let quick = self.options.with_max_iterations(25).with_restarts(0);
-            if let Ok(s) = ik::solve(self.chain, target, w, &quick) {
-                if s.converged && self.clear(&s.q) {
-                    return Some(s.q);
-                }
+            if let Some(q) = self.solve_from(target, w, WARM_ITERATIONS) {
+                return Some(q);
             }
         }
         let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
         (s.converged && self.clear(&s.q)).then_some(s.q)
+    }
+
+    /// The point's own search, which depends on the target alone (never on neighbours):
+    /// returns the configuration and its index, `None` when nothing reaches it.
+    ///
+    /// # Behavior
+    /// Closed form: every branch within the limits that clears the obstacles; `Seed` takes the
+    /// branch nearest the default seed, `Maximise` the branch of the largest index. Numerical:
+    /// the IK (1e-6 m and rad, 60 iterations) from the default seed, then from each of the
+    /// [`MAP_STARTS`] spread starts in their fixed order; `Seed` takes the first solution,
+    /// `Maximise` tries every start and climbs the index over the self-motion
+    /// ([`crate::numerics::self_motion::climb`], obstacles cleared) from the best solution.
+    ///
+    /// # Errors
+    /// Those of the index and of the climb (not expected for a well-formed chain).
+    pub fn solve_point(
+        &self,
+        target: &Pose,
+        redundancy: Redundancy,
+        index: &MapIndex,
+        jac: &mut Matrix6xX,
+    ) -> Result<Option<(f64, Vec<f64>)>> {
+        if self.out_of_reach(target) {
+            return Ok(None);
+        }
+        let found: Vec<Vec<f64>> = match &self.closed_form {
+            Some(cf) => {
+                let mut branches = self.branches(cf, target);
+                if redundancy == Redundancy::Seed {
+                    branches.sort_by(|a, b| {
+                        dist2(a, &self.default_seed).total_cmp(&dist2(b, &self.default_seed))
+                    });
+                    branches.truncate(1);
+                }
+                branches
+            }
+            None => {
+                let mut found = Vec::new();
+                for start in std::iter::once(&self.default_seed).chain(&self.starts) {
+                    if let Some(q) = self.solve_from(target, start, START_ITERATIONS) {
+                        found.push(q);
+                        if redundancy == Redundancy::Seed {
+                            break;
+                        }
+                    }
+                }
+                found
+            }
+        };
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        for q in found {
+            let m = index.value(self.chain, &q, jac)?;
+            if best.as_ref().is_none_or(|(b, _)| m > *b) {
+                best = Some((m, q));
+            }
+        }
+        match best {
+            Some((_, q)) if redundancy == Redundancy::Maximise && self.closed_form.is_none() => {
+                self.climbed(target, &q, index, jac).map(Some)
+            }
+            other => Ok(other),
+        }
+    }
+
+    /// `q` climbed over the self-motion by `index`, obstacles cleared; with its index.
+    fn climbed(
+        &self,
+        target: &Pose,
+        q: &[f64],
+        index: &MapIndex,
+        jac: &mut Matrix6xX,
+    ) -> Result<(f64, Vec<f64>)> {
+        let mut probe = Matrix6xX::zeros(self.chain.dof());
+        let q = crate::numerics::self_motion::climb(self.chain, target, q, |q| {
+            if self.obstacles.is_some() && !self.clear(q) {
+                return Ok(f64::NEG_INFINITY);
+            }
+            index.value(self.chain, q, &mut probe)
+        })?;
+        Ok((index.value(self.chain, &q, jac)?, q))
     }
 }
 
@@ -413,12 +542,33 @@ fn dist2(a: &[f64], b: &[f64]) -> f64 {
 /// Most points of one workspace map.
 pub const MAX_MAP_POINTS: usize = 5_000_000;
 
-/// Builds the map (rayon over lines of constant x and z; warm starts along y).
+/// A reached point: its index and configuration.
+type Reached = (f64, Vec<f64>);
+
+/// The 6 face neighbours of a grid point (one step along ±x, ±y, ±z), in a fixed order.
+const NEIGHBOURS: [(isize, isize, isize); 6] = [
+    (-1, 0, 0),
+    (1, 0, 0),
+    (0, -1, 0),
+    (0, 1, 0),
+    (0, 0, -1),
+    (0, 0, 1),
+];
+
+/// Builds the map: every point's own search, then warm starts propagated from solved
+/// neighbours.
 ///
 /// # Behavior
-/// Each line is swept in +y with every point's IK warm-started from the previous reachable
-/// point, so the sweep stays on one branch; lines are independent and collected in order, so
-/// the map does not depend on the thread count. Unreachable points are kept, marked `None`.
+/// The points lie on the lattice of multiples of the step inside the box
+/// ([`crate::numerics::steps::lattice`]), so the same point has the same coordinates in any
+/// box. 1. Every point is searched on its own ([`PointSolver::solve_point`]), in parallel;
+/// its answer depends on the point alone. 2. Every point still unreached (inside the reach
+/// spheres) with a reached neighbour among its 6 (one step along ±x, ±y, ±z) is tried from each reached neighbour's
+/// configuration (in a fixed order, first success kept; `Maximise` climbs it); rounds repeat
+/// until one adds nothing, each round reading only the previous round's map — so the map does
+/// not depend on the thread count. Step 2 only adds points the search of step 1 missed; in
+/// tests on the Panda it adds none or a handful, the only points whose value could depend on
+/// the box. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
     build_map_with(chain, spec, None)
 }
@@ -430,78 +580,102 @@ pub fn build_map_with(
     spec: &MapSpec,
     obstacles: Option<&crate::collision::Collisions>,
 ) -> Result<WorkspaceMap> {
-    let count = |field: &str, (lo, hi): (f64, f64)| {
-        crate::numerics::steps::count((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
-    };
-    let (nx, ny, nz) = (
-        count("box x", spec.x)?,
-        count("box y", spec.y)?,
-        count("box z", spec.z)?,
-    );
-    crate::numerics::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
     let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::numerics::steps::axis((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
+        crate::numerics::steps::lattice((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
     };
     let (xs, ys, zs) = (
         axis("box x", spec.x)?,
         axis("box y", spec.y)?,
         axis("box z", spec.z)?,
     );
+    let (nx, ny, nz) = (xs.len(), ys.len(), zs.len());
+    crate::numerics::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
     let solver = match obstacles {
         Some(o) => PointSolver::new(chain).with_obstacles(o),
         None => PointSolver::new(chain),
     };
-    let lines: Vec<(usize, usize)> = (0..xs.len())
-        .flat_map(|ix| (0..zs.len()).map(move |iz| (ix, iz)))
-        .collect();
-    let swept: Vec<Vec<MapPoint>> = lines
-        .par_iter()
-        .map(|&(ix, iz)| {
-            let mut jac = Matrix6xX::zeros(chain.dof());
-            let mut warm: Option<Vec<f64>> = None;
-            ys.iter()
-                .map(|&y| {
-                    let p = Vector3::new(xs[ix], y, zs[iz]);
-                    let target = Pose::from_parts(Translation3::from(p), spec.rotation);
-                    let q = solver.solve(&target, warm.as_deref());
-                    let (index, q) = match q {
-                        Some(q) => {
-                            let q = match spec.redundancy {
-                                Redundancy::Seed => q,
-                                Redundancy::Maximise => maximise(chain, &target, &q, &spec.index)?,
-                            };
-                            let m = spec.index.value(chain, &q, &mut jac)?;
-                            warm = Some(q.clone());
-                            (Some(m), Some(q))
-                        }
-                        None => (None, None),
-                    };
-                    Ok(MapPoint {
-                        position: [p.x, p.y, p.z],
-                        index,
-                        q,
-                    })
-                })
-                .collect::<Result<Vec<_>>>()
+    let position = |k: usize| {
+        let (ix, rest) = (k / (ny * nz), k % (ny * nz));
+        Vector3::new(xs[ix], ys[rest / nz], zs[rest % nz])
+    };
+    let target = |k: usize| Pose::from_parts(Translation3::from(position(k)), spec.rotation);
+    let total = nx * ny * nz;
+    // 1. Every point on its own.
+    let mut found: Vec<Option<Reached>> = (0..total)
+        .into_par_iter()
+        .map_init(
+            || Matrix6xX::zeros(chain.dof()),
+            |jac, k| solver.solve_point(&target(k), spec.redundancy, &spec.index, jac),
+        )
+        .collect::<Result<_>>()?;
+    // 2. Warm starts from reached neighbours, round after round.
+    let neighbours = |k: usize| {
+        let (ix, iy, iz) = (k / (ny * nz), (k / nz) % ny, k % nz);
+        NEIGHBOURS.iter().filter_map(move |&(dx, dy, dz)| {
+            let a = ix.checked_add_signed(dx).filter(|&a| a < nx)?;
+            let b = iy.checked_add_signed(dy).filter(|&b| b < ny)?;
+            let c = iz.checked_add_signed(dz).filter(|&c| c < nz)?;
+            Some((a * ny + b) * nz + c)
         })
-        .collect::<Result<Vec<_>>>()?;
-    // Reorder from (ix, iz)-lines of y into x, y, z order.
-    let (ny, nz) = (ys.len(), zs.len());
-    let mut points = vec![None; xs.len() * ny * nz];
-    for (line, &(ix, iz)) in swept.into_iter().zip(&lines) {
-        for (iy, p) in line.into_iter().enumerate() {
-            points[(ix * ny + iy) * nz + iz] = Some(p);
+    };
+    // A point tries each reached neighbour once: in the first round every one, later only
+    // those reached in the round before.
+    let mut fresh: Vec<bool> = found.iter().map(Option::is_some).collect();
+    loop {
+        let frontier: Vec<usize> = (0..total)
+            .filter(|&k| found[k].is_none() && !solver.out_of_reach(&target(k)))
+            .filter(|&k| neighbours(k).any(|n| fresh[n]))
+            .collect();
+        let added: Vec<(usize, Reached)> = frontier
+            .par_iter()
+            .map_init(
+                || Matrix6xX::zeros(chain.dof()),
+                |jac, &k| -> Result<Option<(usize, Reached)>> {
+                    let t = target(k);
+                    for n in neighbours(k).filter(|&n| fresh[n]) {
+                        let Some((_, warm)) = &found[n] else { continue };
+                        let Some(q) = solver.solve_from(&t, warm, WARM_ITERATIONS) else {
+                            continue;
+                        };
+                        let value = match spec.redundancy {
+                            Redundancy::Maximise if solver.closed_form.is_none() => {
+                                solver.climbed(&t, &q, &spec.index, jac)?
+                            }
+                            _ => (spec.index.value(chain, &q, jac)?, q),
+                        };
+                        return Ok(Some((k, value)));
+                    }
+                    Ok(None)
+                },
+            )
+            .filter_map(|r| r.transpose())
+            .collect::<Result<_>>()?;
+        if added.is_empty() {
+            break;
+        }
+        fresh.fill(false);
+        for (k, value) in added {
+            found[k] = Some(value);
+            fresh[k] = true;
         }
     }
-    Ok(WorkspaceMap {
-        xs,
-        ys,
-        zs,
-        points: points
-            .into_iter()
-            .map(|p| p.expect("every point filled"))
-            .collect(),
-    })
+    let points = found
+        .into_iter()
+        .enumerate()
+        .map(|(k, f)| {
+            let p = position(k);
+            let (index, q) = match f {
+                Some((m, q)) => (Some(m), Some(q)),
+                None => (None, None),
+            };
+            MapPoint {
+                position: [p.x, p.y, p.z],
+                index,
+                q,
+            }
+        })
+        .collect();
+    Ok(WorkspaceMap { xs, ys, zs, points })
 }
 
 /// Climbs `index` over the self-motion from `q`, holding the pose `target` and the joint
