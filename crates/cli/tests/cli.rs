@@ -769,4 +769,56 @@ fn place_reports_m_opt_and_a_worse_contrast() {
         "--slice",
     );
     fails_with(&["map", "--robot", "panda", "--step", "0"], "--step");
+    fails_with(
+        &[
+            "place",
+            "--robot",
+            "panda",
+            "--arc",
+            "0.3,0,90",
+            "--slice",
+            "z=0.3",
+            "--search",
+            "0.6,-0.6,-0.6,0.6,0.1,45",
+        ],
+        "--search a: range [0.6, -0.6] must be finite with min <= max",
+    );
+}
+
+/// `place --out` writes the best placement's joint path: one row per sample, its position on
+/// the placed arc, the index equal to the reported m_opt at its smallest.
+#[test]
+fn place_out_writes_the_best_joint_path() {
+    let dir = std::env::temp_dir().join(format!("rehab-layout-place-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let v = json(&[
+        "place",
+        "--robot",
+        "panda",
+        "--arc",
+        "0.3,0,90",
+        "--samples",
+        "7",
+        "--slice",
+        "z=0.3",
+        "--search",
+        "-0.6,0.6,-0.6,0.6,0.1,45",
+        "--out",
+        dir.to_str().unwrap(),
+        "--json",
+    ]);
+    let csv = std::fs::read_to_string(dir.join("best-path.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "sample,x,y,z,index,q1,q2,q3,q4,q5,q6,q7"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 7);
+    let smallest = rows.iter().map(|r| r[4]).fold(f64::INFINITY, f64::min);
+    assert!((smallest - v["m_opt"].as_f64().unwrap()).abs() < 1e-12);
+    assert!(rows.iter().all(|r| (r[3] - 0.3).abs() < 1e-12));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -162,3 +162,77 @@ fn map_does_not_depend_on_the_thread_count() {
     };
     assert_eq!(run(1), run(2));
 }
+
+/// The Panda's abduction arc (0.3 m, 0–180°) in the z = −0.05 m slice: the best placement's
+/// joint path, checked by FK and joint differences rather than by the solver — every sample
+/// reached at the fixed orientation, every joint within its limits, no joint moving more than
+/// `MAX_JOINT_STEP` between samples, `m_min` the smallest index along it, the placement inside
+/// the search box; `Maximise` at least `Seed`.
+#[test]
+fn best_placement_is_a_continuous_path_inside_the_box() {
+    use optimiser::workspace::placement::{study, PathScoring};
+    let panda = preset::load("panda").unwrap();
+    let traj = Trajectory::arc(0.3, 0.0, std::f64::consts::PI, 19).unwrap();
+    let plane = SlicePlane {
+        axis: Axis::Z,
+        value: -0.05,
+    };
+    let spec = PlacementSearch {
+        a: (-0.2, 0.3),
+        b: (0.1, 0.5),
+        step: 0.1,
+        beta_step: 30f64.to_radians(),
+        refine: true,
+    };
+    let mut m_opt = Vec::new();
+    for redundancy in [Redundancy::Seed, Redundancy::Maximise] {
+        let scoring = PathScoring {
+            rotation: paper_rotation(),
+            index: MapIndex::Yoshikawa,
+            redundancy,
+            obstacles: None,
+        };
+        let s = study(&panda, &scoring, &traj, &plane, &spec)
+            .unwrap()
+            .unwrap();
+        let p = s.best.scored.placement;
+        assert!(
+            (-0.2..=0.3).contains(&p.a) && (0.1..=0.5).contains(&p.b),
+            "{p:?}"
+        );
+        assert_eq!(s.best_path.len(), 19);
+        let (pts, _) = p.apply(&traj, &plane);
+        let mut jac = kinematics::Matrix6xX::zeros(7);
+        let mut smallest = f64::INFINITY;
+        for (k, (position, (m, q))) in s.best_path.iter().enumerate() {
+            assert_eq!(*position, [pts[k].x, pts[k].y, pts[k].z]);
+            let target = Pose::from_parts(Translation3::from(pts[k]), paper_rotation());
+            let (pe, oe) = kinematics::ik::pose_error(&target, &panda.fk(q).unwrap());
+            assert!(pe < 1e-6 && oe < 1e-6, "sample {k}: {pe} m, {oe} rad");
+            assert!(panda.within_limits(q, 1e-9));
+            let recomputed = MapIndex::Yoshikawa.value(&panda, q, &mut jac).unwrap();
+            assert!((recomputed - m).abs() < 1e-12);
+            smallest = smallest.min(*m);
+            if k > 0 {
+                let step = q
+                    .iter()
+                    .zip(&s.best_path[k - 1].1 .1)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    step <= optimiser::workspace::map::MAX_JOINT_STEP,
+                    "jump {step} at {k}"
+                );
+            }
+        }
+        assert_eq!(smallest, s.best.scored.m_min);
+        assert!(s.best.scored.m_min >= s.search.best.m_min - 1e-12);
+        m_opt.push(s.best.scored.m_min);
+    }
+    assert!(
+        m_opt[1] >= m_opt[0],
+        "maximise {} < seed {}",
+        m_opt[1],
+        m_opt[0]
+    );
+}

@@ -356,7 +356,8 @@ pub(crate) struct PlaceArgs {
     /// Placement search: AMIN,AMAX,BMIN,BMAX,STEP,BETA_STEP_DEG (default: around the reach, 0.05 m, 15°).
     #[arg(long, value_name = "...", allow_hyphen_values = true)]
     search: Option<String>,
-    /// Write the m_min map of the best β with the best trajectory as SVG into this folder.
+    /// Write into this folder: placement.svg (the m_min map of the best β with the best
+    /// trajectory) and best-path.csv (the best placement's samples: position, index, joints).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON instead of a summary.
@@ -385,6 +386,39 @@ struct PlaceOut {
     tried: usize,
     geometry: GeometryOut,
     elapsed_s: f64,
+}
+
+/// The best placement's joint path as CSV: `sample,x,y,z,index,q1..qn` (m; joints in the data
+/// files' units, degrees for revolute joints).
+fn path_csv(
+    chain: &Chain,
+    path: &[([f64; 3], optimiser::workspace::PathSample)],
+) -> CliResult<String> {
+    let mut csv = String::from("sample,x,y,z,index");
+    for i in 1..=chain.dof() {
+        csv.push_str(&format!(",q{i}"));
+    }
+    csv.push('\n');
+    for (k, (p, (m, q))) in path.iter().enumerate() {
+        let what = format!("best-path.csv sample {k}");
+        let num = |v: f64| {
+            optimiser::numerics::csv::number(v, &what)
+                .map_err(|e| CliError::failure(format!("{e}; nothing written")))
+        };
+        let mut cells = vec![k.to_string()];
+        for v in p.iter().chain([m]) {
+            cells.push(num(*v)?);
+        }
+        for (j, v) in chain.joints().iter().zip(q) {
+            cells.push(num(match j.kind {
+                kinematics::JointKind::Revolute => v.to_degrees(),
+                kinematics::JointKind::Prismatic => *v,
+            })?);
+        }
+        csv.push_str(&cells.join(","));
+        csv.push('\n');
+    }
+    Ok(csv)
 }
 
 /// Runs `place`.
@@ -464,21 +498,19 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
             }
         }
     };
+    let scoring = placement::PathScoring {
+        rotation,
+        index,
+        redundancy: args.arm.redundancy,
+        obstacles: obstacles.as_ref(),
+    };
     let study = pool
-        .install(|| {
-            placement::study_with(
-                &chain,
-                &rotation,
-                &index,
-                &traj,
-                &plane,
-                &s,
-                obstacles.as_ref(),
-            )
-        })
+        .install(|| placement::study(&chain, &scoring, &traj, &plane, &s))
         .map_err(as_flag)?
         .ok_or_else(|| {
-            CliError::failure("no feasible placement: every placement has an unreachable sample")
+            CliError::failure(
+                "no feasible placement: no placement has a continuous joint path through every sample",
+            )
         })?;
     let result = &study.search;
     let describe = |e: &placement::EvaluatedPlacement| PlacementOut {
@@ -492,7 +524,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         robot: chain.name().to_string(),
         index: index.name(),
         slice: plane,
-        m_opt: result.best.m_min,
+        m_opt: study.best.scored.m_min,
         best: describe(&study.best),
         worst: describe(&study.worst),
         feasible: result.feasible,
@@ -534,6 +566,10 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         })
         .map_err(|e| CliError::input(format!("drawing: {e}")))?;
         files.write("placement.svg", svg.as_bytes())?;
+        files.write(
+            "best-path.csv",
+            path_csv(&chain, &study.best_path)?.as_bytes(),
+        )?;
         files.publish()?;
     }
     if args.json {

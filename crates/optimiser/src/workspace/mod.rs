@@ -10,6 +10,7 @@ pub mod map;
 pub mod placement;
 
 pub use map::{
-    build_map, build_map_with, maximise, paper_flange_rotation, path_force_capacity, path_indices,
-    Axis, MapIndex, MapPoint, MapSpec, PointSolver, Redundancy, WorkspaceMap,
+    build_map, build_map_with, climb_path, maximise, paper_flange_rotation, path_force_capacity,
+    path_indices, Axis, MapIndex, MapPoint, MapSpec, PathSample, PointSolver, Redundancy,
+    WorkspaceMap,
 };

@@ -405,21 +405,40 @@ pub struct EvaluatedPlacement {
 }
 
 /// The whole placement study of one trajectory: the search, then the best and the worst
-/// feasible placement with the force capacity along each.
+/// feasible placement with the force capacity along each, and the best one's joint path.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlacementStudy {
     /// The search's result (grid, best, worst, the best β's map).
     pub search: PlacementResult,
-    /// The best placement (`m_opt`) and its force capacity.
+    /// The best placement (`m_opt` = its `m_min`, after the climb along the path with
+    /// `Maximise`) and its force capacity.
     pub best: EvaluatedPlacement,
     /// The worst feasible grid placement and its force capacity.
     pub worst: EvaluatedPlacement,
+    /// The best placement's samples: position (m), index and configuration (rad).
+    pub best_path: Vec<([f64; 3], crate::workspace::PathSample)>,
 }
 
-/// Places `traj` in `plane` for `chain` holding the flange at `rotation`: [`search`] scored
-/// by `index`'s worst point (IK warm-started along the path, any unreachable sample makes a
-/// placement infeasible), then the force capacity along the best and the worst placement.
-/// Runs in rayon's current pool.
+/// How a placed trajectory is solved and scored.
+#[derive(Debug, Clone, Copy)]
+pub struct PathScoring<'a> {
+    /// The flange's fixed rotation.
+    pub rotation: kinematics::Rotation3,
+    /// The index whose smallest value along the path is `m_min`.
+    pub index: crate::workspace::MapIndex,
+    /// `Seed`: the first continuous path found; `Maximise`: the best of the continuous paths,
+    /// and the best placement's path climbed over the self-motion
+    /// ([`crate::workspace::climb_path`]).
+    pub redundancy: crate::workspace::Redundancy,
+    /// Obstacles every configuration must clear (see
+    /// [`crate::workspace::PointSolver::with_obstacles`]).
+    pub obstacles: Option<&'a crate::collision::Collisions>,
+}
+
+/// Places `traj` in `plane` for `chain`: [`search`] scored by the worst point of a continuous
+/// joint path ([`crate::workspace::path_indices`]: a placement is feasible when one continuous
+/// path reaches every sample), then the force capacity along the best and the worst placement,
+/// and the best one's joint path. Runs in rayon's current pool.
 ///
 /// # Returns
 /// `Ok(None)` when no placement is feasible.
@@ -428,51 +447,55 @@ pub struct PlacementStudy {
 /// The search's errors ([`search`]); the kinematics' errors.
 pub fn study(
     chain: &kinematics::Chain,
-    rotation: &kinematics::Rotation3,
-    index: &crate::workspace::MapIndex,
+    scoring: &PathScoring<'_>,
     traj: &Trajectory,
     plane: &SlicePlane,
     spec: &PlacementSearch,
 ) -> Result<Option<PlacementStudy>> {
-    study_with(chain, rotation, index, traj, plane, spec, None)
-}
-
-/// [`study`] where every configuration along the path must clear `obstacles` (see
-/// [`crate::workspace::PointSolver::with_obstacles`]).
-pub fn study_with(
-    chain: &kinematics::Chain,
-    rotation: &kinematics::Rotation3,
-    index: &crate::workspace::MapIndex,
-    traj: &Trajectory,
-    plane: &SlicePlane,
-    spec: &PlacementSearch,
-    obstacles: Option<&crate::collision::Collisions>,
-) -> Result<Option<PlacementStudy>> {
-    use crate::workspace::{path_force_capacity, path_indices, PointSolver};
-    let solver = match obstacles {
+    use crate::workspace::{
+        climb_path, path_force_capacity, path_indices, PointSolver, Redundancy,
+    };
+    let solver = match scoring.obstacles {
         Some(o) => PointSolver::new(chain).with_obstacles(o),
         None => PointSolver::new(chain),
     };
+    let (rotation, index) = (&scoring.rotation, &scoring.index);
+    let path = |pts: &[Vector3]| path_indices(&solver, rotation, index, pts, scoring.redundancy);
     let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
-        let samples = path_indices(&solver, rotation, index, pts).ok()??;
+        let samples = path(pts).ok()??;
         samples.iter().map(|(m, _)| *m).reduce(f64::min)
     };
     let Some(result) = search(traj, plane, spec, score)? else {
         return Ok(None);
     };
-    let evaluate = |sp: &ScoredPlacement| -> Result<EvaluatedPlacement> {
+    let evaluate = |sp: &ScoredPlacement, climb: bool| -> Result<(EvaluatedPlacement, Vec<_>)> {
         let (pts, tans) = sp.placement.apply(traj, plane);
-        let qs: Vec<Vec<f64>> = path_indices(&solver, rotation, index, &pts)?
-            .map(|v| v.into_iter().map(|(_, q)| q).collect())
-            .unwrap_or_default();
-        Ok(EvaluatedPlacement {
-            scored: *sp,
+        let mut samples = path(&pts)?.unwrap_or_default();
+        if climb && scoring.redundancy == Redundancy::Maximise {
+            samples = climb_path(&solver, rotation, index, &pts, &samples)?;
+        }
+        let qs: Vec<Vec<f64>> = samples.iter().map(|(_, q)| q.clone()).collect();
+        let m_min = samples
+            .iter()
+            .map(|(m, _)| *m)
+            .reduce(f64::min)
+            .unwrap_or(sp.m_min);
+        let evaluated = EvaluatedPlacement {
+            scored: ScoredPlacement {
+                placement: sp.placement,
+                m_min,
+            },
             force_capacity_n: path_force_capacity(chain, &qs, &tans)?,
-        })
+        };
+        let positions = pts.iter().map(|p| [p.x, p.y, p.z]);
+        Ok((evaluated, positions.zip(samples).collect()))
     };
+    let (best, best_path) = evaluate(&result.best, true)?;
+    let (worst, _) = evaluate(&result.worst, false)?;
     Ok(Some(PlacementStudy {
-        best: evaluate(&result.best)?,
-        worst: evaluate(&result.worst)?,
+        best,
+        worst,
+        best_path,
         search: result,
     }))
 }
