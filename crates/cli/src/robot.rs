@@ -24,6 +24,11 @@ pub(crate) struct ChainArgs {
     /// Tip link of the chain in the URDF file.
     #[arg(long, requires = "urdf")]
     pub(crate) tip_link: Option<String>,
+    /// Tool offset from the flange X,Y,Z (m) and optionally ROLL,PITCH,YAW (degrees, fixed x,
+    /// y, z axes as in URDF), in the flange frame: replaces the preset's own `tool` (for
+    /// example the handle the patient holds).
+    #[arg(long, value_name = "X,Y,Z[,R,P,Y]", allow_hyphen_values = true)]
+    pub(crate) tool: Option<String>,
 }
 
 impl ChainArgs {
@@ -44,12 +49,38 @@ impl ChainArgs {
         Ok(Some((chain, format!("{} ({tip})", path.display()))))
     }
 
-    /// The chain: the URDF file's, or the preset (`default` when --robot is omitted).
+    /// The chain: the URDF file's, or the preset (`default` when --robot is omitted), with
+    /// `--tool` applied.
     pub(crate) fn chain(&self, default: &str) -> CliResult<Chain> {
-        match self.urdf_chain()? {
-            Some((chain, _)) => Ok(chain),
-            None => load_preset(self.preset_name(default)),
-        }
+        let chain = match self.urdf_chain()? {
+            Some((chain, _)) => chain,
+            None => load_preset(self.preset_name(default))?,
+        };
+        self.with_tool(chain)
+    }
+
+    /// `chain` with the `--tool` offset, when given.
+    pub(crate) fn with_tool(&self, mut chain: Chain) -> CliResult<Chain> {
+        let Some(text) = &self.tool else {
+            return Ok(chain);
+        };
+        let v = values::numbers("--tool", text)?;
+        let (xyz, rpy) = match v.len() {
+            3 => ([v[0], v[1], v[2]], [0.0; 3]),
+            6 => ([v[0], v[1], v[2]], [v[3], v[4], v[5]]),
+            n => {
+                return Err(CliError::input(format!(
+                    "--tool: {n} values; give X,Y,Z or X,Y,Z,ROLL,PITCH,YAW"
+                )))
+            }
+        };
+        let [r, p, y] = rpy.map(f64::to_radians);
+        let rotation = kinematics::rotation_from_rpy(r, p, y);
+        chain.set_tool(Pose::from_parts(
+            Translation3::new(xyz[0], xyz[1], xyz[2]),
+            rotation,
+        ));
+        Ok(chain)
     }
 }
 
@@ -170,6 +201,11 @@ impl RobotArgs {
         } else {
             (load_preset(name)?, name.to_string())
         };
+        if !human {
+            chain = self.source.with_tool(chain)?;
+        } else if self.source.tool.is_some() {
+            return Err(CliError::input("--tool: the patient's arm takes no tool"));
+        }
         if let Some(text) = &self.base {
             let [x, y, z] = values::exactly::<3>("--base", text)?;
             let rot = chain.base().rotation;

@@ -737,8 +737,14 @@ fn map_json_and_out_files() {
     assert!(v["reachable"].as_u64().unwrap() > 50);
     assert!(v["best"]["index"].as_f64().unwrap() > 0.0);
     let csv = std::fs::read_to_string(dir.join("map.csv")).unwrap();
-    assert!(csv.starts_with("x,y,z,index,reachable,q1,q2,q3,q4,q5,q6\n"));
-    assert_eq!(csv.lines().count(), 1 + 13 * 13 * 2);
+    let (meta, table): (Vec<&str>, Vec<&str>) = csv.lines().partition(|l| l.starts_with('#'));
+    assert!(meta[0].starts_with("# rehab-layout map of ur5e (6 joints): index yoshikawa"));
+    assert!(meta.contains(&"# flange rotation rows: 1,0,0; 0,-1,0; 0,0,-1"));
+    assert!(meta
+        .iter()
+        .any(|l| l.starts_with("# lattice: multiples of 0.1 m, x -0.6..0.6 (13)")));
+    assert_eq!(table[0], "x,y,z,index,reachable,q1,q2,q3,q4,q5,q6");
+    assert_eq!(table.len(), 1 + 13 * 13 * 2);
     assert!(dir.join("best-slice.svg").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -787,6 +793,68 @@ fn place_reports_m_opt_and_a_worse_contrast() {
 
 /// `place --out` writes the best placement's joint path: one row per sample, its position on
 /// the placed arc, the index equal to the reported m_opt at its smallest.
+#[test]
+fn map_best_slice_along_any_axis_above_a_height() {
+    for (axis, min_z) in [("z", "0.25"), ("x", "0.25"), ("y", "-1")] {
+        let v = json(&[
+            "map",
+            "--robot",
+            "ur5e",
+            "--box",
+            "-0.6,0.6,-0.6,0.6,0.2,0.3",
+            "--step",
+            "0.1",
+            "--slice-axis",
+            axis,
+            "--min-z",
+            min_z,
+            "--json",
+        ]);
+        assert_eq!(v["best_slice"]["axis"], axis);
+        if axis == "z" {
+            assert!(
+                (v["best_slice"]["value"].as_f64().unwrap() - 0.3).abs() < 1e-12,
+                "{v}"
+            );
+        }
+    }
+}
+
+/// `--tool` moves the tool point along the flange axis: with the Panda's flange pointing down,
+/// 0.1 m of tool is 0.1 m lower.
+#[test]
+fn tool_offset_moves_the_tool_point() {
+    let q = [
+        "fk",
+        "--robot",
+        "panda",
+        "--q",
+        "0,0,0,-90,0,90,45",
+        "--json",
+    ];
+    let bare = json(&q);
+    let mut with_tool = q.to_vec();
+    with_tool.extend(["--tool", "0,0,0.1"]);
+    let tooled = json(&with_tool);
+    let z = |v: &serde_json::Value| v["position"][2].as_f64().unwrap();
+    assert!(
+        (z(&bare) - z(&tooled) - 0.1).abs() < 1e-12,
+        "{bare} {tooled}"
+    );
+    fails_with(
+        &[
+            "fk",
+            "--robot",
+            "panda",
+            "--q",
+            "0,0,0,-90,0,90,45",
+            "--tool",
+            "0,0",
+        ],
+        "--tool: 2 values",
+    );
+}
+
 #[test]
 fn place_out_writes_the_best_joint_path() {
     let dir = std::env::temp_dir().join(format!("rehab-layout-place-{}", std::process::id()));

@@ -198,6 +198,13 @@ pub(crate) struct MapArgs {
     /// Grid step (m).
     #[arg(long, default_value_t = 0.05)]
     step: f64,
+    /// The axis the best slice is taken along: x, y or z.
+    #[arg(long, value_parser = values::named::<Axis>, default_value = "z")]
+    slice_axis: Axis,
+    /// Count only points at or above this height for the best slice (m, base frame; default 0,
+    /// the mounting surface, when it is an obstacle, else no bound).
+    #[arg(long, allow_hyphen_values = true)]
+    min_z: Option<f64>,
     /// Write map.csv and a picture of the best slice into this folder.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
@@ -252,7 +259,14 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
         .install(|| build_map_with(&chain, &spec, obstacles.as_ref()))
         .map_err(as_flag)?;
     let elapsed = start.elapsed().as_secs_f64();
-    let best_slice = map.best_slice(Axis::Z, 0.5);
+    let min_z = match args.min_z {
+        Some(z) if !z.is_finite() => return Err(CliError::input("--min-z: not a finite number")),
+        Some(z) => z,
+        None if geometry.mount => 0.0,
+        None => f64::NEG_INFINITY,
+    };
+    let axis = args.slice_axis;
+    let best_slice = map.best_slice_above(axis, 0.5, min_z);
     let out = MapOut {
         robot: chain.name().to_string(),
         index: spec.index.name(),
@@ -263,7 +277,7 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
             index: p.index.unwrap_or(0.0),
         }),
         best_slice: best_slice.map(|(_, v, n)| SliceOut {
-            axis: "z",
+            axis: axis_name(axis),
             value: v,
             high_points: n,
         }),
@@ -275,22 +289,37 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
         let csv = map
             .to_csv(&chain)
             .map_err(|e| CliError::failure(format!("map.csv: {e}; nothing written")))?;
+        let csv = format!("{}{csv}", map_metadata(&chain, &spec, &map, &out.geometry));
         files.write("map.csv", csv.as_bytes())?;
-        if let Some((k, z, _)) = best_slice {
-            let values: Vec<Option<f64>> = (0..map.xs.len())
-                .flat_map(|ix| (0..map.ys.len()).map(move |iy| (ix, iy)))
-                .map(|(ix, iy)| map.at(ix, iy, k).index)
+        if let Some((k, value, _)) = best_slice {
+            let (us, vs, labels) = match axis {
+                Axis::X => (&map.ys, &map.zs, ["y (m)", "z (m)"]),
+                Axis::Y => (&map.xs, &map.zs, ["x (m)", "z (m)"]),
+                Axis::Z => (&map.xs, &map.ys, ["x (m)", "y (m)"]),
+            };
+            let values: Vec<Option<f64>> = (0..us.len())
+                .flat_map(|iu| (0..vs.len()).map(move |iv| (iu, iv)))
+                .map(|(iu, iv)| {
+                    let p = match axis {
+                        Axis::X => map.at(k, iu, iv),
+                        Axis::Y => map.at(iu, k, iv),
+                        Axis::Z => map.at(iu, iv, k),
+                    };
+                    p.index.filter(|_| p.position[2] >= min_z)
+                })
                 .collect();
             let svg = grid_heat_map_svg(&GridPicture {
                 title: format!(
-                    "{}: {} index on the best slice z = {z:.3} m (grey: unreachable)",
-                    out.robot, out.index
+                    "{}: {} index on the best slice {} = {value:.3} m (grey: unreachable)",
+                    out.robot,
+                    out.index,
+                    axis_name(axis)
                 ),
-                xs: &map.xs,
-                ys: &map.ys,
+                xs: us,
+                ys: vs,
                 values: &values,
-                x_label: "x (m)",
-                y_label: "y (m)",
+                x_label: labels[0],
+                y_label: labels[1],
                 value_label: out.index,
                 lines: Vec::new(),
                 markers: Vec::new(),
@@ -321,14 +350,81 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     }
     if let Some(s) = &out.best_slice {
         println!(
-            "best slice: z = {:.3} m, {} points at ≥ 50 % of the best",
-            s.value, s.high_points
+            "best slice: {} = {:.3} m, {} points at ≥ 50 % of the best",
+            s.axis, s.value, s.high_points
         );
     }
     if let Some(dir) = &args.out {
         println!("wrote {}", dir.display());
     }
     Ok(())
+}
+
+/// The name of an axis in output.
+fn axis_name(axis: Axis) -> &'static str {
+    match axis {
+        Axis::X => "x",
+        Axis::Y => "y",
+        Axis::Z => "z",
+    }
+}
+
+/// map.csv's metadata: `#` lines before the header row (robot, flange orientation, tool,
+/// lattice, index, redundancy, what was checked).
+fn map_metadata(
+    chain: &Chain,
+    spec: &MapSpec,
+    map: &optimiser::workspace::WorkspaceMap,
+    geometry: &GeometryOut,
+) -> String {
+    // 12 decimals: the orthonormalised rotation's 0.9999999999999999 reads 1.
+    let num = |v: f64| {
+        let r = (v * 1e12).round() / 1e12;
+        format!("{}", if r == 0.0 { 0.0 } else { r })
+    };
+    let r = spec.rotation.matrix();
+    let rows: Vec<String> = (0..3)
+        .map(|i| (0..3).map(|j| num(r[(i, j)])).collect::<Vec<_>>().join(","))
+        .collect();
+    let t = chain.tool();
+    let (roll, pitch, yaw) = t.rotation.euler_angles();
+    let tv = t.translation.vector;
+    let span = |v: &[f64]| match (v.first(), v.last()) {
+        (Some(a), Some(b)) => format!("{}..{} ({})", num(*a), num(*b), v.len()),
+        _ => "-".into(),
+    };
+    format!(
+        "# rehab-layout map of {} ({} joints): index {}, redundancy {}\n\
+         # flange rotation rows: {}\n\
+         # tool from the flange: {},{},{} m, roll-pitch-yaw {},{},{} deg\n\
+         # lattice: multiples of {} m, x {}, y {}, z {} m (robot base frame)\n\
+         # obstacles: mounting surface {}, {} from --obstacles, margin {} m\n",
+        chain.name(),
+        chain.dof(),
+        spec.index.name(),
+        match spec.redundancy {
+            Redundancy::Seed => "seed",
+            Redundancy::Maximise => "maximise",
+        },
+        rows.join("; "),
+        num(tv.x),
+        num(tv.y),
+        num(tv.z),
+        num(roll.to_degrees()),
+        num(pitch.to_degrees()),
+        num(yaw.to_degrees()),
+        num(spec.step),
+        span(&map.xs),
+        span(&map.ys),
+        span(&map.zs),
+        if geometry.mount {
+            "checked"
+        } else {
+            "not checked"
+        },
+        geometry.obstacles,
+        num(geometry.clearance_m),
+    )
 }
 
 /// Options of `place`.
@@ -453,8 +549,14 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         let map = pool
             .install(|| build_map_with(&chain, &spec, obstacles.as_ref()))
             .map_err(|e| CliError::input(e.to_string()))?;
+        // Where the patient can work: above the mounting surface when it is an obstacle.
+        let min_z = if geometry.mount {
+            0.0
+        } else {
+            f64::NEG_INFINITY
+        };
         let (_, z, _) = map
-            .best_slice(Axis::Z, 0.5)
+            .best_slice_above(Axis::Z, 0.5, min_z)
             .ok_or_else(|| CliError::input("--slice auto: no reachable point in the map"))?;
         SlicePlane {
             axis: Axis::Z,

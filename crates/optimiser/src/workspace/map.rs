@@ -295,17 +295,47 @@ impl WorkspaceMap {
     /// The slice along `axis` holding the most points whose index is at least
     /// `fraction` of the map's largest (CAD&A 2023's sub-zones). Returns `(k, value, count)`.
     pub fn best_slice(&self, axis: Axis, fraction: f64) -> Option<(usize, f64, usize)> {
-        let top = self.best()?.index?;
+        self.best_slice_above(axis, fraction, f64::NEG_INFINITY)
+    }
+
+    /// [`WorkspaceMap::best_slice`] counting only points at or above `min_z` (m): where the
+    /// patient can work, above the robot's mounting surface. A z slice below `min_z` is never
+    /// chosen; `None` when no point above it reaches the fraction.
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::workspace::{build_map, MapSpec, Axis};
+    /// let ur = kinematics::preset::load("ur5e").unwrap();
+    /// let spec = MapSpec { x: (0.2, 0.6), y: (-0.3, 0.3), z: (-0.3, 0.3), step: 0.1,
+    ///                      ..MapSpec::panda_5cm() };
+    /// let map = build_map(&ur, &spec).unwrap();
+    /// let (_, z, _) = map.best_slice_above(Axis::Z, 0.5, 0.0).unwrap();
+    /// assert!(z >= 0.0);
+    /// ```
+    pub fn best_slice_above(
+        &self,
+        axis: Axis,
+        fraction: f64,
+        min_z: f64,
+    ) -> Option<(usize, f64, usize)> {
+        let top = self
+            .points
+            .iter()
+            .filter(|p| p.position[2] >= min_z)
+            .filter_map(|p| p.index)
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))?;
         let values = self.axis_values(axis);
         (0..values.len())
             .map(|k| {
                 let n = self
                     .slice(axis, k)
                     .iter()
+                    .filter(|p| p.position[2] >= min_z)
                     .filter(|p| p.index.is_some_and(|m| m >= fraction * top))
                     .count();
                 (k, values[k], n)
             })
+            .filter(|(_, _, n)| *n > 0)
             .max_by(|a, b| a.2.cmp(&b.2).then(b.0.cmp(&a.0)))
     }
 }
