@@ -820,6 +820,51 @@ fn map_best_slice_along_any_axis_above_a_height() {
     }
 }
 
+/// `--scan-tilt` maps 7 orientations and keeps the one of the largest mean index; mapping the
+/// kept rotation on its own gives the same map figures.
+#[test]
+fn map_orientation_scan_keeps_the_best_map() {
+    let common = [
+        "map",
+        "--robot",
+        "ur5e",
+        "--box",
+        "0.2,0.6,-0.4,0.4,0.1,0.3",
+        "--step",
+        "0.1",
+        "--json",
+    ];
+    let mut scan_args = common.to_vec();
+    scan_args.extend(["--scan-tilt", "30"]);
+    let v = json(&scan_args);
+    let scan = v["scan"].as_array().unwrap();
+    assert_eq!(scan.len(), 7);
+    let best = scan
+        .iter()
+        .map(|c| c["mean_index"].as_f64().unwrap())
+        .fold(f64::MIN, f64::max);
+    let kept = scan
+        .iter()
+        .find(|c| c["mean_index"].as_f64().unwrap() == best)
+        .unwrap();
+    let rows: Vec<String> = v["rotation"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.to_string()))
+        .collect();
+    let rotation = rows.join(",");
+    let mut alone_args = common.to_vec();
+    alone_args.extend(["--rotation", &rotation]);
+    let alone = json(&alone_args);
+    assert_eq!(alone["reachable"], kept["reachable"]);
+    assert_eq!(alone["reachable"], v["reachable"]);
+    // The rotation goes through JSON and is orthonormalised again: the same to rounding.
+    assert_eq!(alone["best"]["position"], v["best"]["position"]);
+    let index = |m: &serde_json::Value| m["best"]["index"].as_f64().unwrap();
+    assert!((index(&alone) - index(&v)).abs() < 1e-12);
+}
+
 /// `--tool` moves the tool point along the flange axis: with the Panda's flange pointing down,
 /// 0.1 m of tool is 0.1 m lower.
 #[test]

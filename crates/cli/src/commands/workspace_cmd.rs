@@ -198,6 +198,12 @@ pub(crate) struct MapArgs {
     /// Grid step (m).
     #[arg(long, default_value_t = 0.05)]
     step: f64,
+    /// Scan flange orientations: besides --rotation, it tilted by ±DEG about the base's x, y
+    /// and z axes (6 more candidates); every candidate is mapped and the map of the largest
+    /// mean index (unreachable points counting 0) kept, as CAD&A 2023 keeps the orientation
+    /// with the highest manipulability.
+    #[arg(long, value_name = "DEG")]
+    scan_tilt: Option<f64>,
     /// The axis the best slice is taken along: x, y or z.
     #[arg(long, value_parser = values::named::<Axis>, default_value = "z")]
     slice_axis: Axis,
@@ -217,12 +223,27 @@ pub(crate) struct MapArgs {
 struct MapOut {
     robot: String,
     index: &'static str,
+    /// The flange rotation mapped (rows), the best of the scan with --scan-tilt.
+    rotation: [[f64; 3]; 3],
+    /// Every scanned orientation's figures, with --scan-tilt.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    scan: Vec<ScanOut>,
     points: usize,
     reachable: usize,
     best: Option<BestOut>,
     best_slice: Option<SliceOut>,
     geometry: GeometryOut,
     elapsed_s: f64,
+}
+
+#[derive(Serialize)]
+struct ScanOut {
+    /// The tilt from --rotation: `nominal`, or an axis and a signed angle (`x+15`).
+    tilt: String,
+    /// Mean index over the lattice, unreachable points counting 0.
+    mean_index: f64,
+    reachable: usize,
+    best_index: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -251,13 +272,34 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     if !(args.step.is_finite() && args.step > 0.0) {
         return Err(CliError::input("--step: must be a positive number"));
     }
-    let spec = args.arm.map_spec(b, args.step)?;
+    let mut spec = args.arm.map_spec(b, args.step)?;
     let start = std::time::Instant::now();
     let pool = args.arm.pool()?;
     let (obstacles, geometry) = args.arm.obstacles(&chain)?;
-    let map = pool
-        .install(|| build_map_with(&chain, &spec, obstacles.as_ref()))
-        .map_err(as_flag)?;
+    let candidates = orientation_candidates(&spec.rotation, args.scan_tilt)?;
+    let mut scan = Vec::new();
+    let mut kept: Option<(f64, Rotation3, optimiser::workspace::WorkspaceMap)> = None;
+    for (tilt, rotation) in candidates {
+        let candidate = MapSpec { rotation, ..spec };
+        let map = pool
+            .install(|| build_map_with(&chain, &candidate, obstacles.as_ref()))
+            .map_err(as_flag)?;
+        let mean = map.points.iter().filter_map(|p| p.index).sum::<f64>() / map.points.len() as f64;
+        scan.push(ScanOut {
+            tilt,
+            mean_index: mean,
+            reachable: map.reachable(),
+            best_index: map.best().and_then(|p| p.index),
+        });
+        if kept.as_ref().is_none_or(|(m, _, _)| mean > *m) {
+            kept = Some((mean, rotation, map));
+        }
+    }
+    let (_, rotation, map) = kept.expect("at least the nominal orientation");
+    spec.rotation = rotation;
+    if args.scan_tilt.is_none() {
+        scan.clear();
+    }
     let elapsed = start.elapsed().as_secs_f64();
     let min_z = match args.min_z {
         Some(z) if !z.is_finite() => return Err(CliError::input("--min-z: not a finite number")),
@@ -267,9 +309,12 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
     };
     let axis = args.slice_axis;
     let best_slice = map.best_slice_above(axis, 0.5, min_z);
+    let r = spec.rotation.matrix();
     let out = MapOut {
         robot: chain.name().to_string(),
         index: spec.index.name(),
+        rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+        scan,
         points: map.points.len(),
         reachable: map.reachable(),
         best: map.best().map(|p| BestOut {
@@ -342,6 +387,24 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
         elapsed,
         pool.current_num_threads()
     );
+    if !out.scan.is_empty() {
+        println!("orientation scan (mean index over the lattice, unreachable = 0):");
+        for c in &out.scan {
+            println!(
+                "  {:<8} mean {:.5}  reachable {:>6}  best {}",
+                c.tilt,
+                c.mean_index,
+                c.reachable,
+                c.best_index.map_or("-".into(), |m| format!("{m:.5}"))
+            );
+        }
+        let rows: Vec<String> = out
+            .rotation
+            .iter()
+            .map(|r| format!("{:.4},{:.4},{:.4}", r[0], r[1], r[2]))
+            .collect();
+        println!("kept: flange rotation rows {}", rows.join("; "));
+    }
     if let Some(b) = &out.best {
         println!(
             "best: {:.5} at ({:.3}, {:.3}, {:.3}) m",
@@ -358,6 +421,35 @@ pub(crate) fn map(args: &MapArgs) -> CliResult<()> {
         println!("wrote {}", dir.display());
     }
     Ok(())
+}
+
+/// The flange orientations a map scans: `nominal`, and with a tilt the nominal turned by ±tilt
+/// about the base's x, y and z axes (`R = R_axis(±tilt) · R_nominal`).
+fn orientation_candidates(
+    nominal: &Rotation3,
+    tilt_deg: Option<f64>,
+) -> CliResult<Vec<(String, Rotation3)>> {
+    let mut out = vec![("nominal".to_string(), *nominal)];
+    let Some(t) = tilt_deg else {
+        return Ok(out);
+    };
+    if !(t.is_finite() && t > 0.0 && t <= 180.0) {
+        return Err(CliError::input(format!(
+            "--scan-tilt: {t} must be in (0, 180] degrees"
+        )));
+    }
+    for (name, axis) in [
+        ("x", kinematics::Vector3::x_axis()),
+        ("y", kinematics::Vector3::y_axis()),
+        ("z", kinematics::Vector3::z_axis()),
+    ] {
+        for sign in [1.0, -1.0] {
+            let turn = Rotation3::from_axis_angle(&axis, sign * t.to_radians());
+            let label = format!("{name}{}{t}", if sign > 0.0 { "+" } else { "-" });
+            out.push((label, turn * nominal));
+        }
+    }
+    Ok(out)
 }
 
 /// The name of an axis in output.
