@@ -35,10 +35,7 @@ fn panda_urdf_written_from_franka_kinematics_equals_the_preset() {
 fn placement_search_recovers_a_synthetic_optimum() {
     let c = Vector3::new(0.23, -0.11, 0.4);
     let traj = Trajectory::arc(0.2, 0.0, 330f64.to_radians(), 12).unwrap();
-    let plane = SlicePlane {
-        axis: Axis::Z,
-        value: 0.4,
-    };
+    let plane = SlicePlane::of_axis(Axis::Z, 0.4);
     let spec = PlacementSearch {
         a: (-0.5, 0.5),
         b: (-0.5, 0.5),
@@ -173,10 +170,7 @@ fn best_placement_is_a_continuous_path_inside_the_box() {
     use optimiser::workspace::placement::{study, PathScoring};
     let panda = preset::load("panda").unwrap();
     let traj = Trajectory::arc(0.3, 0.0, std::f64::consts::PI, 19).unwrap();
-    let plane = SlicePlane {
-        axis: Axis::Z,
-        value: -0.05,
-    };
+    let plane = SlicePlane::of_axis(Axis::Z, -0.05);
     let spec = PlacementSearch {
         a: (-0.2, 0.3),
         b: (0.1, 0.5),
@@ -235,4 +229,40 @@ fn best_placement_is_a_continuous_path_inside_the_box() {
         m_opt[1],
         m_opt[0]
     );
+}
+
+/// A trajectory placed in a tilted plane (through (0.45, 0, 0.35), normal (1, 0, 1)): every
+/// sample of the best path lies in the plane, on the arc's radius from the placement's centre,
+/// and the robot reaches it.
+#[test]
+fn placement_in_a_tilted_plane_stays_in_it() {
+    use optimiser::workspace::placement::{study, PathScoring};
+    let panda = preset::load("panda").unwrap();
+    let traj = Trajectory::arc(0.2, 0.0, std::f64::consts::FRAC_PI_2, 7).unwrap();
+    let plane = SlicePlane::through([0.45, 0.0, 0.35], [1.0, 0.0, 1.0]).unwrap();
+    let spec = PlacementSearch {
+        a: (-0.3, 0.3),
+        b: (-0.3, 0.3),
+        step: 0.1,
+        beta_step: 45f64.to_radians(),
+        refine: false,
+    };
+    let scoring = PathScoring {
+        rotation: paper_rotation(),
+        index: MapIndex::Yoshikawa,
+        redundancy: Redundancy::Seed,
+        obstacles: None,
+    };
+    let s = study(&panda, &scoring, &traj, &plane, &spec)
+        .unwrap()
+        .unwrap();
+    let n = Vector3::new(1.0, 0.0, 1.0).normalize();
+    let centre = plane.point(s.best.scored.placement.a, s.best.scored.placement.b);
+    for (p, (_, q)) in &s.best_path {
+        let p = Vector3::from(*p);
+        assert!((p - Vector3::new(0.45, 0.0, 0.35)).dot(&n).abs() < 1e-12);
+        assert!(((p - centre).norm() - 0.2).abs() < 1e-12);
+        let reached = panda.fk(q).unwrap().translation.vector;
+        assert!((reached - p).norm() < 1e-6);
+    }
 }

@@ -538,7 +538,9 @@ pub(crate) struct PlaceArgs {
     /// Samples along the arc.
     #[arg(long, default_value_t = 19)]
     samples: usize,
-    /// The slice: z=VALUE, x=VALUE, y=VALUE, or auto (the best z slice of a 5 cm map).
+    /// The slice: z=VALUE, x=VALUE, y=VALUE, auto (the best z slice of a 5 cm map, above the
+    /// mounting surface when it is checked), or plane=X,Y,Z,NX,NY,NZ (the plane through a point
+    /// with a normal; its a axis is the base's x projected into it, b = normal × a).
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     slice: String,
     /// Placement search: AMIN,AMAX,BMIN,BMAX,STEP,BETA_STEP_DEG (default: around the reach, 0.05 m, 15°).
@@ -650,13 +652,16 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
         let (_, z, _) = map
             .best_slice_above(Axis::Z, 0.5, min_z)
             .ok_or_else(|| CliError::input("--slice auto: no reachable point in the map"))?;
-        SlicePlane {
-            axis: Axis::Z,
-            value: z,
-        }
+        SlicePlane::of_axis(Axis::Z, z)
+    } else if let Some(plane) = args.slice.strip_prefix("plane=") {
+        let [x, y, z, nx, ny, nz] = values::exactly::<6>("--slice plane", plane)?;
+        SlicePlane::through([x, y, z], [nx, ny, nz])
+            .map_err(|e| CliError::input(format!("--slice: {e}")))?
     } else {
         let (axis, value) = args.slice.split_once('=').ok_or_else(|| {
-            CliError::input("--slice: expected z=VALUE, x=VALUE, y=VALUE or auto")
+            CliError::input(
+                "--slice: expected z=VALUE, x=VALUE, y=VALUE, auto or plane=X,Y,Z,NX,NY,NZ",
+            )
         })?;
         let axis = match axis.trim() {
             "x" => Axis::X,
@@ -665,7 +670,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
             other => return Err(CliError::input(format!("--slice: unknown axis '{other}'"))),
         };
         let v = values::exactly::<1>("--slice", value)?[0];
-        SlicePlane { axis, value: v }
+        SlicePlane::of_axis(axis, v)
     };
     let s = match &args.search {
         Some(t) => {
@@ -729,14 +734,7 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     if let Some(dir) = &args.out {
         let mut files = OutputDir::create(dir)?;
         let (pts, _) = result.best.placement.apply(&traj, &plane);
-        let uv: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| match plane.axis {
-                Axis::Z => (p.x, p.y),
-                Axis::X => (p.y, p.z),
-                Axis::Y => (p.x, p.z),
-            })
-            .collect();
+        let uv: Vec<(f64, f64)> = pts.iter().map(|p| plane.coordinates(p)).collect();
         let svg = grid_heat_map_svg(&GridPicture {
             title: format!(
                 "{}: m_min by placement (a, b) at the grid's best β = {:.0}° (grey: infeasible)",
@@ -769,9 +767,16 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
     if args.json {
         return crate::output::print_json(&out);
     }
+    let v3 = |v: [f64; 3]| format!("({:.3}, {:.3}, {:.3})", v[0], v[1], v[2]);
     println!(
-        "{} placement on {} in the slice {:?} = {:.3} m: {} of {} placements feasible ({:.2} s)",
-        out.index, out.robot, plane.axis, plane.value, out.feasible, out.tried, out.elapsed_s
+        "{} placement on {} in the plane through {} m with normal {}: {} of {} placements feasible ({:.2} s)",
+        out.index,
+        out.robot,
+        v3(plane.origin),
+        v3(plane.normal),
+        out.feasible,
+        out.tried,
+        out.elapsed_s
     );
     println!(
         "m_opt = {:.5}: best placement a = {:.3} m, b = {:.3} m, β = {:.1}°; force capacity along it {:.1} N",

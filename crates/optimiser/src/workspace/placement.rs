@@ -163,29 +163,97 @@ impl Trajectory {
     }
 }
 
-/// A slice of the workspace: the plane `axis = value`.
+/// A plane of the workspace a trajectory is placed in: a point and two orthonormal in-plane
+/// axes `u`, `v` (plane coordinates `(a, b)` are along them), normal `u × v`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SlicePlane {
-    /// The constant axis.
-    pub axis: Axis,
-    /// Its value (m).
-    pub value: f64,
+    /// The plane's origin (m, robot base frame).
+    pub origin: [f64; 3],
+    /// First in-plane axis (unit).
+    pub u: [f64; 3],
+    /// Second in-plane axis (unit).
+    pub v: [f64; 3],
+    /// The unit normal `u × v`.
+    pub normal: [f64; 3],
 }
 
 impl SlicePlane {
-    /// The 3-D point of plane coordinates `(u, v)`: z-slices use (x, y), x-slices (y, z),
-    /// y-slices (x, z).
-    pub fn point(&self, u: f64, v: f64) -> Vector3 {
-        match self.axis {
-            Axis::Z => Vector3::new(u, v, self.value),
-            Axis::X => Vector3::new(self.value, u, v),
-            Axis::Y => Vector3::new(u, self.value, v),
+    /// The slice `axis = value`: z slices use (x, y), x slices (y, z), y slices (x, z).
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::workspace::{placement::SlicePlane, Axis};
+    /// let p = SlicePlane::of_axis(Axis::Z, 0.4);
+    /// assert_eq!(p.point(0.1, 0.2), kinematics::Vector3::new(0.1, 0.2, 0.4));
+    /// ```
+    pub fn of_axis(axis: Axis, value: f64) -> Self {
+        let (origin, u, v) = match axis {
+            Axis::Z => ([0.0, 0.0, value], Vector3::x(), Vector3::y()),
+            Axis::X => ([value, 0.0, 0.0], Vector3::y(), Vector3::z()),
+            Axis::Y => ([0.0, value, 0.0], Vector3::x(), Vector3::z()),
+        };
+        Self::from_axes(origin, u, v)
+    }
+
+    /// The plane through `point` with normal `normal` (any length but zero): `u` is the base's
+    /// x axis projected into the plane (its y axis when the normal is along x), `v = n × u`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for a zero or non-finite normal or a non-finite point.
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::workspace::placement::SlicePlane;
+    /// // A vertical plane through (0.4, 0, 0.3) facing the robot (normal along x).
+    /// let p = SlicePlane::through([0.4, 0.0, 0.3], [1.0, 0.0, 0.0]).unwrap();
+    /// assert_eq!(p.point(0.0, 0.0), kinematics::Vector3::new(0.4, 0.0, 0.3));
+    /// assert!((p.point(0.1, 0.2).x - 0.4).abs() < 1e-15);
+    /// assert!(SlicePlane::through([0.0; 3], [0.0; 3]).is_err());
+    /// ```
+    pub fn through(point: [f64; 3], normal: [f64; 3]) -> Result<Self> {
+        let n = Vector3::from(normal);
+        let finite = point.iter().chain(&normal).all(|v| v.is_finite());
+        let Some(n) = n.try_normalize(1e-12).filter(|_| finite) else {
+            return Err(Error::InvalidInput {
+                field: "plane".into(),
+                reason: format!(
+                    "point {point:?}, normal {normal:?}: needs finite values and a non-zero normal"
+                ),
+            });
+        };
+        let reference = if n.x.abs() > 0.9 {
+            Vector3::y()
+        } else {
+            Vector3::x()
+        };
+        let u = (reference - n * n.dot(&reference)).normalize();
+        Ok(Self::from_axes(point, u, n.cross(&u)))
+    }
+
+    fn from_axes(origin: [f64; 3], u: Vector3, v: Vector3) -> Self {
+        let n = u.cross(&v);
+        Self {
+            origin,
+            u: [u.x, u.y, u.z],
+            v: [v.x, v.y, v.z],
+            normal: [n.x, n.y, n.z],
         }
     }
 
-    /// The 3-D direction of a plane vector.
-    pub fn direction(&self, u: f64, v: f64) -> Vector3 {
-        self.point(u, v) - self.point(0.0, 0.0)
+    /// The 3-D point of plane coordinates `(a, b)`: `origin + a·u + b·v`.
+    pub fn point(&self, a: f64, b: f64) -> Vector3 {
+        Vector3::from(self.origin) + self.direction(a, b)
+    }
+
+    /// The 3-D direction of a plane vector `(a, b)`: `a·u + b·v`.
+    pub fn direction(&self, a: f64, b: f64) -> Vector3 {
+        Vector3::from(self.u) * a + Vector3::from(self.v) * b
+    }
+
+    /// The plane coordinates of a 3-D point (projected onto the plane).
+    pub fn coordinates(&self, p: &Vector3) -> (f64, f64) {
+        let d = p - Vector3::from(self.origin);
+        (d.dot(&Vector3::from(self.u)), d.dot(&Vector3::from(self.v)))
     }
 }
 
