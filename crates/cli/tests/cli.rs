@@ -933,5 +933,7 @@ fn place_out_writes_the_best_joint_path() {
     let smallest = rows.iter().map(|r| r[4]).fold(f64::INFINITY, f64::min);
     assert!((smallest - v["m_opt"].as_f64().unwrap()).abs() < 1e-12);
     assert!(rows.iter().all(|r| (r[3] - 0.3).abs() < 1e-12));
+    let slice = std::fs::read_to_string(dir.join("slice.svg")).unwrap();
+    assert!(slice.contains("index in the slice") && slice.contains("best trajectory"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

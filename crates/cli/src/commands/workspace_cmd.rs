@@ -547,7 +547,8 @@ pub(crate) struct PlaceArgs {
     #[arg(long, value_name = "...", allow_hyphen_values = true)]
     search: Option<String>,
     /// Write into this folder: placement.svg (the m_min map of the best β with the best
-    /// trajectory) and best-path.csv (the best placement's samples: position, index, joints).
+    /// trajectory), slice.svg (the index over the slice with the best trajectory drawn on it)
+    /// and best-path.csv (the best placement's samples: position, index, joints).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON instead of a summary.
@@ -747,7 +748,10 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
             x_label: "a (m)",
             y_label: "b (m)",
             value_label: "m_min",
-            lines: vec![(uv, format!("best trajectory, m_opt = {:.4}", out.m_opt))],
+            lines: vec![(
+                uv.clone(),
+                format!("best trajectory, m_opt = {:.4}", out.m_opt),
+            )],
             markers: vec![(
                 (result.best.placement.a, result.best.placement.b),
                 format!(
@@ -762,6 +766,39 @@ pub(crate) fn place(args: &PlaceArgs) -> CliResult<()> {
             "best-path.csv",
             path_csv(&chain, &study.best_path)?.as_bytes(),
         )?;
+        // The index over the slice itself, with the placed trajectory drawn on it.
+        let solver = match obstacles.as_ref() {
+            Some(o) => optimiser::workspace::PointSolver::new(&chain).with_obstacles(o),
+            None => optimiser::workspace::PointSolver::new(&chain),
+        };
+        let slice_values = pool
+            .install(|| {
+                optimiser::workspace::plane_indices(
+                    &solver,
+                    &rotation,
+                    &index,
+                    args.arm.redundancy,
+                    (&result.a_values, &result.b_values),
+                    |a, b| plane.point(a, b),
+                )
+            })
+            .map_err(as_flag)?;
+        let slice_svg = grid_heat_map_svg(&GridPicture {
+            title: format!(
+                "{}: {} index in the slice (grey: unreachable) and the best placement, m_opt = {:.4}",
+                out.robot, out.index, out.m_opt
+            ),
+            xs: &result.a_values,
+            ys: &result.b_values,
+            values: &slice_values,
+            x_label: "a (m)",
+            y_label: "b (m)",
+            value_label: out.index,
+            lines: vec![(uv.clone(), "best trajectory".into())],
+            markers: Vec::new(),
+        })
+        .map_err(|e| CliError::input(format!("drawing: {e}")))?;
+        files.write("slice.svg", slice_svg.as_bytes())?;
         files.publish()?;
     }
     if args.json {

@@ -708,6 +708,43 @@ pub fn build_map_with(
     Ok(WorkspaceMap { xs, ys, zs, points })
 }
 
+/// The index over a grid of a plane, `points(a, b)` for `a` in `a_values` and `b` in
+/// `b_values` (row-major in `a`), each point decided on its own as in a map
+/// ([`PointSolver::solve_point`]; `None` = unreachable): the slice a trajectory is placed in,
+/// for drawing it under the placement. In parallel, in order.
+///
+/// # Errors
+/// Those of the index (not expected for a well-formed chain).
+pub fn plane_indices<F>(
+    solver: &PointSolver<'_>,
+    rotation: &Rotation3,
+    index: &MapIndex,
+    redundancy: Redundancy,
+    grid: (&[f64], &[f64]),
+    point: F,
+) -> Result<Vec<Option<f64>>>
+where
+    F: Fn(f64, f64) -> Vector3 + Sync,
+{
+    let (a_values, b_values) = grid;
+    let cells: Vec<(f64, f64)> = a_values
+        .iter()
+        .flat_map(|&a| b_values.iter().map(move |&b| (a, b)))
+        .collect();
+    cells
+        .par_iter()
+        .map_init(
+            || Matrix6xX::zeros(solver.chain.dof()),
+            |jac, &(a, b)| {
+                let target = Pose::from_parts(Translation3::from(point(a, b)), *rotation);
+                Ok(solver
+                    .solve_point(&target, redundancy, index, jac)?
+                    .map(|(m, _)| m))
+            },
+        )
+        .collect()
+}
+
 /// Climbs `index` over the self-motion from `q`, holding the pose `target` and the joint
 /// limits ([`crate::numerics::self_motion::climb`]); never returns a configuration with a lower
 /// index than `q`. For a non-redundant arm `q` comes back unchanged.

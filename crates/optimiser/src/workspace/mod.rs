@@ -11,6 +11,6 @@ pub mod placement;
 
 pub use map::{
     build_map, build_map_with, climb_path, maximise, paper_flange_rotation, path_force_capacity,
-    path_indices, Axis, MapIndex, MapPoint, MapSpec, PathSample, PointSolver, Redundancy,
-    WorkspaceMap,
+    path_indices, plane_indices, Axis, MapIndex, MapPoint, MapSpec, PathSample, PointSolver,
+    Redundancy, WorkspaceMap,
 };
