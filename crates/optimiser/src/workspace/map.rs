@@ -787,31 +787,44 @@ impl PointSolver<'_> {
 
     /// Distinct configurations at `target`, in the point search's order (closed form: the
     /// branches by distance from the default seed; numerical: the default seed, then the spread
-    /// starts), at most `limit`.
-    fn first_configurations(&self, target: &Pose, limit: usize) -> Vec<Vec<f64>> {
+    /// starts), at most `limit`, found one at a time as `visit` asks for more: `visit`
+    /// returns `true` to stop.
+    fn each_first_configuration<F>(&self, target: &Pose, limit: usize, mut visit: F) -> Result<()>
+    where
+        F: FnMut(Vec<f64>) -> Result<bool>,
+    {
         if self.out_of_reach(target) {
-            return Vec::new();
+            return Ok(());
         }
         if let Some(cf) = &self.closed_form {
             let mut branches = self.branches(cf, target);
             branches.sort_by(|a, b| {
                 dist2(a, &self.default_seed).total_cmp(&dist2(b, &self.default_seed))
             });
-            branches.truncate(limit);
-            return branches;
+            for q in branches.into_iter().take(limit) {
+                if visit(q)? {
+                    break;
+                }
+            }
+            return Ok(());
         }
         let mut found: Vec<Vec<f64>> = Vec::new();
         for start in std::iter::once(&self.default_seed).chain(&self.starts) {
             if found.len() == limit {
                 break;
             }
-            if let Some(q) = self.solve_from(target, start, START_ITERATIONS) {
-                if found.iter().all(|f| dist2(f, &q) > 1e-6) {
-                    found.push(q);
-                }
+            let Some(q) = self.solve_from(target, start, START_ITERATIONS) else {
+                continue;
+            };
+            if found.iter().any(|f| dist2(f, &q) <= 1e-6) {
+                continue;
+            }
+            found.push(q.clone());
+            if visit(q)? {
+                break;
             }
         }
-        found
+        Ok(())
     }
 }
 
@@ -846,26 +859,24 @@ pub fn path_indices(
     }
     let mut jac = Matrix6xX::zeros(chain.dof());
     let mut best: Option<(f64, Vec<PathSample>)> = None;
-    'starts: for start in solver.first_configurations(first, PATH_STARTS) {
+    solver.each_first_configuration(first, PATH_STARTS, |start| {
         let mut path: Vec<PathSample> = Vec::with_capacity(targets.len());
         let mut q = start;
         for (k, t) in targets.iter().enumerate() {
             if k > 0 {
                 let Some(next) = solver.continue_from(t, &q) else {
-                    continue 'starts;
+                    return Ok(false);
                 };
                 q = next;
             }
             path.push((index.value(chain, &q, &mut jac)?, q.clone()));
         }
         let m_min = path.iter().map(|(m, _)| *m).fold(f64::INFINITY, f64::min);
-        if redundancy == Redundancy::Seed {
-            return Ok(Some(path));
-        }
         if best.as_ref().is_none_or(|(b, _)| m_min > *b) {
             best = Some((m_min, path));
         }
-    }
+        Ok(redundancy == Redundancy::Seed)
+    })?;
     Ok(best.map(|(_, path)| path))
 }
 
