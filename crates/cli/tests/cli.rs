@@ -902,8 +902,7 @@ fn tool_offset_moves_the_tool_point() {
 
 #[test]
 fn place_out_writes_the_best_joint_path() {
-    let dir = std::env::temp_dir().join(format!("rehab-layout-place-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = tmp("place");
     let v = json(&[
         "place",
         "--robot",
