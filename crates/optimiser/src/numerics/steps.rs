@@ -107,6 +107,24 @@ pub fn lattice(
     step: f64,
     max_points: usize,
 ) -> Result<Vec<f64>> {
+    let (first, n) = lattice_span(fields, lo, hi, step, max_points)?;
+    Ok((0..n)
+        .map(|i| lattice_value(first + i as f64, step))
+        .collect())
+}
+
+/// The first multiple `k` (as a float) of [`lattice`]'s range and how many there are, with the
+/// same checks.
+///
+/// # Errors
+/// As [`lattice`].
+pub fn lattice_span(
+    fields: (&str, &str),
+    lo: f64,
+    hi: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<(f64, usize)> {
     count(fields, lo, hi, step, max_points)?;
     let first = (lo / step - 1e-9).ceil();
     let last = (hi / step + 1e-9).floor();
@@ -123,17 +141,17 @@ pub fn lattice(
             reason: format!("{n} values over {}, more than {max_points}", fields.0),
         });
     }
-    Ok((0..n)
-        .map(|i| {
-            // k·step, snapped to 12 decimals where that is within rounding (19 × 0.05 is
-            // 0.9500000000000001 in floating point; the lattice's point is 0.95).
-            let v = (first + i as f64) * step;
-            let snapped = (v * 1e12).round() / 1e12;
-            if (snapped - v).abs() <= 1e-12 * v.abs().max(1.0) {
-                snapped
-            } else {
-                v
-            }
-        })
-        .collect())
+    Ok((first, n))
+}
+
+/// The lattice point `k·step`, snapped to 12 decimals where that is within rounding (19 × 0.05
+/// is 0.9500000000000001 in floating point; the lattice's point is 0.95).
+pub fn lattice_value(k: f64, step: f64) -> f64 {
+    let v = k * step;
+    let snapped = (v * 1e12).round() / 1e12;
+    if (snapped - v).abs() <= 1e-12 * v.abs().max(1.0) {
+        snapped
+    } else {
+        v
+    }
 }

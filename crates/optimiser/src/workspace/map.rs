@@ -361,13 +361,13 @@ pub struct PointSolver<'a> {
 
 /// Starts of a point's search besides the default seed ([`PointSolver::solve_point`]):
 /// Halton configurations spread over the joint ranges ([`kinematics::ik::spread_starts`]).
-pub const MAP_STARTS: usize = 16;
+pub const MAP_STARTS: usize = 24;
 
 /// Iterations of one start of the point search, and of a warm start.
 const START_ITERATIONS: usize = 60;
 const WARM_ITERATIONS: usize = 25;
 /// A start whose error falls by less than 1 % over this many iterations is given up.
-const STALL_WINDOW: usize = 5;
+const STALL_WINDOW: usize = 3;
 
 impl<'a> PointSolver<'a> {
     /// Prepares a solver for `chain`.
@@ -572,6 +572,10 @@ fn dist2(a: &[f64], b: &[f64]) -> f64 {
 /// Most points of one workspace map.
 pub const MAX_MAP_POINTS: usize = 5_000_000;
 
+/// Rounds of warm starts from neighbours in [`build_map`] (and the width of the halo of
+/// points computed around the box so that a point's value does not depend on the box).
+pub const PROPAGATION_ROUNDS: usize = 3;
+
 /// A reached point: its index and configuration.
 type Reached = (f64, Vec<f64>);
 
@@ -594,11 +598,12 @@ const NEIGHBOURS: [(isize, isize, isize); 6] = [
 /// box. 1. Every point is searched on its own ([`PointSolver::solve_point`]), in parallel;
 /// its answer depends on the point alone. 2. Every point still unreached (inside the reach
 /// spheres) with a reached neighbour among its 6 (one step along ±x, ±y, ±z) is tried from each reached neighbour's
-/// configuration (in a fixed order, first success kept; `Maximise` climbs it); rounds repeat
-/// until one adds nothing, each round reading only the previous round's map — so the map does
-/// not depend on the thread count. Step 2 only adds points the search of step 1 missed; in
-/// tests on the Panda it adds none or a handful, the only points whose value could depend on
-/// the box. Unreachable points are kept, marked `None`.
+/// configuration (in a fixed order, first success kept; `Maximise` climbs it), for
+/// [`PROPAGATION_ROUNDS`] rounds, each reading only the previous round's map — so the map does
+/// not depend on the thread count. Both steps also run on a halo of [`PROPAGATION_ROUNDS`]
+/// lattice points around the box (not returned): every point of the box then has the same
+/// neighbours, to the depth the rounds reach, in any box that holds it, so its value never
+/// depends on the box. Unreachable points are kept, marked `None`.
 pub fn build_map(chain: &Chain, spec: &MapSpec) -> Result<WorkspaceMap> {
     build_map_with(chain, spec, None)
 }
@@ -610,16 +615,25 @@ pub fn build_map_with(
     spec: &MapSpec,
     obstacles: Option<&crate::collision::Collisions>,
 ) -> Result<WorkspaceMap> {
-    let axis = |field: &str, (lo, hi): (f64, f64)| {
-        crate::numerics::steps::lattice((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)
+    // The box's lattice, and around it a halo of PROPAGATION_ROUNDS points on every side that
+    // is computed but not returned: a point of the box then sees the same neighbours, to the
+    // depth the propagation reaches, in any box that holds it.
+    let halo = PROPAGATION_ROUNDS;
+    let axis = |field: &str, (lo, hi): (f64, f64)| -> Result<(Vec<f64>, usize)> {
+        use crate::numerics::steps::{lattice_span, lattice_value};
+        let (first, n) = lattice_span((field, "step"), lo, hi, spec.step, MAX_MAP_POINTS)?;
+        let values = (0..n + 2 * halo)
+            .map(|i| lattice_value(first - halo as f64 + i as f64, spec.step))
+            .collect();
+        Ok((values, n))
     };
-    let (xs, ys, zs) = (
+    let ((xs, bx), (ys, by), (zs, bz)) = (
         axis("box x", spec.x)?,
         axis("box y", spec.y)?,
         axis("box z", spec.z)?,
     );
+    crate::numerics::steps::product("step", &[bx, by, bz], MAX_MAP_POINTS)?;
     let (nx, ny, nz) = (xs.len(), ys.len(), zs.len());
-    crate::numerics::steps::product("step", &[nx, ny, nz], MAX_MAP_POINTS)?;
     let solver = match obstacles {
         Some(o) => PointSolver::new(chain).with_obstacles(o),
         None => PointSolver::new(chain),
@@ -651,7 +665,7 @@ pub fn build_map_with(
     // A point tries each reached neighbour once: in the first round every one, later only
     // those reached in the round before.
     let mut fresh: Vec<bool> = found.iter().map(Option::is_some).collect();
-    loop {
+    for _ in 0..PROPAGATION_ROUNDS {
         let frontier: Vec<usize> = (0..total)
             .filter(|&k| found[k].is_none() && !solver.out_of_reach(&target(k)))
             .filter(|&k| neighbours(k).any(|n| fresh[n]))
@@ -689,23 +703,32 @@ pub fn build_map_with(
             fresh[k] = true;
         }
     }
-    let points = found
-        .into_iter()
-        .enumerate()
-        .map(|(k, f)| {
-            let p = position(k);
-            let (index, q) = match f {
-                Some((m, q)) => (Some(m), Some(q)),
-                None => (None, None),
-            };
-            MapPoint {
-                position: [p.x, p.y, p.z],
-                index,
-                q,
+    // The box without its halo, in x, y, z order.
+    let mut points = Vec::with_capacity(bx * by * bz);
+    for ix in halo..halo + bx {
+        for iy in halo..halo + by {
+            for iz in halo..halo + bz {
+                let k = (ix * ny + iy) * nz + iz;
+                let p = position(k);
+                let (index, q) = match found[k].take() {
+                    Some((m, q)) => (Some(m), Some(q)),
+                    None => (None, None),
+                };
+                points.push(MapPoint {
+                    position: [p.x, p.y, p.z],
+                    index,
+                    q,
+                });
             }
-        })
-        .collect();
-    Ok(WorkspaceMap { xs, ys, zs, points })
+        }
+    }
+    let inner = |v: Vec<f64>, n: usize| v[halo..halo + n].to_vec();
+    Ok(WorkspaceMap {
+        xs: inner(xs, bx),
+        ys: inner(ys, by),
+        zs: inner(zs, bz),
+        points,
+    })
 }
 
 /// The index over a grid of a plane, `points(a, b)` for `a` in `a_values` and `b` in
