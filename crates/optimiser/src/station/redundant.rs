@@ -30,7 +30,8 @@ pub fn seeded(chain: &Chain, target: &Pose, seed: &[f64]) -> Result<Vec<f64>> {
     Ok(ik::solve(chain, target, seed, &options())?.q)
 }
 
-/// The distinct converged solutions from `seed` and from each of `starts` (for the `best`
+/// The distinct converged solutions (IK [`options`], a start given up when its error stalls)
+/// from `seed` and from each of `starts` (for the `best`
 /// policy: [`kinematics::ik::spread_starts`] with [`BEST_STARTS`]), in that order, the first of
 /// two equal solutions kept.
 ///
@@ -43,8 +44,11 @@ pub fn solutions(
     starts: &[Vec<f64>],
 ) -> Result<Vec<Vec<f64>>> {
     let mut found: Vec<Vec<f64>> = Vec::new();
+    // A start headed for a local minimum short of the target is given up once its error
+    // stalls (3 iterations under 1 % progress), as in the workspace maps.
+    let quick = options().with_stall_window(3);
     for start in std::iter::once(seed).chain(starts.iter().map(Vec::as_slice)) {
-        let s = ik::solve(chain, target, start, &options())?;
+        let s = ik::solve(chain, target, start, &quick)?;
         if !s.converged {
             continue;
         }
