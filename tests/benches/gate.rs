@@ -1,6 +1,7 @@
 #![allow(missing_docs)] // gungraun's macros generate undocumented items
 //! The performance gate: instruction counts (Valgrind's callgrind, through gungraun) of the hot
-//! paths — FK, Jacobian, the UR closed-form IK, one station evaluation, a simulated session —
+//! paths — FK, Jacobian, the UR closed-form IK, the numerical IK, a workspace-map point's
+//! search, one station evaluation, a simulated session —
 //! each held under its committed baseline (`benches/gate-baseline.toml`) plus a tolerance.
 //!
 //! Instruction counts do not move with the machine's load (wall-clock benchmarks on a 2-core CI
@@ -131,6 +132,63 @@ fn station_evaluation_best((s, pool): (&Station, &rayon::ThreadPool)) -> f64 {
     pool.install(|| black_box(s.scores(black_box(&base)).unwrap().velocity))
 }
 
+/// The Panda, a reachable target (the flange at `Q_PANDA`) and a start away from it.
+fn panda_problem() -> (&'static Chain, Pose) {
+    let chain = robot("panda");
+    (chain, chain.fk(&Q_PANDA).unwrap())
+}
+
+#[library_benchmark(config = limit("numerical_ik_panda"))]
+#[bench::q(setup = panda_problem)]
+fn numerical_ik_panda((chain, target): (&Chain, Pose)) -> f64 {
+    let options = kinematics::ik::IkOptions::default()
+        .with_tolerances(1e-6, 1e-6)
+        .with_restarts(0);
+    let seed = [0.0, -0.5, 0.0, -2.2, 0.0, 1.6, 0.8];
+    black_box(
+        kinematics::ik::solve(chain, black_box(&target), &seed, &options)
+            .unwrap()
+            .position_error,
+    )
+}
+
+/// One workspace-map point's own search (seed 001's orientation): a reachable point, then one
+/// inside the reach spheres that the flange cannot reach in that orientation (every start
+/// fails).
+fn map_points() -> (
+    &'static optimiser::workspace::PointSolver<'static>,
+    [Pose; 2],
+) {
+    let chain = robot("panda");
+    let r = optimiser::workspace::paper_flange_rotation();
+    let at = |x, y, z| Pose::from_parts(kinematics::Translation3::new(x, y, z), r);
+    (
+        leak(optimiser::workspace::PointSolver::new(chain)),
+        [at(0.3, 0.5, -0.05), at(-0.6, 0.0, 0.6)],
+    )
+}
+
+#[library_benchmark(config = limit("map_point_panda"))]
+#[bench::reachable_and_not(setup = map_points)]
+fn map_point_panda(
+    (solver, targets): (&optimiser::workspace::PointSolver<'static>, [Pose; 2]),
+) -> usize {
+    let mut jac = Matrix6xX::zeros(7);
+    let index = optimiser::workspace::MapIndex::Yoshikawa;
+    let seed = optimiser::workspace::Redundancy::Seed;
+    let reached = targets
+        .iter()
+        .filter(|t| {
+            solver
+                .solve_point(black_box(t), seed, &index, &mut jac)
+                .unwrap()
+                .is_some()
+        })
+        .count();
+    assert_eq!(reached, 1, "one point reachable, one not");
+    black_box(reached)
+}
+
 fn one_repetition() -> (ExerciseConfig, SubjectParams) {
     let cfg = ExerciseConfig {
         repetitions: 1,
@@ -168,6 +226,11 @@ library_benchmark_group!(
 );
 
 library_benchmark_group!(
+    name = workspace_group;
+    benchmarks = numerical_ik_panda, map_point_panda
+);
+
+library_benchmark_group!(
     name = session_group;
     benchmarks = session_one_repetition, session_one_repetition_logged
 );
@@ -175,5 +238,6 @@ library_benchmark_group!(
 main!(
     library_benchmark_groups = kinematics_group,
     station_group,
+    workspace_group,
     session_group
 );
