@@ -12,7 +12,7 @@ pub mod ur;
 pub use numerical::{
     solve, IkMode, IkOptions, IkSolution, MAX_IK_ITERATIONS, MAX_IK_RESTARTS, MAX_STALL_WINDOW,
 };
-pub use starts::spread_starts;
+pub use starts::{mid_range, spread_starts};
 
 use crate::{Pose, Vector3};
 

@@ -33,21 +33,49 @@ pub fn spread_starts(chain: &Chain, count: usize) -> Vec<Vec<f64>> {
                 .iter()
                 .zip(HALTON_BASES.iter().cycle())
                 .map(|(j, &base)| {
-                    let u = radical_inverse(k, base);
-                    match (j.limits, j.kind) {
-                        (Some(l), JointKind::Revolute) => {
-                            let lo = l.lower.max(-std::f64::consts::PI);
-                            let hi = l.upper.min(std::f64::consts::PI).max(lo);
-                            lo + u * (hi - lo)
-                        }
-                        (Some(l), JointKind::Prismatic) => l.lower + u * (l.upper - l.lower),
-                        (None, JointKind::Revolute) => (2.0 * u - 1.0) * std::f64::consts::PI,
-                        (None, JointKind::Prismatic) => 2.0 * u - 1.0,
-                    }
+                    let (lo, hi) = search_range(j);
+                    lo + radical_inverse(k, base) * (hi - lo)
                 })
                 .collect()
         })
         .collect()
+}
+
+/// The middle of each joint's search range ([`spread_starts`]' ranges: a revolute range
+/// clipped to [−π, π], an unlimited revolute joint 0, an unlimited prismatic one 0): a neutral
+/// default start for searches that have no seed of their own.
+///
+/// # Examples
+/// ```
+/// let panda = kinematics::preset::load("panda").unwrap();
+/// let mid = kinematics::ik::mid_range(&panda);
+/// assert!(panda.within_limits(&mid, 0.0));
+/// assert!(mid[0].abs() < 1e-12); // joint 1's limits are symmetric
+/// ```
+pub fn mid_range(chain: &Chain) -> Vec<f64> {
+    chain
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = search_range(j);
+            0.5 * (lo + hi)
+        })
+        .collect()
+}
+
+/// The range a joint is searched over: its limits, a revolute one's clipped to [−π, π];
+/// without limits [−π, π] (revolute) or [−1, 1] m (prismatic).
+fn search_range(j: &crate::Joint) -> (f64, f64) {
+    use std::f64::consts::PI;
+    match (j.limits, j.kind) {
+        (Some(l), JointKind::Revolute) => {
+            let lo = l.lower.max(-PI);
+            (lo, l.upper.min(PI).max(lo))
+        }
+        (Some(l), JointKind::Prismatic) => (l.lower, l.upper),
+        (None, JointKind::Revolute) => (-PI, PI),
+        (None, JointKind::Prismatic) => (-1.0, 1.0),
+    }
 }
 
 /// The van der Corput radical inverse of `k` in `base`: its digits mirrored behind the point.

@@ -65,19 +65,11 @@ pub fn solutions(
 }
 
 /// The default robot seed of a station: the thesis's `q0_ur = [0, −90°, 0, 0, −90°, 0]` for a
-/// 6-joint arm (docs/models.md §5.3), else the middle of each joint's range (clipped to
-/// [−π, π]; 0 for an unlimited joint).
+/// 6-joint arm (docs/models.md §5.3), else the middle of each joint's range
+/// ([`kinematics::ik::mid_range`]).
 pub fn default_seed(chain: &Chain) -> Vec<f64> {
     if chain.dof() == 6 {
         return super::robot_ik::Q0_UR_DEG.map(f64::to_radians).to_vec();
     }
-    chain
-        .joints()
-        .iter()
-        .map(|j| {
-            j.limits.map_or(0.0, |l| {
-                0.5 * (l.lower.max(-std::f64::consts::PI) + l.upper.min(std::f64::consts::PI))
-            })
-        })
-        .collect()
+    kinematics::ik::mid_range(chain)
 }

@@ -372,12 +372,6 @@ const STALL_WINDOW: usize = 3;
 impl<'a> PointSolver<'a> {
     /// Prepares a solver for `chain`.
     pub fn new(chain: &'a Chain) -> Self {
-        let mut seed = vec![0.0; chain.dof()];
-        for (v, j) in seed.iter_mut().zip(chain.joints()) {
-            if let Some(l) = j.limits {
-                *v = 0.5 * (l.lower.max(-std::f64::consts::PI) + l.upper.min(std::f64::consts::PI));
-            }
-        }
         let closed_form = UrSolver::new(chain).ok();
         Self {
             chain,
@@ -393,7 +387,7 @@ impl<'a> PointSolver<'a> {
                 .with_tolerances(1e-6, 1e-6)
                 .with_max_iterations(START_ITERATIONS)
                 .with_restarts(1),
-            default_seed: seed,
+            default_seed: kinematics::ik::mid_range(chain),
             obstacles: None,
         }
     }
