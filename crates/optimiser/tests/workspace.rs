@@ -118,7 +118,10 @@ fn maximise_never_returns_less_than_seed() {
         (0.2, 0.4, 0.6),
     ] {
         let target = Pose::from_parts(Translation3::new(x, y, z), paper_rotation());
-        let Some(q) = solver.solve(&target, None) else {
+        let Some((_, q)) = solver
+            .solve_point(&target, Redundancy::Seed, &MapIndex::Yoshikawa, &mut jac)
+            .unwrap()
+        else {
             continue;
         };
         let m0 = MapIndex::Yoshikawa.value(&panda, &q, &mut jac).unwrap();

@@ -341,8 +341,9 @@ impl WorkspaceMap {
 }
 
 /// An IK solver for fixed-orientation targets: closed form where the robot has one, otherwise
-/// the bounded numerical solver — from a warm start along a path ([`PointSolver::solve`]), or
-/// by a search that depends on the point alone ([`PointSolver::solve_point`], for maps).
+/// the bounded numerical solver — by a search that depends on the point alone
+/// ([`PointSolver::solve_point`], for maps), or continued from sample to sample along a path
+/// ([`path_indices`]).
 pub struct PointSolver<'a> {
     chain: &'a Chain,
     closed_form: Option<UrSolver>,
@@ -383,10 +384,7 @@ impl<'a> PointSolver<'a> {
             closed_form,
             spheres: chain.reach_spheres(),
             wrist_spheres: chain.last_joint_spheres(),
-            options: IkOptions::default()
-                .with_tolerances(1e-6, 1e-6)
-                .with_max_iterations(START_ITERATIONS)
-                .with_restarts(1),
+            options: IkOptions::default().with_tolerances(1e-6, 1e-6),
             default_seed: kinematics::ik::mid_range(chain),
             obstacles: None,
         }
@@ -446,32 +444,6 @@ impl<'a> PointSolver<'a> {
             .with_restarts(0)
             .with_stall_window(STALL_WINDOW);
         let s = ik::solve(self.chain, target, start, &quick).ok()?;
-        (s.converged && self.clear(&s.q)).then_some(s.q)
-    }
-
-    /// A configuration reaching `target` (within the limits), near `warm` when given: the
-    /// closed-form branch nearest `warm` (or the default seed), else the numerical IK from
-    /// `warm`, then from the default seed (with one deterministic restart). For paths, where
-    /// the neighbour's configuration should continue.
-    pub fn solve(&self, target: &Pose, warm: Option<&[f64]>) -> Option<Vec<f64>> {
-        if self.out_of_reach(target) {
-            return None;
-        }
-        if let Some(cf) = &self.closed_form {
-            let seed = warm.unwrap_or(&self.default_seed);
-            return self
-                .branches(cf, target)
-                .into_iter()
-                .map(|q| (dist2(&q, seed), q))
-                .min_by(|a, b| a.0.total_cmp(&b.0))
-                .map(|(_, q)| q);
-        }
-        if let Some(w) = warm {
-            if let Some(q) = self.solve_from(target, w, WARM_ITERATIONS) {
-                return Some(q);
-            }
-        }
-        let s = ik::solve(self.chain, target, &self.default_seed, &self.options).ok()?;
         (s.converged && self.clear(&s.q)).then_some(s.q)
     }
 
