@@ -1,6 +1,7 @@
 //! Manipulability maps of a robot's workspace for a fixed end-effector orientation (CAD&A 2023
 //! §2, docs/models.md §8): IK at every point of a 3-D grid, the index there, slices of the map.
 
+use crate::station::robot_ik::joint_distance2;
 use crate::Result;
 use kinematics::ik::{self, ur::UrSolver, IkOptions};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
@@ -475,7 +476,8 @@ impl<'a> PointSolver<'a> {
                 let mut branches = self.branches(cf, target);
                 if redundancy == Redundancy::Seed {
                     branches.sort_by(|a, b| {
-                        dist2(a, &self.default_seed).total_cmp(&dist2(b, &self.default_seed))
+                        joint_distance2(a, &self.default_seed)
+                            .total_cmp(&joint_distance2(b, &self.default_seed))
                     });
                     branches.truncate(1);
                 }
@@ -526,13 +528,6 @@ impl<'a> PointSolver<'a> {
         })?;
         Ok((index.value(self.chain, &q, jac)?, q))
     }
-}
-
-fn dist2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| wrap_angle(x - y).powi(2))
-        .sum()
 }
 
 /// Most points of one workspace map.
@@ -761,7 +756,7 @@ impl PointSolver<'_> {
             Some(cf) => self
                 .branches(cf, target)
                 .into_iter()
-                .map(|q| (dist2(&q, previous), q))
+                .map(|q| (joint_distance2(&q, previous), q))
                 .min_by(|a, b| a.0.total_cmp(&b.0))
                 .map(|(_, q)| q)?,
             None => self.solve_from(target, previous, WARM_ITERATIONS)?,
@@ -788,7 +783,8 @@ impl PointSolver<'_> {
         if let Some(cf) = &self.closed_form {
             let mut branches = self.branches(cf, target);
             branches.sort_by(|a, b| {
-                dist2(a, &self.default_seed).total_cmp(&dist2(b, &self.default_seed))
+                joint_distance2(a, &self.default_seed)
+                    .total_cmp(&joint_distance2(b, &self.default_seed))
             });
             for q in branches.into_iter().take(limit) {
                 if visit(q)? {
@@ -805,7 +801,7 @@ impl PointSolver<'_> {
             let Some(q) = self.solve_from(target, start, START_ITERATIONS) else {
                 continue;
             };
-            if found.iter().any(|f| dist2(f, &q) <= 1e-6) {
+            if found.iter().any(|f| joint_distance2(f, &q) <= 1e-6) {
                 continue;
             }
             found.push(q.clone());
