@@ -189,12 +189,18 @@ fn map_point_panda(
     black_box(reached)
 }
 
+/// One repetition of the typical patient in a later session (not the first trial, which
+/// the model makes several times longer).
 fn one_repetition() -> (ExerciseConfig, SubjectParams) {
     let cfg = ExerciseConfig {
         repetitions: 1,
         ..ExerciseConfig::default()
     };
-    (cfg, SubjectParams::patient())
+    let subject = SubjectParams {
+        prior_sessions: 1,
+        ..SubjectParams::patient()
+    };
+    (cfg, subject)
 }
 
 #[library_benchmark(config = limit("session_one_repetition"))]

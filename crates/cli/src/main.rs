@@ -81,7 +81,7 @@ enum Command {
     /// Best placement of an exercise trajectory in a slice of the workspace (m_opt).
     Place(commands::workspace_cmd::PlaceArgs),
     /// Simulate an exercise session (or a cohort) and write MCAP logs.
-    Simulate(commands::exercise_cmd::SimulateArgs),
+    Simulate(Box<commands::exercise_cmd::SimulateArgs>),
     /// Clinical metrics of MCAP session logs, per repetition and per mode.
     Report(commands::exercise_cmd::ReportArgs),
     /// Convert a recorded RTDE CSV session into the same MCAP layout.

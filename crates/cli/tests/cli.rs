@@ -633,6 +633,46 @@ fn cohort_writes_one_log_per_subject_and_mode() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `--cohort` without N runs the published group with its protocol (9 patients, 3
+/// repetitions, the setup phase) and sets every Table 2–4 cell beside the published one;
+/// `--reps` still overrides the protocol's repetitions.
+#[test]
+fn cohort_defaults_to_the_published_group_and_protocol() {
+    let v = json(&["simulate", "--cohort", "--subject", "patient", "--json"]);
+    assert_eq!(v["subjects"], 9);
+    assert_eq!(v["repetitions"], 3);
+    let cells = v["published"].as_array().unwrap();
+    assert_eq!(cells.len(), 12, "Table 2 and Table 3, three modes");
+    assert!(cells
+        .iter()
+        .all(|c| c["published"][1].as_f64().unwrap() > 0.0));
+    assert!(v["modes"][0]["setup_force_n"][0].as_f64().unwrap() > 5.0);
+    assert_eq!(
+        v["modes"][0]["repetition_duration_s"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
+    let text = run(&["simulate", "--cohort", "--subject", "control"]);
+    assert!(text.status.success());
+    let out = String::from_utf8_lossy(&text.stdout);
+    for needle in [
+        "× 5 repetitions",
+        "setup-phase maximum force",
+        "published 50.2 ± 33 N",
+        "EASY mean |F∥|",
+        "controls: the mean force rises with difficulty",
+    ] {
+        assert!(out.contains(needle), "{needle} in {out}");
+    }
+    let v = json(&["simulate", "--cohort", "3", "--reps", "2", "--json"]);
+    assert_eq!(
+        (v["subjects"].as_u64(), v["repetitions"].as_u64()),
+        (Some(3), Some(2))
+    );
+}
+
 #[test]
 fn import_rtde_gives_a_log_report_can_read() {
     let dir = tmp("rtde");

@@ -4,7 +4,7 @@
 use crate::log::{LogOptions, McapSink};
 use crate::report::{mode_summary, MetricsSink, ModeSummary, SessionMetrics, Tee};
 use crate::session::simulate;
-use crate::subject::SubjectParams;
+use crate::subject::{SubjectGroup, SubjectParams};
 use crate::{Error, ExerciseConfig, Mode, Result};
 use rand::SeedableRng;
 use rayon::prelude::*;
@@ -25,6 +25,18 @@ pub fn session_seed(subject_seed: u64, mode: Mode) -> u64 {
         Mode::Hard => 2,
     };
     subject_seed.wrapping_mul(3).wrapping_add(m)
+}
+
+/// The place of `mode` in the published protocol, which ran EASY first, then MEDIUM, then
+/// HARD: the sessions the subject did before it (0, 1, 2). A subject's first-trial behaviour
+/// (`first_repetition_factor`, `first_repetition_duration_factor`) belongs to its EASY session,
+/// whichever modes a cohort runs.
+pub fn protocol_position(mode: Mode) -> u32 {
+    match mode {
+        Mode::Easy => 0,
+        Mode::Medium => 1,
+        Mode::Hard => 2,
+    }
 }
 
 /// Most subjects in one cohort.
@@ -49,15 +61,15 @@ pub fn log_name(index: usize, mode: Mode) -> String {
 /// worst case exceeds [`MAX_COHORT_STEPS`]; any session's error.
 ///
 /// # Behavior
-/// Subject `i` gets parameters [`SubjectParams::individual`] drawn with
-/// [`subject_seed`]`(seed, i)`, and in each mode the session seed [`session_seed`] (fixed by
-/// the mode, whatever other modes run). The statistics are computed from exactly the samples
+/// Subject `i` gets parameters [`SubjectGroup::individual`] drawn with
+/// [`subject_seed`]`(seed, i)`, and in each mode the session seed [`session_seed`] and the
+/// experience [`protocol_position`] (both fixed by the mode, whatever other modes run). The statistics are computed from exactly the samples
 /// an MCAP log decimated by `log` keeps (whether or not logs are written), so `report` on the
 /// logs gives the same figures. Results are collected in subject order: the same for any
 /// number of threads.
 pub fn run(
     n: usize,
-    preset: &SubjectParams,
+    group: &SubjectGroup,
     modes: &[Mode],
     base: &ExerciseConfig,
     seed: u64,
@@ -94,7 +106,7 @@ pub fn run(
         .map(|i| {
             let s = subject_seed(seed, i);
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(s);
-            let person = preset.individual(&mut rng);
+            let individual = group.individual(&mut rng);
             modes
                 .iter()
                 .map(|&mode| {
@@ -103,6 +115,10 @@ pub fn run(
                         ..base.clone()
                     };
                     let session_seed = session_seed(s, mode);
+                    let person = SubjectParams {
+                        prior_sessions: protocol_position(mode),
+                        ..individual.clone()
+                    };
                     let mut metrics = MetricsSink::decimated(log.decimation());
                     match out {
                         Some(dir) => {

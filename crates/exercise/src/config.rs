@@ -50,6 +50,9 @@ impl Mode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
+    /// Setup (Sensors 2023 §3): the robot holds the handle at `P_i` while the subject rests
+    /// the arm on it, then pushes as hard as possible (the maximum voluntary force).
+    Setup,
     /// The robot holds the handle at `P_i` until `|F_p| > F_t`.
     Hold,
     /// The patient moves the handle towards `P_f` under the force law.
@@ -64,6 +67,7 @@ impl Phase {
     /// Lower-case name (as logged on `/exercise/state`).
     pub fn as_str(self) -> &'static str {
         match self {
+            Phase::Setup => "setup",
             Phase::Hold => "hold",
             Phase::Guided => "guided",
             Phase::Return => "return",
@@ -74,6 +78,7 @@ impl Phase {
     /// Parses the logged name.
     pub fn parse(s: &str) -> Option<Phase> {
         match s {
+            "setup" => Some(Phase::Setup),
             "hold" => Some(Phase::Hold),
             "guided" => Some(Phase::Guided),
             "return" => Some(Phase::Return),
@@ -118,6 +123,11 @@ pub struct ExerciseConfig {
     pub damping_n_s_per_m: f64,
     /// Control rate (Hz; the UR e-Series runs at 500 Hz).
     pub rate_hz: f64,
+    /// Setup phase before the first repetition (s): the arm relaxed on the held handle (the
+    /// published protocol: 5 s). With `setup_push_s`, 0 leaves the setup out.
+    pub setup_relaxed_s: f64,
+    /// Then the subject's maximum push on the held handle (s).
+    pub setup_push_s: f64,
 }
 
 impl Default for ExerciseConfig {
@@ -135,8 +145,10 @@ impl Default for ExerciseConfig {
             return_duration_s: 2.0,
             max_guided_s: 60.0,
             mass_kg: 4.0,
-            damping_n_s_per_m: 60.0,
+            damping_n_s_per_m: 150.0,
             rate_hz: 500.0,
+            setup_relaxed_s: 0.0,
+            setup_push_s: 0.0,
         }
     }
 }
@@ -220,8 +232,21 @@ impl ExerciseConfig {
             );
         }
         for (name, v) in [
+            ("setup_relaxed_s", self.setup_relaxed_s),
+            ("setup_push_s", self.setup_push_s),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(
+                    name,
+                    format!("{v} must be zero or a positive number of seconds"),
+                );
+            }
+        }
+        for (name, v) in [
             ("return_duration_s", self.return_duration_s),
             ("max_guided_s", self.max_guided_s),
+            ("setup_relaxed_s", self.setup_relaxed_s),
+            ("setup_push_s", self.setup_push_s),
         ] {
             if v > MAX_PHASE_S {
                 return bad(name, format!("{v} s is more than {MAX_PHASE_S} s"));
@@ -250,12 +275,17 @@ impl ExerciseConfig {
         Ok(())
     }
 
-    /// The most control steps a session can take: each repetition holds and is guided for at
-    /// most `max_guided_s` each, then returns in `return_duration_s`.
+    /// The most control steps a session can take: the setup, then each repetition holds and
+    /// is guided for at most `max_guided_s` each, then returns in `return_duration_s`.
     pub fn worst_case_steps(&self) -> f64 {
-        f64::from(self.repetitions)
-            * (2.0 * self.max_guided_s + self.return_duration_s)
+        (self.setup_s()
+            + f64::from(self.repetitions) * (2.0 * self.max_guided_s + self.return_duration_s))
             * self.rate_hz
+    }
+
+    /// Length of the setup phase (s): `setup_relaxed_s + setup_push_s`.
+    pub fn setup_s(&self) -> f64 {
+        self.setup_relaxed_s + self.setup_push_s
     }
 
     /// Checks that the discrete admittance loop is stable with this subject on the handle.

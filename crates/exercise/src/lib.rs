@@ -10,6 +10,7 @@
 //! * [`log`] — the MCAP writer (zstd chunks, JSON messages with JSON schemas) and the
 //!   [`log::read_session`] reader, which parses bytes it is given and does no I/O of its own.
 //! * [`report`] — per-repetition and per-mode metrics (Sensors 2023 Tables 2–4).
+//! * [`published`] — the study's published figures and a cohort's comparison, cell by cell.
 //! * [`scene`] — the session in 3-D beside its own channels: the robot's joints (recorded or
 //!   by IK) on `/tf`, the exercise line, stiffness cone and forces on `/scene`, phase changes
 //!   on `/log` ([`foxglove`]: the Foxglove schemas they follow).
@@ -23,6 +24,7 @@ pub mod foxglove;
 mod json_write;
 pub mod law;
 pub mod log;
+pub mod published;
 pub mod report;
 pub mod rtde;
 pub mod scene;

@@ -9,11 +9,13 @@
 //! | `/exercise/state` | `rehab.ExerciseState` | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
 //! | `/exercise/events` | `rehab.ExerciseEvent` | phase transitions |
 //! | `/exercise/config` | `rehab.ExerciseConfig` | the configuration, subject and seed, once at the start |
+//! | `/robot/state` | `rehab.RecordedRobot` | RTDE replays only: the tool wrench (`force`, `torque`) and, where recorded, `joint_positions`, `joint_velocities`, `joint_currents`, `joint_torques` |
 //!
 //! `dist_m` (the tip's distance from `r`) and `d_m` (from `P_f` to its projection on `r`) hold
 //! the geometry in every phase; `k_n_per_m`, `f_parallel_n` and `f_perp_n` are the force law's
-//! and are 0 outside the guided phase; `phase` is one of `hold`, `guided`, `return`, `done`.
-//! Events are phase transitions only: the first is `hold → guided`.
+//! and are 0 outside the guided phase; `phase` is one of `setup`, `hold`, `guided`, `return`,
+//! `done`. Events are phase transitions only: the first is `setup → hold` when the session
+//! has a setup phase, `hold → guided` otherwise.
 //!
 //! Every message is stamped with the session's clock: simulation time from the log's start
 //! ([`LogOptions::start_time_ns`], nanoseconds since the Unix epoch; 0 = 1970 unless a start
@@ -58,7 +60,7 @@ const VECTOR_SCHEMA: &str = concat!(
 const STATE_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseState","description":"The exercise's state at one control step","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","phase":{"type":"string","enum":["hold","guided","return","done"],"description":"hold: the robot holds the handle at P_i until the patient pushes harder than the threshold; guided: the patient moves it under the force law; return: the robot brings it back to P_i; done: the last sample"},"#,
+    r#","phase":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"setup: before the first repetition, the robot holds the handle at P_i while the subject rests, then pushes as hard as possible; hold: the robot holds the handle at P_i until the patient pushes harder than the threshold; guided: the patient moves it under the force law; return: the robot brings it back to P_i; done: the last sample"},"#,
     r#""repetition":{"type":"integer","minimum":1,"description":"1-based repetition"},"mode":{"type":"string","enum":["easy","medium","hard"],"description":"easy: the robot helps along r; medium: free along r; hard: it resists"},"#,
     r#""dist_m":{"type":"number","minimum":0,"description":"distance of the handle from the line r (m), in every phase"},"d_m":{"type":"number","minimum":0,"description":"distance from P_f to the handle's projection on r (m), in every phase"},"#,
     r#""k_n_per_m":{"type":"number","minimum":0,"description":"the cone's stiffness (N/m); 0 outside the guided phase"},"f_parallel_n":{"type":"number","description":"robot force along r after saturation (N, + towards P_f); 0 outside the guided phase"},"#,
@@ -68,7 +70,7 @@ const STATE_SCHEMA: &str = concat!(
 const EVENT_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseEvent","description":"A phase transition","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","from":{"type":"string","enum":["hold","guided","return","done"],"description":"the phase left"},"to":{"type":"string","enum":["hold","guided","return","done"],"description":"the phase entered"},"repetition":{"type":"integer","minimum":1,"description":"the repetition the new phase belongs to"}},"required":["timestamp","from","to","repetition"]}"#
+    r#","from":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase left"},"to":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase entered"},"repetition":{"type":"integer","minimum":1,"description":"the repetition the new phase belongs to"}},"required":["timestamp","from","to","repetition"]}"#
 );
 const CONFIG_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseConfig","description":"The exercise configuration, the subject and the seed, once at the start","type":"object","properties":{"timestamp":"#,
@@ -87,6 +89,22 @@ pub const SCHEMAS: [(&str, &str, &str); 6] = [
     (TOPIC_EVENTS, "rehab.ExerciseEvent", EVENT_SCHEMA),
     (TOPIC_CONFIG, "rehab.ExerciseConfig", CONFIG_SCHEMA),
 ];
+
+/// Topic of a replayed recording's robot state ([`crate::rtde::RecordedRobot`]).
+pub const TOPIC_RECORDED_ROBOT: &str = "/robot/state";
+
+/// The schema of [`TOPIC_RECORDED_ROBOT`].
+pub const RECORDED_ROBOT_SCHEMA: &str = concat!(
+    r#"{"title":"rehab.RecordedRobot","description":"What an RTDE recording says about the robot beyond the handle: the tool wrench (tared) and the joints where recorded","type":"object","properties":{"timestamp":"#,
+    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
+    r#","force":{"type":"object","description":"force on the tool (N), actual_TCP_force_0..2","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}},"required":["x","y","z"]},"#,
+    r#""torque":{"type":"object","description":"torque on the tool (N·m), actual_TCP_force_3..5","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}},"required":["x","y","z"]},"#,
+    r#""joint_positions":{"type":"array","items":{"type":"number"},"minItems":6,"maxItems":6,"description":"rad, actual_q_0..5 (absent when not recorded)"},"#,
+    r#""joint_velocities":{"type":"array","items":{"type":"number"},"minItems":6,"maxItems":6,"description":"rad/s, actual_qd_0..5 (absent when not recorded)"},"#,
+    r#""joint_currents":{"type":"array","items":{"type":"number"},"minItems":6,"maxItems":6,"description":"A, actual_current_0..5 (absent when not recorded)"},"#,
+    r#""joint_torques":{"type":"array","items":{"type":"number"},"minItems":6,"maxItems":6,"description":"N·m, target_moment_0..5 (absent when not recorded)"}},"#,
+    r#""required":["timestamp","force","torque"]}"#
+);
 
 /// Options of the writer (builder style, validated).
 ///
@@ -174,6 +192,8 @@ pub struct McapSink<W: Write + Seek> {
     options: LogOptions,
     mode: &'static str,
     buf: Vec<u8>,
+    /// The `/robot/state` channel, added at a replay's first recorded row.
+    recorded: Option<u16>,
 }
 
 impl<W: Write + Seek> McapSink<W> {
@@ -196,6 +216,7 @@ impl<W: Write + Seek> McapSink<W> {
             options,
             mode: "easy",
             buf: Vec::with_capacity(512),
+            recorded: None,
         };
         for (i, (topic, name, schema)) in SCHEMAS.iter().enumerate() {
             sink.channels[i] = sink.add_channel(topic, name, schema)?.0;
@@ -395,6 +416,75 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
             repetition
         );
         self.put(4, t)
+    }
+
+    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> Result<()> {
+        let channel = match self.recorded {
+            Some(c) => c,
+            None => {
+                let c = self
+                    .add_channel(
+                        TOPIC_RECORDED_ROBOT,
+                        "rehab.RecordedRobot",
+                        RECORDED_ROBOT_SCHEMA,
+                    )?
+                    .0;
+                self.recorded = Some(c);
+                c
+            }
+        };
+        let finite = robot
+            .force
+            .iter()
+            .chain(robot.torque.iter())
+            .all(|v| v.is_finite())
+            && [
+                robot.joints,
+                robot.joint_velocities,
+                robot.joint_currents,
+                robot.joint_torques,
+            ]
+            .iter()
+            .flatten()
+            .all(|q| q.iter().all(|v| v.is_finite()));
+        if !finite {
+            return Err(Error::NonFinite {
+                t,
+                what: "a recorded robot state".into(),
+            });
+        }
+        let ns = self.stamp_ns(t);
+        let b = &mut self.buf;
+        b.clear();
+        b.push(b'{');
+        write_timestamp(b, ns);
+        let (f, m) = (robot.force, robot.torque);
+        b.extend_from_slice(br#","force":"#);
+        jw::xyz(b, f.x, f.y, f.z);
+        b.extend_from_slice(br#","torque":"#);
+        jw::xyz(b, m.x, m.y, m.z);
+        for (key, values) in [
+            (&br#","joint_positions":["#[..], robot.joints),
+            (br#","joint_velocities":["#, robot.joint_velocities),
+            (br#","joint_currents":["#, robot.joint_currents),
+            (br#","joint_torques":["#, robot.joint_torques),
+        ] {
+            if let Some(q) = values {
+                b.extend_from_slice(key);
+                for (j, v) in q.iter().enumerate() {
+                    if j > 0 {
+                        b.push(b',');
+                    }
+                    jw::num(b, *v);
+                }
+                b.push(b']');
+            }
+        }
+        b.push(b'}');
+        let buf = std::mem::take(&mut self.buf);
+        let r = self.put_raw(channel, t, &buf);
+        self.buf = buf;
+        r
     }
 }
 

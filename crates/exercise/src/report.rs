@@ -47,6 +47,9 @@ pub struct RepetitionMetrics {
     pub force_parallel_min_n: f64,
     /// Maximum of the patient force along `r` (N).
     pub force_parallel_max_n: f64,
+    /// Mean magnitude of the patient force along `r` (N): the "average absolute force" of
+    /// Sensors 2023 §3 (≈ 6 N in EASY).
+    pub force_parallel_abs_mean_n: f64,
     /// Mean magnitude of the robot force (N).
     pub robot_force_mean_n: f64,
     /// Largest robot force (N).
@@ -60,6 +63,9 @@ pub struct RepetitionMetrics {
 pub struct SessionMetrics {
     /// Mode of the session.
     pub mode: Mode,
+    /// The largest patient force in the setup phase (N; the maximum voluntary push), `None`
+    /// when the log has no setup phase.
+    pub setup_max_force_n: Option<f64>,
     /// One entry per repetition.
     pub repetitions: Vec<RepetitionMetrics>,
 }
@@ -74,6 +80,11 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
     let line = Line::new(log.config.start(), log.config.target()).ok();
     let mut reps: Vec<RepetitionMetrics> = Vec::new();
     let s = &log.samples;
+    let setup_max_force_n = s
+        .iter()
+        .filter(|x| x.phase == Phase::Setup)
+        .map(|x| x.f_patient.norm())
+        .reduce(f64::max);
     let mut i = 0;
     while i < s.len() {
         if s[i].phase != Phase::Guided {
@@ -89,6 +100,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
         let end_t = s.get(i).map_or(seg[seg.len() - 1].t, |n| n.t);
         let (mut w_sum, mut err_sum, mut err_max) = (0.0, 0.0, 0.0f64);
         let (mut f_sum, mut f_min, mut f_max) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
+        let mut f_abs_sum = 0.0;
         let (mut r_sum, mut r_max, mut sat) = (0.0, 0.0f64, 0.0);
         for (k, x) in seg.iter().enumerate() {
             let next_t = seg.get(k + 1).map_or(end_t, |n| n.t);
@@ -102,6 +114,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
             err_sum += w * err;
             err_max = err_max.max(err);
             f_sum += w * fpar;
+            f_abs_sum += w * fpar.abs();
             f_min = f_min.min(fpar);
             f_max = f_max.max(fpar);
             r_sum += w * fr;
@@ -135,6 +148,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
             force_parallel_mean_n: mean(f_sum),
             force_parallel_min_n: f_min,
             force_parallel_max_n: f_max,
+            force_parallel_abs_mean_n: mean(f_abs_sum),
             robot_force_mean_n: mean(r_sum),
             robot_force_max_n: r_max,
             saturated_s: sat,
@@ -142,6 +156,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
     }
     SessionMetrics {
         mode: log.config.mode,
+        setup_max_force_n,
         repetitions: reps,
     }
 }
@@ -163,7 +178,7 @@ pub fn mean_std(values: &[f64]) -> (f64, f64) {
 /// The cohort summary of one mode, in the shape of Sensors 2023 Tables 2–4: across subjects, the
 /// mean ± std of each subject's mean trajectory error and of each subject's mean, min and max
 /// longitudinal force (all repetitions pooled per subject).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModeSummary {
     /// The mode.
     pub mode: Mode,
@@ -179,6 +194,12 @@ pub struct ModeSummary {
     pub force_max_n: (f64, f64),
     /// Mean repetition duration (s): mean, std.
     pub duration_s: (f64, f64),
+    /// Mean magnitude of the longitudinal force (N): mean, std.
+    pub force_abs_mean_n: (f64, f64),
+    /// Duration of the k-th repetition (s): mean, std over the subjects that did it.
+    pub repetition_duration_s: Vec<(f64, f64)>,
+    /// The setup phase's largest force (N): mean, std over the subjects whose logs have one.
+    pub setup_force_n: Option<(f64, f64)>,
 }
 
 /// Summarises sessions of one mode (one per subject).
@@ -202,42 +223,27 @@ pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
         force_min_n: mean_std(&per_subject(&|r| r.force_parallel_min_n, &min)),
         force_max_n: mean_std(&per_subject(&|r| r.force_parallel_max_n, &max)),
         duration_s: mean_std(&per_subject(&|r| r.duration_s, &avg)),
-    }
-}
-
-/// `(mean, std)`.
-pub type MeanStd = (f64, f64);
-
-/// Published figures: trajectory error and `[mean, min, max]` force, each `(mean, std)`.
-pub type Published = (MeanStd, [MeanStd; 3]);
-
-/// The published figures of Sensors 2023 for a subject group and mode:
-/// `(error mean, error std)` (Table 2) and `[(mean, std); 3]` of the mean, min and max applied
-/// force (Table 3 for patients, Table 4 for controls). `None` for another group name.
-pub fn published(group: &str, mode: Mode) -> Option<Published> {
-    let i = match mode {
-        Mode::Easy => 0,
-        Mode::Medium => 1,
-        Mode::Hard => 2,
-    };
-    match group {
-        "patient" => Some((
-            [(0.016, 0.010), (0.012, 0.004), (0.012, 0.004)][i],
-            [
-                [(7.68, 7.33), (-8.83, 8.49), (22.01, 8.18)],
-                [(4.82, 9.56), (-11.38, 7.78), (20.18, 11.26)],
-                [(7.08, 9.42), (-13.45, 5.73), (24.88, 12.49)],
-            ][i],
-        )),
-        "control" => Some((
-            [(0.008, 0.004), (0.007, 0.001), (0.008, 0.002)][i],
-            [
-                [(5.19, 4.17), (-5.46, 5.63), (16.50, 9.31)],
-                [(5.45, 4.80), (-6.46, 4.75), (16.46, 10.59)],
-                [(8.46, 6.43), (-9.51, 5.54), (22.75, 17.62)],
-            ][i],
-        )),
-        _ => None,
+        force_abs_mean_n: mean_std(&per_subject(&|r| r.force_parallel_abs_mean_n, &avg)),
+        repetition_duration_s: (0..sessions
+            .iter()
+            .map(|s| s.repetitions.len())
+            .max()
+            .unwrap_or(0))
+            .map(|k| {
+                let d: Vec<f64> = sessions
+                    .iter()
+                    .filter_map(|s| s.repetitions.get(k).map(|r| r.duration_s))
+                    .collect();
+                mean_std(&d)
+            })
+            .collect(),
+        setup_force_n: {
+            let f: Vec<f64> = sessions
+                .iter()
+                .filter_map(|s| s.setup_max_force_n)
+                .collect();
+            (!f.is_empty()).then(|| mean_std(&f))
+        },
     }
 }
 
@@ -337,5 +343,9 @@ impl crate::session::SampleSink for Tee<'_> {
     fn event(&mut self, t: f64, from: Phase, to: Phase, r: u32) -> crate::Result<()> {
         self.0.event(t, from, to, r)?;
         self.1.event(t, from, to, r)
+    }
+    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> crate::Result<()> {
+        self.0.recorded(t, robot)?;
+        self.1.recorded(t, robot)
     }
 }

@@ -1,15 +1,20 @@
 //! Import of a recorded session from the cobot's RTDE CSV log.
 //!
 //! Columns used (others are ignored; the delimiter — comma, semicolon or blank — is detected
-//! from the header): `timestamp` (s), `actual_TCP_pose_0..2` (tip position, m) and `_3..5` (its
-//! orientation as a rotation vector, logged as the handle's orientation), `actual_TCP_force_0..2` (the force on the
-//! tool, taken as the patient's force, N; `_3..5` torques unused), and where the recording has
-//! them, `actual_q_0..5` (the joint positions, rad: the 3-D scene's robot then moves as
-//! recorded, [`crate::scene`]).
+//! from the header, as UR's `record.py` writes it): `timestamp` (s), `actual_TCP_pose_0..2`
+//! (tip position, m) and `_3..5` (its orientation as a rotation vector, logged as the handle's
+//! orientation), `actual_TCP_force_0..5` (the wrench on the tool: the force, taken as the
+//! patient's, N, and the torque, N·m), and where the recording has all six of a group,
+//! `actual_q_0..5` (joint positions, rad: the 3-D scene's robot then moves as recorded,
+//! [`crate::scene`]), `actual_qd_0..5` (joint velocities, rad/s), `actual_current_0..5` (joint
+//! currents, A) and `target_moment_0..5` (joint torques, N·m). The whole wrench and the joint
+//! groups are logged on `/robot/state` ([`RecordedRobot`]).
 //!
-//! The phases are recovered with the exercise's own rules: HOLD until `|F_p| > F_t`, GUIDED until
-//! the tip is within the arrival tolerance of `P_f`, RETURN until it is back within the same
-//! tolerance of `P_i`. The robot force is the one the force law commands for the recorded
+//! The phases are recovered from the data with the exercise's own rules: HOLD until
+//! `|F_p| > F_t`, GUIDED (the approach) until the tip is within the arrival tolerance of `P_f`,
+//! RETURN until it is back within the same tolerance of `P_i`; a repetition is one approach
+//! that reaches `P_f`, and the logged configuration's `repetitions` is the number the
+//! recording holds. The robot force is the one the force law commands for the recorded
 //! position and force (during HOLD, the holding force `−F_p`; during RETURN, not recorded: 0).
 
 use crate::law::{self, Line};
@@ -52,6 +57,54 @@ pub const JOINT_COLUMNS: [&str; 6] = [
     "actual_q_5",
 ];
 
+/// The joint-velocity columns (rad/s).
+pub const JOINT_VELOCITY_COLUMNS: [&str; 6] = [
+    "actual_qd_0",
+    "actual_qd_1",
+    "actual_qd_2",
+    "actual_qd_3",
+    "actual_qd_4",
+    "actual_qd_5",
+];
+
+/// The joint-current columns (A).
+pub const JOINT_CURRENT_COLUMNS: [&str; 6] = [
+    "actual_current_0",
+    "actual_current_1",
+    "actual_current_2",
+    "actual_current_3",
+    "actual_current_4",
+    "actual_current_5",
+];
+
+/// The joint-torque columns (N·m; the controller's target moments).
+pub const JOINT_TORQUE_COLUMNS: [&str; 6] = [
+    "target_moment_0",
+    "target_moment_1",
+    "target_moment_2",
+    "target_moment_3",
+    "target_moment_4",
+    "target_moment_5",
+];
+
+/// What a recording says about the robot beyond the handle's pose and force: the whole tool
+/// wrench and, where recorded, the joints' positions, velocities, currents and torques.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordedRobot {
+    /// Force on the tool (N; tared).
+    pub force: Vector3,
+    /// Torque on the tool (N·m; tared).
+    pub torque: Vector3,
+    /// Joint positions (rad).
+    pub joints: Option<[f64; 6]>,
+    /// Joint velocities (rad/s).
+    pub joint_velocities: Option<[f64; 6]>,
+    /// Joint currents (A).
+    pub joint_currents: Option<[f64; 6]>,
+    /// Joint torques (N·m).
+    pub joint_torques: Option<[f64; 6]>,
+}
+
 /// One recorded row: time (s), tip position (m), force on the tool (N), joints (rad).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RtdeRow {
@@ -63,8 +116,30 @@ pub struct RtdeRow {
     pub rotation: Vector3,
     /// Force on the tool (N).
     pub force: Vector3,
+    /// Torque on the tool (N·m; `actual_TCP_force_3..5`).
+    pub torque: Vector3,
     /// Joint positions (rad), where the recording has `actual_q_0..5`.
     pub joints: Option<[f64; 6]>,
+    /// Joint velocities (rad/s), where it has `actual_qd_0..5`.
+    pub joint_velocities: Option<[f64; 6]>,
+    /// Joint currents (A), where it has `actual_current_0..5`.
+    pub joint_currents: Option<[f64; 6]>,
+    /// Joint torques (N·m), where it has `target_moment_0..5`.
+    pub joint_torques: Option<[f64; 6]>,
+}
+
+impl RtdeRow {
+    /// The robot's recorded state on this row.
+    pub fn robot(&self) -> RecordedRobot {
+        RecordedRobot {
+            force: self.force,
+            torque: self.torque,
+            joints: self.joints,
+            joint_velocities: self.joint_velocities,
+            joint_currents: self.joint_currents,
+            joint_torques: self.joint_torques,
+        }
+    }
 }
 
 /// Parses RTDE CSV text; `origin` names the file in errors (with the line and column).
@@ -104,10 +179,17 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             ))
         })?;
     }
-    let joint_idx: Option<Vec<usize>> = JOINT_COLUMNS
-        .iter()
-        .map(|col| names.iter().position(|n| n == col))
-        .collect();
+    let group = |cols: &[&str; 6]| -> Option<Vec<usize>> {
+        cols.iter()
+            .map(|col| names.iter().position(|n| n == col))
+            .collect()
+    };
+    let groups = [
+        (group(&JOINT_COLUMNS), &JOINT_COLUMNS),
+        (group(&JOINT_VELOCITY_COLUMNS), &JOINT_VELOCITY_COLUMNS),
+        (group(&JOINT_CURRENT_COLUMNS), &JOINT_CURRENT_COLUMNS),
+        (group(&JOINT_TORQUE_COLUMNS), &JOINT_TORQUE_COLUMNS),
+    ];
     let mut rows = Vec::new();
     let mut t0 = None;
     for (i, line) in lines {
@@ -132,16 +214,16 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             }
         };
         let get = |k: usize| cell(idx[k], REQUIRED_COLUMNS[k]);
-        let joints = match &joint_idx {
-            Some(at) => {
+        let mut six = [None; 4];
+        for (g, (at, cols)) in groups.iter().enumerate() {
+            if let Some(at) = at {
                 let mut q = [0.0; 6];
                 for (j, &a) in at.iter().enumerate() {
-                    q[j] = cell(a, JOINT_COLUMNS[j])?;
+                    q[j] = cell(a, cols[j])?;
                 }
-                Some(q)
+                six[g] = Some(q);
             }
-            None => None,
-        };
+        }
         let t = get(0)?;
         let start = *t0.get_or_insert(t);
         rows.push(RtdeRow {
@@ -149,14 +231,20 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             position: Vector3::new(get(1)?, get(2)?, get(3)?),
             rotation: Vector3::new(get(4)?, get(5)?, get(6)?),
             force: Vector3::new(get(7)?, get(8)?, get(9)?),
-            joints,
+            torque: Vector3::new(get(10)?, get(11)?, get(12)?),
+            joints: six[0],
+            joint_velocities: six[1],
+            joint_currents: six[2],
+            joint_torques: six[3],
         });
-        for k in [10, 11, 12] {
-            get(k)?;
-        }
         if rows.len() > 1 && rows[rows.len() - 1].t <= rows[rows.len() - 2].t {
+            let what = if rows[rows.len() - 1].t == rows[rows.len() - 2].t {
+                "repeats the previous row's (a duplicate sample: remove it)"
+            } else {
+                "is before the previous row's (rows out of order, or a clock jump)"
+            };
             return Err(bad(format!(
-                "line {}: timestamp {t} is not after the previous row's (timestamps must increase)",
+                "line {}: timestamp {t} {what}; timestamps must increase",
                 i + 1
             )));
         }
@@ -205,19 +293,31 @@ impl Tare {
 /// The length of the automatic tare window (s).
 pub const AUTO_TARE_S: f64 = 0.05;
 
-/// The sensor offset that [`remove_offset`] subtracts: the mean force over the rows `tare`
-/// selects (zero for [`Tare::None`]).
+/// The sensor's offset: the mean wrench over a still stretch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorOffset {
+    /// Force offset (N).
+    pub force: Vector3,
+    /// Torque offset (N·m).
+    pub torque: Vector3,
+}
+
+/// The sensor offset that [`remove_offset`] subtracts: the mean wrench (force and torque) over
+/// the rows `tare` selects (zero for [`Tare::None`]).
 ///
 /// # Errors
 /// [`Error::BadInput`] when the window holds no row, or for [`Tare::Auto`] when the TCP moves
 /// more than 1 mm within it (the recording does not start still: give a window).
-pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<Vector3> {
+pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<SensorOffset> {
     let bad = |reason: String| Error::BadInput {
         origin: "--tare".into(),
         reason,
     };
     let Some((start, end)) = tare.window()? else {
-        return Ok(Vector3::zeros());
+        return Ok(SensorOffset {
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+        });
     };
     let window: Vec<&RtdeRow> = rows.iter().filter(|r| r.t >= start && r.t <= end).collect();
     if window.is_empty() {
@@ -233,23 +333,60 @@ pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<Vector3> {
             )));
         }
     }
-    Ok(window.iter().map(|r| r.force).sum::<Vector3>() / window.len() as f64)
+    let n = window.len() as f64;
+    Ok(SensorOffset {
+        force: window.iter().map(|r| r.force).sum::<Vector3>() / n,
+        torque: window.iter().map(|r| r.torque).sum::<Vector3>() / n,
+    })
 }
 
 /// `rows` with the sensor offset of `tare` subtracted from every force.
 ///
 /// # Errors
 /// [`sensor_offset`]'s.
-pub fn remove_offset(rows: &[RtdeRow], tare: Tare) -> Result<(Vec<RtdeRow>, Vector3)> {
+pub fn remove_offset(rows: &[RtdeRow], tare: Tare) -> Result<(Vec<RtdeRow>, SensorOffset)> {
     let offset = sensor_offset(rows, tare)?;
     let out = rows
         .iter()
         .map(|r| RtdeRow {
-            force: r.force - offset,
+            force: r.force - offset.force,
+            torque: r.torque - offset.torque,
             ..*r
         })
         .collect();
     Ok((out, offset))
+}
+
+/// The phase and repetition of every row, from the data: HOLD until `|F_p| > F_t`, GUIDED
+/// until the tip is within the arrival tolerance of `P_f`, RETURN until it is back within the
+/// tolerance of `P_i`, then HOLD of the next repetition.
+pub fn recover_phases(
+    rows: &[RtdeRow],
+    config: &ExerciseConfig,
+    line: &Line,
+    threshold_n: f64,
+) -> Vec<(u32, Phase)> {
+    let mut phase = Phase::Hold;
+    let mut rep = 1;
+    rows.iter()
+        .map(|r| {
+            let next = match phase {
+                Phase::Hold if r.force.norm() > threshold_n => Phase::Guided,
+                Phase::Guided if (r.position - line.target).norm() < config.arrival_tolerance_m => {
+                    Phase::Return
+                }
+                Phase::Return if (r.position - line.start).norm() < config.arrival_tolerance_m => {
+                    Phase::Hold
+                }
+                p => p,
+            };
+            if phase == Phase::Return && next == Phase::Hold {
+                rep += 1;
+            }
+            phase = next;
+            (rep, phase)
+        })
+        .collect()
 }
 
 /// Replays recorded rows as a session into `sink` (phases recovered, the law's force computed).
@@ -292,35 +429,37 @@ pub fn replay(
         }
     }
     let line = Line::new(config.start(), config.target())?;
+    let phases = recover_phases(rows, config, &line, threshold_n);
+    let completed = phases
+        .windows(2)
+        .filter(|w| w[0].1 == Phase::Guided && w[1].1 == Phase::Return)
+        .count() as u32;
+    // The repetitions the recording holds: those whose approach began.
+    let started = phases
+        .iter()
+        .filter(|p| p.1 == Phase::Guided)
+        .map(|p| p.0)
+        .max()
+        .unwrap_or(0);
+    let logged = ExerciseConfig {
+        repetitions: started.max(1),
+        ..config.clone()
+    };
     let subject = SubjectParams {
         name: "recorded (RTDE)".into(),
         threshold_n,
         ..SubjectParams::control()
     };
-    sink.begin(config, &subject, 0)?;
-    let mut phase = Phase::Hold;
-    let mut rep = 1;
-    let mut completed = 0;
-    for (k, r) in rows.iter().enumerate() {
+    sink.begin(&logged, &subject, 0)?;
+    let mut previous: Option<(u32, Phase)> = None;
+    for (k, (r, &(rep, phase))) in rows.iter().zip(&phases).enumerate() {
         let last = k + 1 == rows.len();
-        let next = match phase {
-            Phase::Hold if r.force.norm() > threshold_n => Phase::Guided,
-            Phase::Guided if (r.position - line.target).norm() < config.arrival_tolerance_m => {
-                completed += 1;
-                Phase::Return
+        if let Some((_, was)) = previous {
+            if was != phase {
+                sink.event(r.t, was, phase, rep)?;
             }
-            Phase::Return if (r.position - line.start).norm() < config.arrival_tolerance_m => {
-                Phase::Hold
-            }
-            p => p,
-        };
-        if next != phase {
-            if phase == Phase::Return {
-                rep += 1;
-            }
-            sink.event(r.t, phase, next, rep)?;
-            phase = next;
         }
+        previous = Some((rep, phase));
         let (f_robot, out) = match phase {
             Phase::Guided => {
                 let out = law::robot_force(&r.position, &r.force, &line, config.mode, config);
@@ -342,6 +481,7 @@ pub fn replay(
             law: out.unwrap_or_else(|| law::LawOutput::inactive(&line, &r.position, f_robot)),
             joints: r.joints,
         })?;
+        sink.recorded(r.t, &r.robot())?;
     }
     Ok(completed)
 }

@@ -39,6 +39,13 @@ pub trait SampleSink {
     fn sample(&mut self, sample: &Sample) -> Result<()>;
     /// Called at each phase transition (before the first sample of the new phase).
     fn event(&mut self, t: f64, from: Phase, to: Phase, repetition: u32) -> Result<()>;
+    /// Called after a replayed recording's sample with what the recording says about the
+    /// robot (its whole tool wrench and joint data); simulations never call it. Ignored by
+    /// default.
+    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> Result<()> {
+        let _ = (t, robot);
+        Ok(())
+    }
 }
 
 /// A sink that keeps nothing (for timing the simulation alone).
@@ -102,6 +109,8 @@ pub struct SessionOutcome {
 ///
 /// # Behavior
 /// At each step of `dt = 1/rate_hz`: the subject's force, then by phase —
+/// * SETUP (when `setup_relaxed_s + setup_push_s > 0`): the robot holds the handle at `P_i`
+///   for that long while the subject rests, then pushes as hard as it can; then HOLD;
 /// * HOLD: the handle stays at `P_i` (the robot holds it: its force is `−F_p`); when
 ///   `|F_p| > F_t` the exercise starts;
 /// * GUIDED: the admittance `M·a + B·v = F_p + F_robot` with the force law's `F_robot`,
@@ -123,21 +132,27 @@ pub fn simulate(
     let line = Line::new(config.start(), config.target())?;
     let dt = 1.0 / config.rate_hz;
     let mode: Mode = config.mode;
-    let mut person = Subject::new(subject.clone(), seed, line);
+    let assist = 1.0 + config.gain * mode.sign();
+    let mut person = Subject::new(subject.clone(), seed, line, assist);
     sink.begin(config, subject, seed)?;
     let (mut x, mut v) = (line.start, Vector3::zeros());
-    let mut phase = Phase::Hold;
     let mut rep = 1u32;
     let mut step: u64 = 0;
     let mut phase_start = 0.0;
     let mut return_from = line.start;
     let mut outcomes = Vec::new();
-    person.begin_hold(0.0, rep);
+    let mut phase = if config.setup_s() > 0.0 {
+        person.begin_setup(0.0, config.setup_relaxed_s);
+        Phase::Setup
+    } else {
+        person.begin_hold(0.0, rep);
+        Phase::Hold
+    };
     loop {
         let t = step as f64 * dt;
         let fp = person.force(t, dt, &x, &v, phase);
         let (f_robot, out) = match phase {
-            Phase::Hold => (-fp, LawOutput::inactive(&line, &x, -fp)),
+            Phase::Setup | Phase::Hold => (-fp, LawOutput::inactive(&line, &x, -fp)),
             Phase::Guided => {
                 let out = law::robot_force(&x, &fp, &line, mode, config);
                 (out.force, out)
@@ -165,6 +180,14 @@ pub fn simulate(
         step += 1;
         let t_next = step as f64 * dt;
         match phase {
+            Phase::Setup => {
+                if t_next >= config.setup_s() - 0.5 * dt {
+                    sink.event(t_next, Phase::Setup, Phase::Hold, rep)?;
+                    phase = Phase::Hold;
+                    phase_start = t_next;
+                    person.begin_hold(t_next, rep);
+                }
+            }
             Phase::Hold => {
                 if t_next - phase_start > config.max_guided_s {
                     return Err(Error::InvalidConfig {

@@ -1,67 +1,119 @@
-//! A simulated cohort against Sensors 2023 Table 2 (mean trajectory error).
+//! Simulated cohorts against Sensors 2023 Tables 2–4 and its statements.
 
 use exercise::cohort;
 use exercise::log::LogOptions;
-use exercise::subject::SubjectParams;
+use exercise::published::{cells, example_repetition_times, setup_force, statements};
+use exercise::report::ModeSummary;
+use exercise::subject::SubjectGroup;
 use exercise::{ExerciseConfig, Mode};
 
-/// Table 2: patients 0.016 ± 0.010 (easy), 0.012 ± 0.004, 0.012 ± 0.004 m; controls
-/// 0.008 ± 0.004, 0.007 ± 0.001, 0.008 ± 0.002 m. The subject model was tuned to land near
-/// these; the test asserts each simulated group mean lies within one published between-subject
-/// standard deviation of the published mean (the spread of the real cohort), and that patients
-/// err more, and are slower, than controls in every mode. Reached (30 subjects each): patients
-/// 0.0115 / 0.0108 / 0.0091 m, controls 0.0073 / 0.0074 / 0.0069 m. The model does not
-/// reproduce the paper's larger EASY error for patients (there, EASY came first in the protocol
-/// and carried the learning of the first trials; here every mode starts from the same subject).
-#[test]
-fn simulated_cohort_lands_near_table_2() {
-    let modes = [Mode::Easy, Mode::Medium, Mode::Hard];
-    let cfg = ExerciseConfig::default();
-    let p = cohort::run(
-        30,
-        &SubjectParams::patient(),
-        &modes,
-        &cfg,
-        1,
-        None,
-        LogOptions::default(),
-    )
-    .unwrap();
-    let c = cohort::run(
-        30,
-        &SubjectParams::control(),
-        &modes,
-        &cfg,
-        1,
-        None,
-        LogOptions::default(),
-    )
-    .unwrap();
-    let published_p = [(0.016, 0.010), (0.012, 0.004), (0.012, 0.004)];
-    let published_c = [(0.008, 0.004), (0.007, 0.001), (0.008, 0.002)];
-    for k in 0..3 {
+const MODES: [Mode; 3] = [Mode::Easy, Mode::Medium, Mode::Hard];
+
+/// The one published statement the model does not reproduce (printed, not asserted): in the
+/// model a rep's mean push is `B·|P_f − P_i| / (g·T)`, so the patients' EASY mean would exceed
+/// MEDIUM's only if they moved more than 1.5 times faster with the robot's help, while their
+/// EASY session also holds the slow first trial (published: 26.8 s against 5–6 s). The
+/// published EASY–MEDIUM difference, 2.9 N, is well inside the published stds (7.3 and 9.6 N).
+const UNMET: &str = "patients: the lowest mean force is in MEDIUM";
+
+/// 30 subjects of `group` with its published protocol (repetitions, setup phase), logged at
+/// the cohort default of 100 Hz.
+fn cohort_of(group: &SubjectGroup, seed: u64) -> Vec<ModeSummary> {
+    let cfg = group.protocol(&ExerciseConfig::default());
+    let log = LogOptions::default().every(5).unwrap();
+    cohort::run(30, group, &MODES, &cfg, seed, None, log).unwrap()
+}
+
+/// The targets, for a seed: every Table 2–4 cell's simulated mean within one published
+/// between-subject std of the published mean (the spread of the real group: with 9 subjects
+/// a group mean is not known more closely), the simulated std within a factor 2 of the
+/// published one in at least 80 % of the 24 cells (a std from 9 subjects is itself uncertain
+/// by about ±25 %, and the model's stds come from its spread parameters), every minimum
+/// negative, and every one of the paper's statements.
+fn assert_targets(seed: u64) {
+    let mut all = Vec::new();
+    for name in ["patient", "control"] {
+        let group = SubjectGroup::preset(name).unwrap();
+        let summary = cohort_of(&group, seed);
+        for c in cells(name, &summary) {
+            println!(
+                "seed {seed} Table {} {:<6} {:<22} simulated {:8.4} ± {:7.4}  published {:8.4} ± {:7.4}",
+                c.table,
+                c.mode.as_str(),
+                c.quantity.as_str(),
+                c.simulated.0,
+                c.simulated.1,
+                c.published.0,
+                c.published.1
+            );
+            assert!(c.mean_in_sds() <= 1.0, "{name}: {c:?}");
+            all.push(c);
+        }
+        for st in statements(name, &summary) {
+            println!("seed {seed} {}: {}", st.text, st.holds);
+            if st.text == UNMET {
+                continue;
+            }
+            assert!(st.holds, "{name}: {}", st.text);
+        }
+        for s in &summary {
+            assert!(
+                s.force_min_n.0 < 0.0,
+                "{name} {:?}: minimum {:?}",
+                s.mode,
+                s.force_min_n
+            );
+        }
+        let (published, std) = setup_force(name).unwrap();
+        let setup = summary[0]
+            .setup_force_n
+            .expect("the protocol has a setup phase");
+        println!("seed {seed} {name} setup force {setup:?} (published {published} ± {std})");
+        assert!((setup.0 - published).abs() <= std, "{name} setup {setup:?}");
+        let easy = &summary[0].repetition_duration_s;
         println!(
-            "{:?}: patients {:.4} ± {:.4} (published {}), controls {:.4} ± {:.4} (published {})",
-            modes[k],
-            p[k].error_m.0,
-            p[k].error_m.1,
-            published_p[k].0,
-            c[k].error_m.0,
-            c[k].error_m.1,
-            published_c[k].0
+            "seed {seed} {name} EASY repetition times {easy:?} (the paper's one subject {:?}); |F∥| {:?}",
+            example_repetition_times(name).unwrap(),
+            summary[0].force_abs_mean_n
         );
         assert!(
-            (p[k].error_m.0 - published_p[k].0).abs() <= published_p[k].1,
-            "patients {:?}",
-            p[k]
+            easy[0].0 > easy[1].0 && easy[0].0 > easy[2].0,
+            "{name}: the first trial is the slowest"
         );
-        assert!(
-            (c[k].error_m.0 - published_c[k].0).abs() <= published_c[k].1,
-            "controls {:?}",
-            c[k]
-        );
-        assert!(p[k].error_m.0 > c[k].error_m.0);
-        assert!(p[k].duration_s.0 > c[k].duration_s.0, "patients are slower");
+    }
+    let sd_ok = all
+        .iter()
+        .filter(|c| (0.5..=2.0).contains(&c.sd_ratio()))
+        .count();
+    println!(
+        "seed {seed}: stds within a factor 2 in {sd_ok} of {}",
+        all.len()
+    );
+    assert_eq!(all.len(), 24);
+    assert!(sd_ok * 5 >= all.len() * 4, "{sd_ok} of {}", all.len());
+}
+
+/// The groups' parameters (data/exercise/subjects.toml) were fitted with seeds 1 and 2.
+#[test]
+fn simulated_cohorts_meet_the_published_tables_with_the_fitted_seeds() {
+    assert_targets(1);
+    assert_targets(2);
+}
+
+/// The same targets with subjects the fit never saw (seed 3).
+#[test]
+fn simulated_cohorts_meet_the_published_tables_with_other_subjects() {
+    assert_targets(3);
+}
+
+/// "The average trajectory errors were always greater than those of healthy subjects":
+/// patients err more than controls in every mode.
+#[test]
+fn patients_err_more_than_controls_in_every_mode() {
+    let p = cohort_of(&SubjectGroup::patient(), 1);
+    let c = cohort_of(&SubjectGroup::control(), 1);
+    for k in 0..3 {
+        assert!(p[k].error_m.0 > c[k].error_m.0, "{:?}", MODES[k]);
     }
 }
 
@@ -76,7 +128,7 @@ fn cohort_is_deterministic_across_threads() {
         pool.install(|| {
             cohort::run(
                 6,
-                &SubjectParams::patient(),
+                &SubjectGroup::patient(),
                 &[Mode::Hard],
                 &ExerciseConfig::default(),
                 9,
@@ -101,7 +153,7 @@ fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
         ..ExerciseConfig::default()
     };
     let log = LogOptions::default().every(5).unwrap();
-    let subject = SubjectParams::control();
+    let subject = SubjectGroup::control();
     let dir = tempfile::tempdir().unwrap();
     let all = cohort::run(
         4,

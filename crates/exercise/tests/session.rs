@@ -77,6 +77,54 @@ fn phases_follow_the_published_sequence() {
     assert_eq!(c.samples.last().unwrap().phase, Phase::Done);
 }
 
+/// The protocol's setup phase: the robot holds the handle at P_i for the relaxed seconds and
+/// the push, the subject's largest force there is its strength (the cap, reached within the
+/// push's first second), the arm rests in the relaxed part, and the repetitions follow.
+#[test]
+fn setup_phase_measures_the_maximum_push_before_the_first_repetition() {
+    let cfg = ExerciseConfig {
+        repetitions: 1,
+        setup_relaxed_s: 5.0,
+        setup_push_s: 3.0,
+        ..Default::default()
+    };
+    let subject = SubjectParams::patient();
+    let mut c = Collect::default();
+    simulate(&cfg, &subject, 4, &mut c).unwrap();
+    assert_eq!((c.events[0].1, c.events[0].2), (Phase::Setup, Phase::Hold));
+    assert!((c.events[0].0 - 8.0).abs() < 1e-9, "{:?}", c.events[0]);
+    let setup: Vec<_> = c
+        .samples
+        .iter()
+        .filter(|s| s.phase == Phase::Setup)
+        .collect();
+    assert_eq!(setup.len(), 4000, "8 s at 500 Hz");
+    assert!(setup
+        .iter()
+        .all(|s| (s.position - cfg.start()).norm() < 1e-12));
+    let relaxed_max = setup[..2500]
+        .iter()
+        .map(|s| s.f_patient.norm())
+        .fold(0.0, f64::max);
+    let push_max = setup.iter().map(|s| s.f_patient.norm()).fold(0.0, f64::max);
+    assert!(relaxed_max < 0.5 * subject.strength_n, "{relaxed_max}");
+    assert!(
+        push_max <= subject.strength_n + 1e-9 && push_max > 0.95 * subject.strength_n,
+        "{push_max} vs {}",
+        subject.strength_n
+    );
+    // The report reads it back from the log.
+    let bytes = log_bytes(&cfg, &subject, 4);
+    let m = session_metrics(&read_session(&bytes, "log").unwrap());
+    assert!((m.setup_max_force_n.unwrap() - push_max).abs() < 1e-9);
+    assert_eq!(m.repetitions.len(), 1);
+    // Without a setup, the report says so.
+    let none = session_metrics(
+        &read_session(&log_bytes(&ExerciseConfig::default(), &subject, 4), "log").unwrap(),
+    );
+    assert_eq!(none.setup_max_force_n, None);
+}
+
 #[test]
 fn report_from_the_log_equals_the_simulation_in_memory() {
     let cfg = ExerciseConfig {
@@ -323,12 +371,19 @@ fn rtde_tare_removes_the_sensor_offset() {
             position: exercise::Vector3::new(0.4, -0.15, 0.2),
             rotation: exercise::Vector3::zeros(),
             force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
+            torque: exercise::Vector3::new(0.5, 0.0, 0.0),
             joints: None,
+            joint_velocities: None,
+            joint_currents: None,
+            joint_torques: None,
         })
         .collect();
     let (tared, offset) = rtde::remove_offset(&rows, rtde::Tare::Auto).unwrap();
-    assert!((offset.y - 28.0).abs() < 0.1, "{offset:?}");
-    assert!(tared.iter().all(|r| r.force.norm() < 0.3));
+    assert!((offset.force.y - 28.0).abs() < 0.1, "{offset:?}");
+    assert!((offset.torque.x - 0.5).abs() < 1e-12, "{offset:?}");
+    assert!(tared
+        .iter()
+        .all(|r| r.force.norm() < 0.3 && r.torque.norm() < 1e-12));
     let cfg = ExerciseConfig::default();
     let count = |rows: &[rtde::RtdeRow]| {
         let mut c = Collect::default();

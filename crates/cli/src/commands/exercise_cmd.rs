@@ -6,10 +6,11 @@ use crate::files::{check_output_file, write_atomic_with, OutputDir};
 use crate::values;
 use clap::Args;
 use exercise::log::{read_session, LogOptions, McapSink};
-use exercise::report::{mode_summary, published, session_metrics, ModeSummary, SessionMetrics};
+use exercise::published::{cells, example_repetition_times, setup_force, statements};
+use exercise::report::{mode_summary, session_metrics, ModeSummary, SessionMetrics};
 use exercise::scene::{SceneSink, SessionScene, ToolOrientation};
 use exercise::session::SampleSink;
-use exercise::subject::SubjectParams;
+use exercise::subject::SubjectGroup;
 use exercise::{cohort, rtde, ExerciseConfig, Mode};
 use serde::Serialize;
 use std::io::Write;
@@ -24,9 +25,10 @@ pub(crate) struct SimulateArgs {
     /// Repetitions.
     #[arg(long)]
     reps: Option<u32>,
-    /// Simulated subject.
-    #[arg(long, value_parser = subject_preset, default_value = "control")]
-    subject: SubjectParams,
+    /// Simulated subject group (data/exercise/subjects.toml): a session's subject is the
+    /// group's typical one; a cohort's are drawn around it.
+    #[arg(long, value_parser = subject_group, default_value = "control")]
+    subject: SubjectGroup,
     /// Start point P_i X,Y,Z (m).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     start: Option<String>,
@@ -39,9 +41,11 @@ pub(crate) struct SimulateArgs {
     /// Exercise configuration (TOML; every field optional, see data/exercise/README.md).
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
-    /// Simulate N subjects in parallel; --out is then a folder (optional).
+    /// Simulate N subjects in parallel (without N: the published group size, 9) with the
+    /// group's protocol (its repetitions and setup phase unless --reps or --config set them);
+    /// --out is then a folder (optional).
     #[arg(long, value_name = "N")]
-    cohort: Option<usize>,
+    cohort: Option<Option<usize>>,
     /// Worker threads for a cohort (default: one per core). Results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -58,10 +62,36 @@ pub(crate) struct SimulateArgs {
     scene: SessionSceneArgs,
 }
 
-/// A simulated subject preset by name (`control`, `patient`).
-fn subject_preset(name: &str) -> Result<SubjectParams, String> {
-    SubjectParams::preset(name)
+/// A simulated subject group by name (`control`, `patient`).
+fn subject_group(name: &str) -> Result<SubjectGroup, String> {
+    SubjectGroup::preset(name)
         .ok_or_else(|| format!("unknown subject '{name}'; known: control, patient"))
+}
+
+/// The cohort's configuration: `cfg` with the group's protocol (repetitions, setup phase)
+/// wherever neither `--reps` nor the `--config` file sets the value.
+fn cohort_config(args: &SimulateArgs, cfg: &ExerciseConfig) -> CliResult<ExerciseConfig> {
+    let keys: Vec<String> = match &args.config {
+        Some(path) => {
+            let text = crate::files::read_text(path)?;
+            text.parse::<toml::Table>()
+                .map(|t| t.keys().cloned().collect())
+                .unwrap_or_default()
+        }
+        None => Vec::new(),
+    };
+    let set = |key: &str| keys.iter().any(|k| k == key);
+    let protocol = args.subject.protocol(cfg);
+    let mut out = cfg.clone();
+    if args.reps.is_none() && !set("repetitions") {
+        out.repetitions = protocol.repetitions;
+    }
+    if !set("setup_relaxed_s") && !set("setup_push_s") {
+        out.setup_relaxed_s = protocol.setup_relaxed_s;
+        out.setup_push_s = protocol.setup_push_s;
+    }
+    out.validate().map_err(|e| config_error(args, &e))?;
+    Ok(out)
 }
 
 fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
@@ -172,11 +202,12 @@ fn print_unreached(unreached: u64, recorded: bool) {
 /// Runs `simulate`.
 pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
     let cfg = config_of(args)?;
-    let subject = args.subject.clone();
+    let subject = args.subject.typical.clone();
     cfg.check_stability(&subject)
         .map_err(|e| config_error(args, &e))?;
     if let Some(n) = args.cohort {
-        return simulate_cohort(args, &cfg, &subject, n);
+        let cfg = cohort_config(args, &cfg)?;
+        return simulate_cohort(args, &cfg, n.unwrap_or(args.subject.subjects));
     }
     if args.threads.is_some() {
         return Err(CliError::input("--threads: only with --cohort"));
@@ -233,6 +264,7 @@ struct RepOut {
     force_parallel_mean_n: f64,
     force_parallel_min_n: f64,
     force_parallel_max_n: f64,
+    force_parallel_abs_mean_n: f64,
     robot_force_mean_n: f64,
     robot_force_max_n: f64,
     saturated_s: f64,
@@ -242,6 +274,8 @@ struct RepOut {
 struct SessionOut {
     file: String,
     mode: &'static str,
+    /// The setup phase's largest force (N), when the log has a setup phase.
+    setup_max_force_n: Option<f64>,
     repetitions: Vec<RepOut>,
 }
 
@@ -249,6 +283,7 @@ fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
     SessionOut {
         file: file.to_string(),
         mode: m.mode.as_str(),
+        setup_max_force_n: m.setup_max_force_n,
         repetitions: m
             .repetitions
             .iter()
@@ -260,6 +295,7 @@ fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
                 force_parallel_mean_n: r.force_parallel_mean_n,
                 force_parallel_min_n: r.force_parallel_min_n,
                 force_parallel_max_n: r.force_parallel_max_n,
+                force_parallel_abs_mean_n: r.force_parallel_abs_mean_n,
                 robot_force_mean_n: r.robot_force_mean_n,
                 robot_force_max_n: r.robot_force_max_n,
                 saturated_s: r.saturated_s,
@@ -269,6 +305,9 @@ fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
 }
 
 fn print_repetitions(m: &SessionMetrics) {
+    if let Some(f) = m.setup_max_force_n {
+        println!("setup phase: maximum force {f:.2} N");
+    }
     if m.repetitions.is_empty() {
         println!("no repetition in this log: the guided phase never started");
         return;
@@ -297,15 +336,17 @@ struct CohortOut<'a> {
     subject: &'a str,
     subjects: usize,
     seed: u64,
+    repetitions: u32,
     modes: &'a [ModeSummary],
+    /// Every Table 2–4 cell, simulated beside published.
+    published: Vec<exercise::published::Cell>,
+    /// The paper's qualitative statements and whether they hold.
+    statements: Vec<exercise::published::Statement>,
 }
 
-fn simulate_cohort(
-    args: &SimulateArgs,
-    cfg: &ExerciseConfig,
-    subject: &SubjectParams,
-    n: usize,
-) -> CliResult<()> {
+fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliResult<()> {
+    let group = &args.subject;
+    let name = group.typical.name.as_str();
     if !(1..=cohort::MAX_SUBJECTS).contains(&n) {
         return Err(CliError::input(format!(
             "--cohort: {n} is outside 1–{}",
@@ -333,7 +374,7 @@ fn simulate_cohort(
         .install(|| {
             cohort::run(
                 n,
-                subject,
+                group,
                 &modes,
                 cfg,
                 args.seed,
@@ -348,10 +389,13 @@ fn simulate_cohort(
             other => other.into(),
         })?;
     let cohort_json = CohortOut {
-        subject: &subject.name,
+        subject: name,
         subjects: n,
         seed: args.seed,
+        repetitions: cfg.repetitions,
         modes: &summary,
+        published: cells(name, &summary),
+        statements: statements(name, &summary),
     };
     // Refused before anything is published: a NaN in the summary is a wrong answer.
     let json = crate::output::to_json(&cohort_json, "cohort summary")?;
@@ -363,39 +407,115 @@ fn simulate_cohort(
         return Ok(());
     }
     println!(
-        "cohort: {n} simulated {} subjects × {} mode(s) × {} repetitions, seed {} ({:.2} s)",
-        subject.name,
+        "cohort: {n} simulated {name} subjects × {} mode(s) × {} repetitions, setup {} s, seed {} ({:.2} s)",
         modes.len(),
         cfg.repetitions,
+        cfg.setup_s(),
         args.seed,
         start.elapsed().as_secs_f64()
     );
-    print_cohort(&subject.name, &summary);
+    print_cohort(&summary);
+    print_published(name, &summary);
     if let Some(dir) = &args.out {
         println!("wrote {} MCAP logs to {}", n * modes.len(), dir.display());
     }
     Ok(())
 }
 
-fn print_cohort(group: &str, summary: &[ModeSummary]) {
-    println!("mode    trajectory error (m)   F∥ mean (N)      F∥ min (N)       F∥ max (N)       rep. duration (s)");
+fn print_cohort(summary: &[ModeSummary]) {
+    println!("mode    trajectory error (m)   F∥ mean (N)      F∥ min (N)       F∥ max (N)       |F∥| mean (N)    rep. duration (s)");
+    let pm = |(m, sd): (f64, f64), d: usize| format!("{m:.d$} ± {sd:.d$}");
     for s in summary {
-        let pm = |(m, sd): (f64, f64), d: usize| format!("{m:.d$} ± {sd:.d$}");
         println!(
-            "{:<7} {:<22} {:<16} {:<16} {:<16} {}",
+            "{:<7} {:<22} {:<16} {:<16} {:<16} {:<16} {}",
             s.mode.as_str(),
             pm(s.error_m, 4),
             pm(s.force_mean_n, 2),
             pm(s.force_min_n, 2),
             pm(s.force_max_n, 2),
+            pm(s.force_abs_mean_n, 2),
             pm(s.duration_s, 2)
         );
-        if let Some(((e, es), [f, fmin, fmax])) = published(group, s.mode) {
-            println!(
-                "  published (Sensors 2023 Tables 2–4): {e:.3} ± {es:.3}      {:.2} ± {:.2}    {:.2} ± {:.2}   {:.2} ± {:.2}",
-                f.0, f.1, fmin.0, fmin.1, fmax.0, fmax.1
-            );
-        }
+    }
+    for s in summary {
+        let reps: Vec<String> = s.repetition_duration_s.iter().map(|&d| pm(d, 2)).collect();
+        let setup = s.setup_force_n.map_or("no setup phase".to_string(), |f| {
+            format!("setup-phase maximum force {} N", pm(f, 2))
+        });
+        println!(
+            "{:<7} repetition durations (s): {}; {setup}",
+            s.mode.as_str(),
+            reps.join(", ")
+        );
+    }
+}
+
+/// Every Table 2–4 cell of `group` beside the published value, the setup force, the example
+/// repetition times, the EASY absolute force and the paper's statements.
+fn print_published(group: &str, summary: &[ModeSummary]) {
+    let all = cells(group, summary);
+    if all.is_empty() {
+        return;
+    }
+    println!("against Sensors 2023 (mean ± between-subject std):");
+    println!("table  mode    quantity               simulated           published           |Δ|/std  std ratio");
+    for c in &all {
+        let d = if c.table == 2 { 4 } else { 2 };
+        let pm = |(m, sd): (f64, f64)| format!("{m:.d$} ± {sd:.d$}");
+        println!(
+            "{:<6} {:<7} {:<22} {:<19} {:<19} {:>6.2}  {:>8.2}",
+            c.table,
+            c.mode.as_str(),
+            c.quantity.as_str(),
+            pm(c.simulated),
+            pm(c.published),
+            c.mean_in_sds(),
+            c.sd_ratio()
+        );
+    }
+    let within = all.iter().filter(|c| c.mean_in_sds() <= 1.0).count();
+    let sd_ok = all
+        .iter()
+        .filter(|c| (0.5..=2.0).contains(&c.sd_ratio()))
+        .count();
+    println!(
+        "means within one published std: {within} of {}; stds within a factor 2: {sd_ok} of {}",
+        all.len(),
+        all.len()
+    );
+    if let (Some((pm_, ps)), Some((sm, ss))) = (
+        setup_force(group),
+        summary.iter().find_map(|s| s.setup_force_n),
+    ) {
+        println!("setup-phase maximum force: {sm:.2} ± {ss:.2} N (published {pm_} ± {ps} N)");
+    }
+    if let (Some(t), Some(easy)) = (
+        example_repetition_times(group),
+        summary.iter().find(|s| s.mode == Mode::Easy),
+    ) {
+        let sim: Vec<String> = easy
+            .repetition_duration_s
+            .iter()
+            .map(|(m, sd)| format!("{m:.2} ± {sd:.2}"))
+            .collect();
+        println!(
+            "EASY repetition times: {} s (the paper's one {group}: {} s)",
+            sim.join(", "),
+            t.map(|x| format!("{x}")).join(", ")
+        );
+        println!(
+            "EASY mean |F∥|: {:.2} ± {:.2} N (published ≈ {} N)",
+            easy.force_abs_mean_n.0,
+            easy.force_abs_mean_n.1,
+            exercise::published::EASY_ABSOLUTE_FORCE_N
+        );
+    }
+    for st in statements(group, summary) {
+        println!(
+            "{} {}",
+            if st.holds { "holds:    " } else { "not held: " },
+            st.text
+        );
     }
 }
 
@@ -446,7 +566,7 @@ pub(crate) fn report(args: &ReportArgs) -> CliResult<()> {
             summaries.push(mode_summary(mode, &of));
         }
     }
-    print_cohort("", &summaries);
+    print_cohort(&summaries);
     Ok(())
 }
 
@@ -520,14 +640,30 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
     )?;
     print_unreached(unreached, rows.iter().any(|r| r.joints.is_some()));
+    let kept: Vec<&str> = [
+        ("joint positions", rows[0].joints.is_some()),
+        ("joint velocities", rows[0].joint_velocities.is_some()),
+        ("joint currents", rows[0].joint_currents.is_some()),
+        ("joint torques", rows[0].joint_torques.is_some()),
+    ]
+    .iter()
+    .filter(|(_, has)| *has)
+    .map(|(name, _)| *name)
+    .collect();
+    let (f, m) = (offset.force, offset.torque);
     println!(
-        "imported {} rows ({:.1} s) from {} (force sensor offset removed: {:.2}, {:.2}, {:.2} N): {completed} completed repetition(s); wrote {}",
+        "imported {} rows ({:.1} s) from {} (sensor offset removed: force {:.2}, {:.2}, {:.2} N, torque {:.3}, {:.3}, {:.3} N·m): {completed} completed repetition(s); /robot/state keeps the tool wrench{}{}; wrote {}",
         rows.len(),
         rows[rows.len() - 1].t,
         args.file.display(),
-        offset.x,
-        offset.y,
-        offset.z,
+        f.x,
+        f.y,
+        f.z,
+        m.x,
+        m.y,
+        m.z,
+        if kept.is_empty() { "" } else { " and " },
+        kept.join(", "),
         args.out.display()
     );
     Ok(())
