@@ -83,3 +83,52 @@ fn sqp_puts_every_table_13_maximum_in_the_thesis_cell() {
         );
     }
 }
+
+/// An independent implementation of the same method: SciPy's SLSQP (Kraft's original Fortran,
+/// `scripts/slsqp-reference.py`, written from docs/models.md alone, forward-difference
+/// gradients) from q0 on the same cost, against [`human_ik::solve_sqp`] (the `slsqp` crate,
+/// NLopt's translation, exact gradient). Both stop on a cost change below 1e-6, which on the
+/// redundant arm's nearly flat self-motion leaves each a little way along it: the postures
+/// agree within 0.3° at every one of the 18 poses (0.12° measured), and the gaps to the
+/// target within 0.1 mm — so Table 12's differences at D, F, G, I and C′ are the method's, not
+/// this implementation's.
+#[test]
+fn sqp_equals_scipy_slsqp_at_every_pose() {
+    let reference = include_str!("data/slsqp-reference-h170.csv");
+    let arm = HumanArm::from_height(1.70, Side::Right).unwrap();
+    let chain = arm.chain().unwrap();
+    let seed = human_ik::Q0_DEG.map(f64::to_radians);
+    let targets = cloud::hand_targets(&arm.lengths, arm.side);
+    let mut worst_all = 0.0f64;
+    let mut rows = 0;
+    for line in reference
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("label"))
+    {
+        let cells: Vec<&str> = line.split(',').collect();
+        let values: Vec<f64> = cells[1..].iter().map(|c| c.parse().unwrap()).collect();
+        let t = targets.iter().find(|t| t.label == cells[0]).unwrap();
+        let s = human_ik::solve_sqp(&chain, &t.pose, &seed).unwrap();
+        let worst =
+            s.q.iter()
+                .zip(&values[..7])
+                .map(|(a, b)| (a.to_degrees() - b).abs())
+                .fold(0.0f64, f64::max);
+        let gap_mm = s.position_error * 1e3;
+        println!(
+            "{}: {worst:.3}° apart, gap {gap_mm:.2} mm (SciPy {:.2} mm)",
+            t.label, values[7]
+        );
+        assert!(worst < 0.3, "{}: {worst:.3}°", t.label);
+        assert!(
+            (gap_mm - values[7]).abs() < 0.1,
+            "{}: {gap_mm} mm vs {}",
+            t.label,
+            values[7]
+        );
+        worst_all = worst_all.max(worst);
+        rows += 1;
+    }
+    assert_eq!(rows, 18);
+    println!("largest difference {worst_all:.3}°");
+}
