@@ -70,6 +70,10 @@ fn assert_targets(seed: u64) {
             .expect("the protocol has a setup phase");
         println!("seed {seed} {name} setup force {setup:?} (published {published} ± {std})");
         assert!((setup.0 - published).abs() <= std, "{name} setup {setup:?}");
+        assert!(
+            (0.5..=2.0).contains(&(setup.1 / std)),
+            "{name} setup {setup:?}"
+        );
         let easy = &summary[0].repetition_duration_s;
         println!(
             "seed {seed} {name} EASY repetition times {easy:?} (the paper's one subject {:?}); |F∥| {:?}",
