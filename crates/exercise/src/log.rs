@@ -120,6 +120,33 @@ pub struct LogOptions {
     every: u32,
     zstd_level: u32,
     start_ns: u64,
+    compression: LogCompression,
+}
+
+/// How the log's chunks are compressed (either opens in Foxglove and every MCAP reader).
+///
+/// Measured (`cargo bench -p exercise`, one core, state channels at 500 Hz): zstd level 1
+/// 358 k simulation steps/s, uncompressed 610 k; a 3-repetition session's file is about 4.4×
+/// larger uncompressed. LZ4 (mcap's other codec) wrote 375 k steps/s, too little gain for a
+/// third codec.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LogCompression {
+    /// zstd at [`LogOptions::zstd_level`] (the default: the smaller files).
+    #[default]
+    Zstd,
+    /// Uncompressed chunks: the fastest to write.
+    None,
+}
+
+impl LogCompression {
+    /// Parses `zstd` or `none`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "zstd" => Some(Self::Zstd),
+            "none" => Some(Self::None),
+            _ => None,
+        }
+    }
 }
 
 /// The largest zstd level the writer accepts.
@@ -131,6 +158,7 @@ impl Default for LogOptions {
             every: 1,
             zstd_level: 1,
             start_ns: 0,
+            compression: LogCompression::Zstd,
         }
     }
 }
@@ -160,6 +188,13 @@ impl LogOptions {
         }
         self.zstd_level = level;
         Ok(self)
+    }
+
+    /// How the chunks are compressed (default zstd; [`LogCompression::None`] writes about
+    /// 1.7× faster and 4.4× larger).
+    pub fn compression(mut self, compression: LogCompression) -> Self {
+        self.compression = compression;
+        self
     }
 
     /// The log's start on the clock, nanoseconds since the Unix epoch (default 0): the time
@@ -200,7 +235,10 @@ impl<W: Write + Seek> McapSink<W> {
     /// Starts a log on `w`.
     pub fn new(w: W, options: LogOptions) -> Result<Self> {
         let writer = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
+            .compression(match options.compression {
+                LogCompression::Zstd => Some(mcap::Compression::Zstd),
+                LogCompression::None => None,
+            })
             .compression_level(options.zstd_level)
             // Single-threaded zstd: the same bytes on any machine, and no per-write hand-off cost.
             .compression_threads(0)

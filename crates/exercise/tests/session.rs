@@ -423,3 +423,24 @@ fn rtde_replay_keeps_the_tcp_orientation() {
     let bytes = sink.finish().unwrap().into_inner();
     assert!(read_session(&bytes, "replay").is_ok());
 }
+
+/// An uncompressed log holds the same samples as the default zstd one (and is larger).
+#[test]
+fn uncompressed_logs_read_back_like_compressed_ones() {
+    use exercise::log::LogCompression;
+    let cfg = ExerciseConfig::default();
+    let write = |compression| {
+        let options = LogOptions::default().compression(compression);
+        let mut sink = McapSink::new(Cursor::new(Vec::new()), options).unwrap();
+        simulate(&cfg, &SubjectParams::control(), 6, &mut sink).unwrap();
+        sink.finish().unwrap().into_inner()
+    };
+    let (z, n) = (write(LogCompression::Zstd), write(LogCompression::None));
+    assert!(n.len() > 3 * z.len(), "{} vs {} bytes", n.len(), z.len());
+    let (a, b) = (
+        read_session(&z, "z").unwrap(),
+        read_session(&n, "n").unwrap(),
+    );
+    assert_eq!(a.samples, b.samples);
+    assert_eq!(session_metrics(&a), session_metrics(&b));
+}
