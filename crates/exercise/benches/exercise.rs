@@ -34,22 +34,17 @@ fn bench(c: &mut Criterion) {
             sink.finish().unwrap()
         });
     });
-    for (name, compression) in [(
-        "simulate_mcap_uncompressed_logged_steps",
-        exercise::log::LogCompression::None,
-    )] {
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                let mut sink = McapSink::new(
-                    Cursor::new(Vec::with_capacity(4 << 20)),
-                    LogOptions::default().compression(compression),
-                )
-                .unwrap();
-                simulate(&cfg, &subject, 1, &mut sink).unwrap();
-                sink.finish().unwrap()
-            });
+    g.bench_function("simulate_mcap_uncompressed_logged_steps", |b| {
+        b.iter(|| {
+            let mut sink = McapSink::new(
+                Cursor::new(Vec::with_capacity(4 << 20)),
+                LogOptions::default().compression(exercise::log::LogCompression::None),
+            )
+            .unwrap();
+            simulate(&cfg, &subject, 1, &mut sink).unwrap();
+            sink.finish().unwrap()
         });
-    }
+    });
     // With the 3-D scene (UR5e joints by closed-form IK at 50 Hz on /tf, /scene, /robot/joints).
     let robot = kinematics::preset::load("ur5e").unwrap();
     g.bench_function("simulate_mcap_logged_with_scene_steps", |b| {
