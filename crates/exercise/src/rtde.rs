@@ -357,9 +357,12 @@ pub fn remove_offset(rows: &[RtdeRow], tare: Tare) -> Result<(Vec<RtdeRow>, Sens
     Ok((out, offset))
 }
 
-/// The phase and repetition of every row, from the data: HOLD until `|F_p| > F_t`, GUIDED
-/// until the tip is within the arrival tolerance of `P_f`, RETURN until it is back within the
-/// tolerance of `P_i`, then HOLD of the next repetition.
+/// The phase and repetition of every row, from the data: HOLD until `|F_p| > F_t`, GUIDED (the
+/// approach) until the tip is within the arrival tolerance of `P_f` — or, when it turns back
+/// short of it, once it has come at least half-way ([`TURN_BACK_FROM`]) and then fallen back by
+/// [`TURN_BACK_BY`] of the line's length from the farthest it reached (the robot taking the hand
+/// back, or the subject giving up: the repetition is then reported unfinished) — RETURN until it
+/// is back within the tolerance of `P_i`, then HOLD of the next repetition.
 pub fn recover_phases(
     rows: &[RtdeRow],
     config: &ExerciseConfig,
@@ -368,11 +371,16 @@ pub fn recover_phases(
 ) -> Vec<(u32, Phase)> {
     let mut phase = Phase::Hold;
     let mut rep = 1;
+    let mut farthest = 0.0f64;
     rows.iter()
         .map(|r| {
+            let progress = (r.position - line.start).dot(&line.dir) / line.length;
             let next = match phase {
                 Phase::Hold if r.force.norm() > threshold_n => Phase::Guided,
-                Phase::Guided if (r.position - line.target).norm() < config.arrival_tolerance_m => {
+                Phase::Guided
+                    if (r.position - line.target).norm() < config.arrival_tolerance_m
+                        || (farthest >= TURN_BACK_FROM && progress < farthest - TURN_BACK_BY) =>
+                {
                     Phase::Return
                 }
                 Phase::Return if (r.position - line.start).norm() < config.arrival_tolerance_m => {
@@ -383,15 +391,27 @@ pub fn recover_phases(
             if phase == Phase::Return && next == Phase::Hold {
                 rep += 1;
             }
+            farthest = if next == Phase::Guided {
+                farthest.max(progress)
+            } else {
+                0.0
+            };
             phase = next;
             (rep, phase)
         })
         .collect()
 }
 
+/// An approach counts as turned back only after reaching this fraction of the line.
+pub const TURN_BACK_FROM: f64 = 0.5;
+/// … and then falling back by this fraction of its length (5 %: 1.5 cm on a 0.3 m line, well
+/// above a hand's tremor).
+pub const TURN_BACK_BY: f64 = 0.05;
+
 /// Replays recorded rows as a session into `sink` (phases recovered, the law's force computed).
 ///
-/// `threshold_n` is the start threshold `F_t`. Returns the number of completed repetitions.
+/// `threshold_n` is the start threshold `F_t`. Returns the number of completed repetitions (the
+/// approaches that reached `P_f`; [`recover_phases`] finds them, and those turned back short).
 ///
 /// # Errors
 /// [`Error::BadInput`] for fewer than two rows, times that do not increase or non-finite
@@ -430,9 +450,13 @@ pub fn replay(
     }
     let line = Line::new(config.start(), config.target())?;
     let phases = recover_phases(rows, config, &line, threshold_n);
-    let completed = phases
-        .windows(2)
-        .filter(|w| w[0].1 == Phase::Guided && w[1].1 == Phase::Return)
+    // Completed: the approaches that ended at P_f (not those that turned back short of it).
+    let completed = (1..rows.len())
+        .filter(|&k| {
+            phases[k - 1].1 == Phase::Guided
+                && phases[k].1 == Phase::Return
+                && (rows[k].position - line.target).norm() < config.arrival_tolerance_m
+        })
         .count() as u32;
     // The repetitions the recording holds: those whose approach began.
     let started = phases

@@ -245,3 +245,54 @@ fn record_py_duplicate_and_out_of_order_rows_are_named() {
         "{e}"
     );
 }
+
+/// An approach that stops 2 cm short of P_f and is taken back counts as a repetition that did
+/// not finish (the arrival rule alone would have made the rest of the recording one approach).
+#[test]
+fn an_approach_that_turns_back_short_of_the_target_is_an_unfinished_repetition() {
+    let cfg = ExerciseConfig::default();
+    let (start, target) = (cfg.start(), cfg.target());
+    let dir = (target - start).normalize();
+    let length = (target - start).norm();
+    let mut rows = Vec::new();
+    let mut t = 0.0;
+    let mut push = |rows: &mut Vec<rtde::RtdeRow>, p: Vector3, f: f64| {
+        rows.push(rtde::RtdeRow {
+            t,
+            position: p,
+            rotation: Vector3::zeros(),
+            force: dir * f,
+            torque: Vector3::zeros(),
+            joints: None,
+            joint_velocities: None,
+            joint_currents: None,
+            joint_torques: None,
+        });
+        t += 0.008;
+    };
+    for reach in [length - 0.02, length] {
+        for _ in 0..20 {
+            push(&mut rows, start, 0.0);
+        }
+        for k in 0..=200 {
+            let s = reach * f64::from(k) / 200.0;
+            push(&mut rows, start + dir * s, 8.0);
+        }
+        for k in 0..=100 {
+            let s = reach * (1.0 - f64::from(k) / 100.0);
+            push(&mut rows, start + dir * s, 0.0);
+        }
+    }
+    let mut sink = McapSink::new(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    let completed = rtde::replay(&rows, &cfg, 5.0, &mut sink).unwrap();
+    assert_eq!(completed, 1);
+    let log = read_session(&sink.finish().unwrap().into_inner(), "r").unwrap();
+    assert_eq!(log.config.repetitions, 2);
+    let ends: Vec<_> = session_metrics(&log)
+        .repetitions
+        .iter()
+        .map(|r| r.end)
+        .collect();
+    use exercise::report::RepetitionEnd;
+    assert_eq!(ends, [RepetitionEnd::Aborted, RepetitionEnd::Completed]);
+}
