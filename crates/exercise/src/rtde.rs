@@ -105,7 +105,7 @@ pub struct RecordedRobot {
     pub joint_torques: Option<[f64; 6]>,
 }
 
-/// One recorded row: time (s), tip position (m), force on the tool (N), joints (rad).
+/// One recorded row: time (s), tip position and orientation, and the robot's recorded state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RtdeRow {
     /// Time since the start of the recording (s).
@@ -114,32 +114,9 @@ pub struct RtdeRow {
     pub position: Vector3,
     /// Tip orientation as UR's rotation vector (axis × angle, rad; `actual_TCP_pose_3..5`).
     pub rotation: Vector3,
-    /// Force on the tool (N).
-    pub force: Vector3,
-    /// Torque on the tool (N·m; `actual_TCP_force_3..5`).
-    pub torque: Vector3,
-    /// Joint positions (rad), where the recording has `actual_q_0..5`.
-    pub joints: Option<[f64; 6]>,
-    /// Joint velocities (rad/s), where it has `actual_qd_0..5`.
-    pub joint_velocities: Option<[f64; 6]>,
-    /// Joint currents (A), where it has `actual_current_0..5`.
-    pub joint_currents: Option<[f64; 6]>,
-    /// Joint torques (N·m), where it has `target_moment_0..5`.
-    pub joint_torques: Option<[f64; 6]>,
-}
-
-impl RtdeRow {
-    /// The robot's recorded state on this row.
-    pub fn robot(&self) -> RecordedRobot {
-        RecordedRobot {
-            force: self.force,
-            torque: self.torque,
-            joints: self.joints,
-            joint_velocities: self.joint_velocities,
-            joint_currents: self.joint_currents,
-            joint_torques: self.joint_torques,
-        }
-    }
+    /// The tool wrench (`actual_TCP_force_0..5`; its force is the patient's) and the joints'
+    /// groups where recorded (`actual_q`, `actual_qd`, `actual_current`, `target_moment`).
+    pub robot: RecordedRobot,
 }
 
 /// Parses RTDE CSV text; `origin` names the file in errors (with the line and column).
@@ -230,12 +207,14 @@ pub fn parse_csv(text: &str, origin: &str) -> Result<Vec<RtdeRow>> {
             t: t - start,
             position: Vector3::new(get(1)?, get(2)?, get(3)?),
             rotation: Vector3::new(get(4)?, get(5)?, get(6)?),
-            force: Vector3::new(get(7)?, get(8)?, get(9)?),
-            torque: Vector3::new(get(10)?, get(11)?, get(12)?),
-            joints: six[0],
-            joint_velocities: six[1],
-            joint_currents: six[2],
-            joint_torques: six[3],
+            robot: RecordedRobot {
+                force: Vector3::new(get(7)?, get(8)?, get(9)?),
+                torque: Vector3::new(get(10)?, get(11)?, get(12)?),
+                joints: six[0],
+                joint_velocities: six[1],
+                joint_currents: six[2],
+                joint_torques: six[3],
+            },
         });
         if rows.len() > 1 && rows[rows.len() - 1].t <= rows[rows.len() - 2].t {
             let what = if rows[rows.len() - 1].t == rows[rows.len() - 2].t {
@@ -335,8 +314,8 @@ pub fn sensor_offset(rows: &[RtdeRow], tare: Tare) -> Result<SensorOffset> {
     }
     let n = window.len() as f64;
     Ok(SensorOffset {
-        force: window.iter().map(|r| r.force).sum::<Vector3>() / n,
-        torque: window.iter().map(|r| r.torque).sum::<Vector3>() / n,
+        force: window.iter().map(|r| r.robot.force).sum::<Vector3>() / n,
+        torque: window.iter().map(|r| r.robot.torque).sum::<Vector3>() / n,
     })
 }
 
@@ -349,8 +328,11 @@ pub fn remove_offset(rows: &[RtdeRow], tare: Tare) -> Result<(Vec<RtdeRow>, Sens
     let out = rows
         .iter()
         .map(|r| RtdeRow {
-            force: r.force - offset.force,
-            torque: r.torque - offset.torque,
+            robot: RecordedRobot {
+                force: r.robot.force - offset.force,
+                torque: r.robot.torque - offset.torque,
+                ..r.robot
+            },
             ..*r
         })
         .collect();
@@ -376,7 +358,7 @@ pub fn recover_phases(
         .map(|r| {
             let progress = (r.position - line.start).dot(&line.dir) / line.length;
             let next = match phase {
-                Phase::Hold if r.force.norm() > threshold_n => Phase::Guided,
+                Phase::Hold if r.robot.force.norm() > threshold_n => Phase::Guided,
                 Phase::Guided
                     if (r.position - line.target).norm() < config.arrival_tolerance_m
                         || (farthest >= TURN_BACK_FROM && progress < farthest - TURN_BACK_BY) =>
@@ -440,7 +422,7 @@ pub fn replay(
         let finite = r.t.is_finite()
             && r.position.iter().all(|v| v.is_finite())
             && r.rotation.iter().all(|v| v.is_finite())
-            && r.force.iter().all(|v| v.is_finite());
+            && r.robot.force.iter().all(|v| v.is_finite());
         if !finite {
             return Err(bad(format!("row {k}: non-finite value")));
         }
@@ -486,10 +468,10 @@ pub fn replay(
         previous = Some((rep, phase));
         let (f_robot, out) = match phase {
             Phase::Guided => {
-                let out = law::robot_force(&r.position, &r.force, &line, config.mode, config);
+                let out = law::robot_force(&r.position, &r.robot.force, &line, config.mode, config);
                 (out.force, Some(out))
             }
-            Phase::Hold => (-r.force, None),
+            Phase::Hold => (-r.robot.force, None),
             _ => (Vector3::zeros(), None),
         };
         let shown = if last { Phase::Done } else { phase };
@@ -498,14 +480,14 @@ pub fn replay(
             position: r.position,
             orientation: crate::UnitQuaternion::from_scaled_axis(r.rotation),
             velocity: Vector3::zeros(),
-            f_patient: r.force,
+            f_patient: r.robot.force,
             f_robot,
             phase: shown,
             repetition: rep,
             law: out.unwrap_or_else(|| law::LawOutput::inactive(&line, &r.position, f_robot)),
-            joints: r.joints,
+            joints: r.robot.joints,
         })?;
-        sink.recorded(r.t, &r.robot())?;
+        sink.recorded(r.t, &r.robot)?;
     }
     Ok(completed)
 }

@@ -145,10 +145,10 @@ fn a_record_py_recording_imports_tared_with_its_repetitions_and_robot_channels()
     assert_eq!(record_py_columns().len(), 118);
     assert!(text.contains("\r\n"));
     let rows = rtde::parse_csv(&text, "record.csv").unwrap();
-    assert!(rows.iter().all(|r| r.joints.is_some()
-        && r.joint_velocities.is_some()
-        && r.joint_currents.is_some()
-        && r.joint_torques.is_some()));
+    assert!(rows.iter().all(|r| r.robot.joints.is_some()
+        && r.robot.joint_velocities.is_some()
+        && r.robot.joint_currents.is_some()
+        && r.robot.joint_torques.is_some()));
     let (tared, found) = rtde::remove_offset(&rows, Tare::Auto).unwrap();
     assert!((found.force - offset).norm() < 1e-9, "{found:?}");
     assert!((found.torque - Vector3::new(0.3, 0.0, 0.0)).norm() < 1e-9);
@@ -201,10 +201,10 @@ fn a_record_py_recording_imports_tared_with_its_repetitions_and_robot_channels()
     assert_eq!(states.len(), rows.len());
     let k = rows.len() / 2;
     for (key, want) in [
-        ("joint_positions", rows[k].joints.unwrap()),
-        ("joint_velocities", rows[k].joint_velocities.unwrap()),
-        ("joint_currents", rows[k].joint_currents.unwrap()),
-        ("joint_torques", rows[k].joint_torques.unwrap()),
+        ("joint_positions", rows[k].robot.joints.unwrap()),
+        ("joint_velocities", rows[k].robot.joint_velocities.unwrap()),
+        ("joint_currents", rows[k].robot.joint_currents.unwrap()),
+        ("joint_torques", rows[k].robot.joint_torques.unwrap()),
     ] {
         let got: Vec<f64> = states[k][key]
             .as_array()
@@ -218,7 +218,7 @@ fn a_record_py_recording_imports_tared_with_its_repetitions_and_robot_channels()
         (states[k]["torque"]["x"].as_f64().unwrap()).abs() < 1e-9,
         "tared torque"
     );
-    assert!((states[k]["force"]["y"].as_f64().unwrap() - tared[k].force.y).abs() < 1e-12);
+    assert!((states[k]["force"]["y"].as_f64().unwrap() - tared[k].robot.force.y).abs() < 1e-12);
 }
 
 /// Duplicate and decreasing timestamps are refused with the line and the reason.
@@ -261,12 +261,14 @@ fn an_approach_that_turns_back_short_of_the_target_is_an_unfinished_repetition()
             t,
             position: p,
             rotation: Vector3::zeros(),
-            force: dir * f,
-            torque: Vector3::zeros(),
-            joints: None,
-            joint_velocities: None,
-            joint_currents: None,
-            joint_torques: None,
+            robot: rtde::RecordedRobot {
+                force: dir * f,
+                torque: Vector3::zeros(),
+                joints: None,
+                joint_velocities: None,
+                joint_currents: None,
+                joint_torques: None,
+            },
         });
         t += 0.008;
     };

@@ -370,12 +370,14 @@ fn rtde_tare_removes_the_sensor_offset() {
             t: k as f64 * 0.008,
             position: exercise::Vector3::new(0.4, -0.15, 0.2),
             rotation: exercise::Vector3::zeros(),
-            force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
-            torque: exercise::Vector3::new(0.5, 0.0, 0.0),
-            joints: None,
-            joint_velocities: None,
-            joint_currents: None,
-            joint_torques: None,
+            robot: rtde::RecordedRobot {
+                force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
+                torque: exercise::Vector3::new(0.5, 0.0, 0.0),
+                joints: None,
+                joint_velocities: None,
+                joint_currents: None,
+                joint_torques: None,
+            },
         })
         .collect();
     let (tared, offset) = rtde::remove_offset(&rows, rtde::Tare::Auto).unwrap();
@@ -383,7 +385,7 @@ fn rtde_tare_removes_the_sensor_offset() {
     assert!((offset.torque.x - 0.5).abs() < 1e-12, "{offset:?}");
     assert!(tared
         .iter()
-        .all(|r| r.force.norm() < 0.3 && r.torque.norm() < 1e-12));
+        .all(|r| r.robot.force.norm() < 0.3 && r.robot.torque.norm() < 1e-12));
     let cfg = ExerciseConfig::default();
     let count = |rows: &[rtde::RtdeRow]| {
         let mut c = Collect::default();

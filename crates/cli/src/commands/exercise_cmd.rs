@@ -650,12 +650,12 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
         scene,
         |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
     )?;
-    print_unreached(unreached, rows.iter().any(|r| r.joints.is_some()));
+    print_unreached(unreached, rows.iter().any(|r| r.robot.joints.is_some()));
     let kept: Vec<&str> = [
-        ("joint positions", rows[0].joints.is_some()),
-        ("joint velocities", rows[0].joint_velocities.is_some()),
-        ("joint currents", rows[0].joint_currents.is_some()),
-        ("joint torques", rows[0].joint_torques.is_some()),
+        ("joint positions", rows[0].robot.joints.is_some()),
+        ("joint velocities", rows[0].robot.joint_velocities.is_some()),
+        ("joint currents", rows[0].robot.joint_currents.is_some()),
+        ("joint torques", rows[0].robot.joint_torques.is_some()),
     ]
     .iter()
     .filter(|(_, has)| *has)
