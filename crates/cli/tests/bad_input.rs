@@ -423,6 +423,11 @@ fn scalar_cases() -> Vec<Case> {
         ),
         (vec!["simulate"], "--cohort", vec!["0", "1000000000", "-5"]),
         (
+            vec!["simulate", "--out", "new.mcap"],
+            "--log-compression",
+            vec!["lz4", "", "ZSTD"],
+        ),
+        (
             vec!["simulate", "--cohort", "2"],
             "--threads",
             vec!["0", "100000"],
@@ -886,6 +891,9 @@ fn config_cases() -> Vec<Case> {
             "arrival_tolerance_m",
         ),
         ("gain negative", "gain = -0.5\n", "gain"),
+        ("setup negative", "setup_relaxed_s = -5\n", "setup_relaxed_s"),
+        ("setup push nan", "setup_push_s = nan\n", "setup_push_s"),
+        ("setup too long", "setup_push_s = 1e6\n", "setup_push_s"),
         ("sigma zero", "sigma = 0\n", "sigma"),
         ("saturation inf", "saturation_n = inf\n", "saturation_n"),
         ("mode unknown", "mode = \"extreme\"\n", "extreme"),
