@@ -891,7 +891,11 @@ fn config_cases() -> Vec<Case> {
             "arrival_tolerance_m",
         ),
         ("gain negative", "gain = -0.5\n", "gain"),
-        ("setup negative", "setup_relaxed_s = -5\n", "setup_relaxed_s"),
+        (
+            "setup negative",
+            "setup_relaxed_s = -5\n",
+            "setup_relaxed_s",
+        ),
         ("setup push nan", "setup_push_s = nan\n", "setup_push_s"),
         ("setup too long", "setup_push_s = 1e6\n", "setup_push_s"),
         ("sigma zero", "sigma = 0\n", "sigma"),
