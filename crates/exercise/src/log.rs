@@ -306,9 +306,15 @@ impl<W: Write + Seek> McapSink<W> {
         Ok(self.writer.into_inner())
     }
 
+    /// Writes the message in `self.buf` on session channel `channel` (an index of [`SCHEMAS`]).
     fn put(&mut self, channel: usize, t: f64) -> Result<()> {
+        self.put_buf(self.channels[channel], t)
+    }
+
+    /// Writes the message in `self.buf` on the channel with id `channel_id`.
+    fn put_buf(&mut self, channel_id: u16, t: f64) -> Result<()> {
         let buf = std::mem::take(&mut self.buf);
-        let r = self.put_raw(self.channels[channel], t, &buf);
+        let r = self.put_raw(channel_id, t, &buf);
         self.buf = buf;
         r
     }
@@ -519,10 +525,7 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
             }
         }
         b.push(b'}');
-        let buf = std::mem::take(&mut self.buf);
-        let r = self.put_raw(channel, t, &buf);
-        self.buf = buf;
-        r
+        self.put_buf(channel, t)
     }
 }
 
