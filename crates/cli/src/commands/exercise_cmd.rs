@@ -73,17 +73,13 @@ fn subject_group(name: &str) -> Result<SubjectGroup, String> {
 }
 
 /// The cohort's configuration: `cfg` with the group's protocol (repetitions, setup phase)
-/// wherever neither `--reps` nor the `--config` file sets the value.
-fn cohort_config(args: &SimulateArgs, cfg: &ExerciseConfig) -> CliResult<ExerciseConfig> {
-    let keys: Vec<String> = match &args.config {
-        Some(path) => {
-            let text = crate::files::read_text(path)?;
-            text.parse::<toml::Table>()
-                .map(|t| t.keys().cloned().collect())
-                .unwrap_or_default()
-        }
-        None => Vec::new(),
-    };
+/// wherever neither `--reps` nor the `--config` file (whose top-level keys are `keys`) sets the
+/// value.
+fn cohort_config(
+    args: &SimulateArgs,
+    cfg: &ExerciseConfig,
+    keys: &[String],
+) -> CliResult<ExerciseConfig> {
     let set = |key: &str| keys.iter().any(|k| k == key);
     let protocol = args.subject.protocol(cfg);
     let mut out = cfg.clone();
@@ -98,14 +94,22 @@ fn cohort_config(args: &SimulateArgs, cfg: &ExerciseConfig) -> CliResult<Exercis
     Ok(out)
 }
 
-fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
-    let mut cfg = match &args.config {
+/// The session's configuration (the `--config` file, then the flags over it) and the
+/// top-level keys the file sets.
+fn config_of(args: &SimulateArgs) -> CliResult<(ExerciseConfig, Vec<String>)> {
+    let (mut cfg, keys) = match &args.config {
         Some(path) => {
             let text = crate::files::read_text(path)?;
-            ExerciseConfig::from_toml_str(&text, &path.display().to_string())
-                .map_err(|e| CliError::input(e.to_string()))?
+            let cfg = ExerciseConfig::from_toml_str(&text, &path.display().to_string())
+                .map_err(|e| CliError::input(e.to_string()))?;
+            // The text parsed as a configuration, so it is a TOML table.
+            let keys = text
+                .parse::<toml::Table>()
+                .map(|t| t.keys().cloned().collect())
+                .unwrap_or_default();
+            (cfg, keys)
         }
-        None => ExerciseConfig::default(),
+        None => (ExerciseConfig::default(), Vec::new()),
     };
     if let Some(m) = args.mode {
         cfg.mode = m;
@@ -134,7 +138,7 @@ fn config_of(args: &SimulateArgs) -> CliResult<ExerciseConfig> {
         }
         config_error(args, &e)
     })?;
-    Ok(cfg)
+    Ok((cfg, keys))
 }
 
 /// A configuration error, named by the --config file when one was given.
@@ -212,12 +216,12 @@ fn print_unreached(unreached: u64, recorded: bool) {
 
 /// Runs `simulate`.
 pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
-    let cfg = config_of(args)?;
+    let (cfg, keys) = config_of(args)?;
     let subject = args.subject.typical.clone();
     cfg.check_stability(&subject)
         .map_err(|e| config_error(args, &e))?;
     if let Some(n) = args.cohort {
-        let cfg = cohort_config(args, &cfg)?;
+        let cfg = cohort_config(args, &cfg, &keys)?;
         return simulate_cohort(args, &cfg, n.unwrap_or(args.subject.subjects));
     }
     if args.threads.is_some() {
@@ -426,7 +430,7 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
         start.elapsed().as_secs_f64()
     );
     print_cohort(&summary);
-    print_published(name, &summary);
+    print_published(&cohort_json);
     if let Some(dir) = &args.out {
         println!("wrote {} MCAP logs to {}", n * modes.len(), dir.display());
     }
@@ -461,16 +465,16 @@ fn print_cohort(summary: &[ModeSummary]) {
     }
 }
 
-/// Every Table 2–4 cell of `group` beside the published value, the setup force, the example
-/// repetition times, the EASY absolute force and the paper's statements.
-fn print_published(group: &str, summary: &[ModeSummary]) {
-    let all = cells(group, summary);
+/// Every Table 2–4 cell of the cohort's group beside the published value, the setup force, the
+/// example repetition times, the EASY absolute force and the paper's statements.
+fn print_published(cohort: &CohortOut<'_>) {
+    let (group, summary, all) = (cohort.subject, cohort.modes, &cohort.published);
     if all.is_empty() {
         return;
     }
     println!("against Sensors 2023 (mean ± between-subject std):");
     println!("table  mode    quantity               simulated           published           |Δ|/std  std ratio");
-    for c in &all {
+    for c in all {
         let d = if c.table == 2 { 4 } else { 2 };
         let pm = |(m, sd): (f64, f64)| format!("{m:.d$} ± {sd:.d$}");
         println!(
@@ -521,7 +525,7 @@ fn print_published(group: &str, summary: &[ModeSummary]) {
             exercise::published::EASY_ABSOLUTE_FORCE_N
         );
     }
-    for st in statements(group, summary) {
+    for st in &cohort.statements {
         println!(
             "{} {}",
             if st.holds { "holds:    " } else { "not held: " },
