@@ -19,12 +19,9 @@ pub fn subject_seed(seed: u64, index: usize) -> u64 {
 /// MEDIUM, HARD — fixed by the mode, so a mode's results do not depend on which other modes
 /// a cohort runs.
 pub fn session_seed(subject_seed: u64, mode: Mode) -> u64 {
-    let m = match mode {
-        Mode::Easy => 0,
-        Mode::Medium => 1,
-        Mode::Hard => 2,
-    };
-    subject_seed.wrapping_mul(3).wrapping_add(m)
+    subject_seed
+        .wrapping_mul(3)
+        .wrapping_add(mode.index() as u64)
 }
 
 /// The place of `mode` in the published protocol, which ran EASY first, then MEDIUM, then
@@ -32,11 +29,7 @@ pub fn session_seed(subject_seed: u64, mode: Mode) -> u64 {
 /// (`first_repetition_factor`, `first_repetition_duration_factor`) belongs to its EASY session,
 /// whichever modes a cohort runs.
 pub fn protocol_position(mode: Mode) -> u32 {
-    match mode {
-        Mode::Easy => 0,
-        Mode::Medium => 1,
-        Mode::Hard => 2,
-    }
+    mode.index() as u32
 }
 
 /// Most subjects in one cohort.
@@ -63,9 +56,9 @@ pub fn log_name(index: usize, mode: Mode) -> String {
 /// # Behavior
 /// Subject `i` gets parameters [`SubjectGroup::individual`] drawn with
 /// [`subject_seed`]`(seed, i)`, and in each mode the session seed [`session_seed`] and the
-/// experience [`protocol_position`] (both fixed by the mode, whatever other modes run). The statistics are computed from exactly the samples
-/// an MCAP log decimated by `log` keeps (whether or not logs are written), so `report` on the
-/// logs gives the same figures. Results are collected in subject order: the same for any
+/// experience [`protocol_position`] (both fixed by the mode, whatever other modes run). The
+/// statistics are computed from exactly the samples an MCAP log decimated by `log` keeps
+/// (whether or not logs are written), so `report` on the logs gives the same figures. Results are collected in subject order: the same for any
 /// number of threads.
 pub fn run(
     n: usize,

@@ -26,6 +26,16 @@ impl Mode {
         }
     }
 
+    /// 0, 1, 2 for EASY, MEDIUM, HARD: the order of difficulty, and the order the published
+    /// protocol ran them in.
+    pub fn index(self) -> usize {
+        match self {
+            Mode::Easy => 0,
+            Mode::Medium => 1,
+            Mode::Hard => 2,
+        }
+    }
+
     /// Sign of the parallel gain: +1, 0, −1.
     pub fn sign(self) -> f64 {
         match self {

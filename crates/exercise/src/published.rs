@@ -32,11 +32,7 @@ pub type Published = (MeanStd, [MeanStd; 3]);
 /// The published figures for a subject group (`patient`, `control`) and mode; `None` for
 /// another group.
 pub fn published(group: &str, mode: Mode) -> Option<Published> {
-    let i = match mode {
-        Mode::Easy => 0,
-        Mode::Medium => 1,
-        Mode::Hard => 2,
-    };
+    let i = mode.index();
     match group {
         "patient" => Some((
             [(0.016, 0.010), (0.012, 0.004), (0.012, 0.004)][i],
