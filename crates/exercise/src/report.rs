@@ -215,6 +215,11 @@ pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
     let avg = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let max = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let most_repetitions = sessions
+        .iter()
+        .map(|s| s.repetitions.len())
+        .max()
+        .unwrap_or(0);
     ModeSummary {
         mode,
         subjects: sessions.len(),
@@ -224,11 +229,7 @@ pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
         force_max_n: mean_std(&per_subject(&|r| r.force_parallel_max_n, &max)),
         duration_s: mean_std(&per_subject(&|r| r.duration_s, &avg)),
         force_abs_mean_n: mean_std(&per_subject(&|r| r.force_parallel_abs_mean_n, &avg)),
-        repetition_duration_s: (0..sessions
-            .iter()
-            .map(|s| s.repetitions.len())
-            .max()
-            .unwrap_or(0))
+        repetition_duration_s: (0..most_repetitions)
             .map(|k| {
                 let d: Vec<f64> = sessions
                     .iter()

@@ -457,15 +457,11 @@ pub fn replay(
         ..SubjectParams::control()
     };
     sink.begin(&logged, &subject, 0)?;
-    let mut previous: Option<(u32, Phase)> = None;
     for (k, (r, &(rep, phase))) in rows.iter().zip(&phases).enumerate() {
         let last = k + 1 == rows.len();
-        if let Some((_, was)) = previous {
-            if was != phase {
-                sink.event(r.t, was, phase, rep)?;
-            }
+        if k > 0 && phases[k - 1].1 != phase {
+            sink.event(r.t, phases[k - 1].1, phase, rep)?;
         }
-        previous = Some((rep, phase));
         let (f_robot, out) = match phase {
             Phase::Guided => {
                 let out = law::robot_force(&r.position, &r.robot.force, &line, config.mode, config);

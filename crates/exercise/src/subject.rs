@@ -443,13 +443,9 @@ impl Subject {
         let strength = p.strength_n / fatigue;
         let f = match phase {
             Phase::Setup => {
+                // Relaxed, then the maximum voluntary push: up in a second, then held.
                 let since = t - self.hold_start - self.setup_relaxed_s;
-                if since < 0.0 {
-                    noise_along(0.0) + tremor
-                } else {
-                    // The maximum voluntary push: up in a second, then held.
-                    dir * (strength * since.min(1.0)) + noise_along(0.0) + tremor
-                }
+                dir * (strength * since.clamp(0.0, 1.0)) + noise_along(0.0) + tremor
             }
             Phase::Hold => {
                 let push = p.ramp_n_per_s * (t - self.hold_start);
