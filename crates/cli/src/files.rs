@@ -34,10 +34,6 @@ fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
-fn register(path: &Path) {
-    pending().push(path.to_path_buf());
-}
-
 fn unregister(list: &mut Vec<PathBuf>, path: &Path) {
     list.retain(|p| p != path);
 }
@@ -45,7 +41,19 @@ fn unregister(list: &mut Vec<PathBuf>, path: &Path) {
 fn remove_any(path: &Path) {
     match fs::symlink_metadata(path) {
         Ok(m) if m.is_dir() => {
-            let _ = fs::remove_dir_all(path);
+            // Threads may still be creating files in the folder by its path: renamed first,
+            // nothing new can appear in it, so removing it cannot race with them.
+            let doomed = temp_name(path, "removed");
+            let target = if fs::rename(path, &doomed).is_ok() {
+                doomed
+            } else {
+                path.to_path_buf()
+            };
+            for _ in 0..8 {
+                if fs::remove_dir_all(&target).is_ok() || !target.exists() {
+                    break;
+                }
+            }
         }
         Ok(_) => {
             let _ = fs::remove_file(path);
@@ -66,7 +74,12 @@ pub(crate) fn abandon_all() {
 pub(crate) fn install_signal_cleanup() {
     // A handler that cannot be installed (one is already set) leaves the default behaviour.
     let _ = ctrlc::set_handler(|| {
-        abandon_all();
+        // The lock is held until the process exits: a worker that fails because its folder
+        // was just removed cannot report that failure, nor exit with another code, first.
+        let mut list = pending();
+        for p in list.drain(..) {
+            remove_any(&p);
+        }
         crate::output::write_stderr(format_args!("interrupted: temporary files removed\n"));
         std::process::exit(EXIT_INTERRUPTED);
     });
@@ -154,12 +167,18 @@ pub(crate) fn write_atomic_with<T>(
     let tmp = temp_name(path, "tmp");
     let fail =
         |e: std::io::Error| CliError::failure(format!("{}: cannot write: {e}", path.display()));
-    let mut file = fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .map_err(fail)?;
-    register(&tmp);
+    // Registered under the lock that the signal handler takes: no signal can fall between
+    // the file's creation and its registration.
+    let mut file = {
+        let mut list = pending();
+        let file = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(fail)?;
+        list.push(tmp.clone());
+        file
+    };
     let result = fill(&mut file).and_then(|value| {
         file.sync_all().map_err(fail)?;
         drop(file);
@@ -231,13 +250,16 @@ impl OutputDir {
             CliError::failure(format!("{}: cannot create folder: {e}", parent.display()))
         })?;
         let staging = temp_name(dir, "staging");
+        // Created and registered under the signal handler's lock (see `write_atomic_with`).
+        let mut list = pending();
         fs::create_dir(&staging).map_err(|e| {
             CliError::failure(format!(
                 "{}: cannot create a staging folder beside it: {e}",
                 dir.display()
             ))
         })?;
-        register(&staging);
+        list.push(staging.clone());
+        drop(list);
         Ok(Self {
             target: dir.to_path_buf(),
             staging,
@@ -306,9 +328,14 @@ impl OutputDir {
         }
         unregister(&mut list, &self.staging);
         self.published = true;
+        // The previous output is pending until removed: a signal now removes it too.
+        if let Some(old) = &old {
+            list.push(old.clone());
+        }
         drop(list);
         if let Some(old) = old {
-            let _ = fs::remove_dir_all(old);
+            remove_any(&old);
+            unregister(&mut pending(), &old);
         }
         Ok(())
     }
