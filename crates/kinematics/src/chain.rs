@@ -28,6 +28,8 @@ pub struct Chain {
     tool: Pose,
     /// `flange · tool`, kept in step by every setter (one product less per FK).
     tip: Pose,
+    /// How `tip` is applied (derived from it, see [`OriginStep`]).
+    tip_step: OriginStep,
     /// `base · origin_1`, kept in step by every setter (one product less per FK).
     root: Pose,
     dh: Option<DhTable>,
@@ -73,10 +75,16 @@ fn steps_of(joints: &[Joint]) -> Vec<(OriginStep, Motion)> {
 
 /// How a joint's fixed origin transform is applied in the FK loop: a rotation about x (every
 /// DH origin: `Rx(α)` with its translation) costs 12 flops for the rotation instead of a full
-/// 3 × 3 product; any other origin takes the general product. Derived from the joints, never
+/// 3 × 3 product, a quarter turn about x (α = ±90°, the most common DH twist) or no rotation
+/// (α = 0) none; any other origin takes the general product. Derived from the joints, never
 /// set on its own.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum OriginStep {
+    /// The origin's rotation is the identity: only its translation moves the frame.
+    Translate,
+    /// The origin's rotation is `Rx(±90°)`, `s` = ±1 (`cos α` below 10⁻¹⁵: the rounding of
+    /// cos(π/2) in floating point, 6·10⁻¹⁷, is taken as the exact zero it stands for).
+    QuarterX { s: f64 },
     /// The origin's rotation is `Rx` with these `cos α`, `sin α` (its first row and column are
     /// exactly `e_x`).
     AboutX { c: f64, s: f64 },
@@ -94,13 +102,16 @@ impl OriginStep {
             && m[(0, 2)] == 0.0
             && m[(1, 1)] == m[(2, 2)]
             && m[(2, 1)] == -m[(1, 2)];
-        if about_x {
-            OriginStep::AboutX {
-                c: m[(1, 1)],
-                s: m[(2, 1)],
-            }
+        if !about_x {
+            return OriginStep::General;
+        }
+        let (c, s) = (m[(1, 1)], m[(2, 1)]);
+        if c == 1.0 && s == 0.0 {
+            OriginStep::Translate
+        } else if c.abs() < 1e-15 && (s.abs() - 1.0).abs() < 1e-15 {
+            OriginStep::QuarterX { s: s.signum() }
         } else {
-            OriginStep::General
+            OriginStep::AboutX { c, s }
         }
     }
 }
@@ -108,19 +119,32 @@ impl OriginStep {
 /// `t ← t · origin`, through `step` (see [`OriginStep`]).
 #[inline(always)]
 fn apply_origin(t: &mut Pose, origin: &Pose, step: OriginStep) {
+    if step == OriginStep::General {
+        *t *= *origin;
+        return;
+    }
+    let o = origin.translation.vector;
+    let m = t.rotation.matrix_mut_unchecked();
+    let p = &mut t.translation.vector;
+    for r in 0..3 {
+        p[r] += m[(r, 0)] * o.x + m[(r, 1)] * o.y + m[(r, 2)] * o.z;
+    }
     match step {
-        OriginStep::AboutX { c, s } => {
-            let o = origin.translation.vector;
-            let m = t.rotation.matrix_mut_unchecked();
-            let p = &mut t.translation.vector;
+        OriginStep::QuarterX { s } => {
             for r in 0..3 {
-                let (x, y, z) = (m[(r, 0)], m[(r, 1)], m[(r, 2)]);
-                p[r] += x * o.x + y * o.y + z * o.z;
+                let (y, z) = (m[(r, 1)], m[(r, 2)]);
+                m[(r, 1)] = z * s;
+                m[(r, 2)] = -y * s;
+            }
+        }
+        OriginStep::AboutX { c, s } => {
+            for r in 0..3 {
+                let (y, z) = (m[(r, 1)], m[(r, 2)]);
                 m[(r, 1)] = y * c + z * s;
                 m[(r, 2)] = z * c - y * s;
             }
         }
-        OriginStep::General => *t *= *origin,
+        OriginStep::Translate | OriginStep::General => {}
     }
 }
 
@@ -166,6 +190,7 @@ impl Chain {
             base: Pose::identity(),
             tool: Pose::identity(),
             tip: flange,
+            tip_step: OriginStep::of(&flange),
             root: joints[0].origin,
             steps: steps_of(&joints),
             joints,
@@ -271,6 +296,7 @@ impl Chain {
     pub fn set_tool(&mut self, tool: Pose) {
         self.tool = tool;
         self.tip = self.flange * tool;
+        self.tip_step = OriginStep::of(&self.tip);
     }
 
     /// The chain with another base pose.
@@ -371,7 +397,14 @@ impl Chain {
     /// The loop of [`Chain::fk`], for a `q` whose length has been checked.
     #[inline]
     fn end_pose(&self, q: &[f64]) -> Pose {
-        self.walk(q, |_, _| {}, |_, _| {}) * self.tip
+        self.with_tip(self.walk(q, |_, _| {}, |_, _| {}))
+    }
+
+    /// `last · flange · tool`, through the tip's [`OriginStep`].
+    #[inline(always)]
+    fn with_tip(&self, mut last: Pose) -> Pose {
+        apply_origin(&mut last, &self.tip, self.tip_step);
+        last
     }
 
     /// Walks the chain for a `q` whose length has been checked: for each joint `i`, its frame
@@ -425,7 +458,7 @@ impl Chain {
         let mut frames = Vec::with_capacity(self.joints.len() + 2);
         frames.push(self.base);
         let last = self.walk(q, |_, _| {}, |_, t| frames.push(*t));
-        frames.push(last * self.tip);
+        frames.push(self.with_tip(last));
         Ok(frames)
     }
 
@@ -469,7 +502,7 @@ impl Chain {
             },
             |_, _| {},
         );
-        let end = last * self.tip;
+        let end = self.with_tip(last);
         let pe = end.translation.vector;
         for (i, j) in self.joints.iter().enumerate() {
             let z = Vector3::new(out[(3, i)], out[(4, i)], out[(5, i)]);
@@ -532,6 +565,7 @@ impl Chain {
             base,
             tool,
             tip: flange * tool,
+            tip_step: OriginStep::of(&(flange * tool)),
             dh: None,
             geometry: self
                 .geometry

@@ -25,21 +25,32 @@ fn all_chains() -> Vec<Chain> {
     chains
 }
 
-/// The folded joint form must equal the textbook product of DH matrices.
+/// The folded joint form must equal the textbook product of DH matrices: the presets' twists
+/// (0 and ±90°, which FK applies as exact quarter turns) with their own tools, a translation and
+/// a general rotated tool (the tip's general product).
 #[test]
 fn folded_chain_equals_product_of_dh_matrices() {
     let mut r = rng(11);
+    let rotated = Pose::from_parts(
+        kinematics::Translation3::new(0.01, -0.02, 0.15),
+        kinematics::Rotation3::from_euler_angles(0.3, -0.2, 0.7),
+    );
     for p in preset::all().unwrap() {
         let dh = p.chain.dh().unwrap().clone();
-        for _ in 0..200 {
-            let q = random_q(&p.chain, &mut r);
-            let mut t = *p.chain.base();
-            for (row, &v) in dh.rows.iter().zip(&q) {
-                t *= row.transform(dh.convention, v);
+        let tools = [*p.chain.tool(), Pose::translation(0.0, 0.0, 0.12), rotated];
+        for tool in tools {
+            let mut chain = p.chain.clone();
+            chain.set_tool(tool);
+            for _ in 0..100 {
+                let q = random_q(&chain, &mut r);
+                let mut t = *chain.base();
+                for (row, &v) in dh.rows.iter().zip(&q) {
+                    t *= row.transform(dh.convention, v);
+                }
+                t = t * dh.flange * tool;
+                let (dp, dr) = pose_gap(&t, &chain.fk(&q).unwrap());
+                assert!(dp < 1e-12 && dr < 1e-12, "{}: {dp} {dr}", p.name);
             }
-            t = t * dh.flange * p.chain.tool();
-            let (dp, dr) = pose_gap(&t, &p.chain.fk(&q).unwrap());
-            assert!(dp < 1e-12 && dr < 1e-12, "{}: {dp} {dr}", p.name);
         }
     }
 }
