@@ -177,11 +177,13 @@ fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
     if !p.is_finite() || p <= 1e-9 * scale {
         return None; // (nearly) a multiple of the identity
     }
-    let b = (m - Matrix3::identity() * q) / p;
-    let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
+    // r = det((M − qI)/p)/2, without dividing the nine entries.
+    let r = ((m - Matrix3::identity() * q).determinant() / (2.0 * p * p * p)).clamp(-1.0, 1.0);
     let phi = r.acos() / 3.0;
-    let l1 = q + 2.0 * p * phi.cos();
-    let l3 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    // cos(φ + 2π/3) = −(cos φ + √3·sin φ)/2: one sine-cosine pair for both roots.
+    let (sin_phi, cos_phi) = libm::sincos(phi);
+    let l1 = q + 2.0 * p * cos_phi;
+    let l3 = q - p * (cos_phi + 3f64.sqrt() * sin_phi);
     let l2 = 3.0 * q - l1 - l3;
     let gap = 1e-6 * scale.max(f64::MIN_POSITIVE);
     if (l1 - l2).abs() < gap || (l2 - l3).abs() < gap {

@@ -675,7 +675,7 @@ impl Station {
         } = self.robot_ik(&target, hp, geometry, exact, &mut jac)?;
         // The branch policies have scored their pick already; the seeded solve has not.
         let (tool, (v, f)) = match indices {
-            Some(vf) => (self.robot.fk(&q)?, vf),
+            Some(scored) => scored,
             None => self.indices_at(hp, &q, &mut jac)?,
         };
         let gap = (tool.translation.vector - target.translation.vector).norm();
@@ -793,12 +793,12 @@ impl Station {
             if policy == IkPolicy::Limits && !self.robot.within_limits(&s.q, 1e-9) {
                 continue;
             }
-            let (_, (v, f)) = self.indices_at(hp, &s.q, jac)?;
+            let at = self.indices_at(hp, &s.q, jac)?;
             scored.push(Candidate {
                 q: Cow::Borrowed(&s.q[..]),
                 branch: Some(s.branch),
-                indices: (v, f),
-                score: self.options.objective.of(v, f),
+                score: self.options.objective.of(at.1 .0, at.1 .1),
+                indices: at,
             });
         }
         self.pick(scored, geometry, exact)
@@ -824,12 +824,12 @@ impl Station {
         let mut scored: Vec<Candidate<'_>> = Vec::new();
         let mut tjac = Matrix6xX::zeros(self.robot.dof());
         let mut score_into = |q: &[f64], scored: &mut Vec<Candidate<'_>>| -> Result<f64> {
-            let (_, (v, f)) = self.indices_at(hp, q, &mut tjac)?;
-            let m = objective.of(v, f);
+            let at = self.indices_at(hp, q, &mut tjac)?;
+            let m = objective.of(at.1 .0, at.1 .1);
             scored.push(Candidate {
                 q: Cow::Owned(q.to_vec()),
                 branch: None,
-                indices: (v, f),
+                indices: at,
                 score: m,
             });
             Ok(m)
@@ -852,12 +852,12 @@ impl Station {
                 let (_, (v, f)) = self.indices_at(hp, q, jac)?;
                 Ok(objective.of(v, f))
             })?;
-            let (_, (v, f)) = self.indices_at(hp, &q, jac)?;
+            let at = self.indices_at(hp, &q, jac)?;
             *top = Candidate {
                 q: Cow::Owned(q),
                 branch: None,
-                indices: (v, f),
-                score: objective.of(v, f),
+                score: objective.of(at.1 .0, at.1 .1),
+                indices: at,
             };
         }
         self.pick(scored, geometry, exact)
@@ -899,9 +899,13 @@ impl Station {
 struct Candidate<'a> {
     q: Cow<'a, [f64]>,
     branch: Option<Branch>,
-    indices: (f64, f64),
+    indices: Scored,
     score: f64,
 }
+
+/// The tool pose at a configuration and the velocity and force indices there (what
+/// [`Station::indices_at`] computes, kept so that the pose picked is not walked again).
+type Scored = (Pose, (f64, f64));
 
 impl Candidate<'_> {
     fn answer(self, clearance: Option<crate::collision::Clearance>) -> RobotAnswer {
@@ -918,7 +922,7 @@ impl RobotAnswer {
     /// A closed-form branch's configuration.
     fn on_branch(
         s: &kinematics::ik::ur::UrSolution,
-        indices: Option<(f64, f64)>,
+        indices: Option<Scored>,
         clearance: Option<crate::collision::Clearance>,
     ) -> Self {
         Self {
@@ -949,8 +953,9 @@ struct RobotAnswer {
     branch: Option<Branch>,
     /// The collision check of `q`, when the policy made it (with the requested exactness).
     clearance: Option<crate::collision::Clearance>,
-    /// Velocity and force indices, when the policy already computed them.
-    indices: Option<(f64, f64)>,
+    /// The tool pose and the velocity and force indices, when the policy already computed
+    /// them.
+    indices: Option<Scored>,
 }
 
 /// The robot's target for a hand pose: the hand's position, rotation columns `(−o, −n, −a)`.
