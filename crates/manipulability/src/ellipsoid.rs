@@ -131,8 +131,12 @@ impl EllipsoidPair {
             semi_axes: mu.map(f64::sqrt),
         };
         // Inverse semi-axes: descending means μ ascending among the non-zero ones, zeros last.
-        let mut order = [2usize, 1, 0];
-        order.sort_by_key(|&i| mu[i] == 0.0); // stable: zeros move to the end
+        // The zeros are the smallest, at the end of `mu`: the non-zero ones reversed, then them.
+        let order = match (mu[1] > 0.0, mu[2] > 0.0) {
+            (_, true) => [2usize, 1, 0],
+            (true, false) => [1, 0, 2],
+            (false, _) => [0, 1, 2],
+        };
         let inverse = Ellipsoid {
             axes: order.map(|i| vecs[i]),
             semi_axes: order.map(|i| if mu[i] > 0.0 { 1.0 / mu[i].sqrt() } else { 0.0 }),
@@ -217,11 +221,17 @@ fn null_vector(m: &Matrix3, lambda: f64) -> Option<Vector3> {
         a.row(1).transpose(),
         a.row(2).transpose(),
     );
-    let candidates = [r0.cross(&r1), r0.cross(&r2), r1.cross(&r2)];
-    let best = candidates
-        .iter()
-        .max_by(|x, y| x.norm_squared().total_cmp(&y.norm_squared()))?;
-    let n = best.norm();
+    let (c01, c02, c12) = (r0.cross(&r1), r0.cross(&r2), r1.cross(&r2));
+    let (n01, n02, n12) = (c01.norm_squared(), c02.norm_squared(), c12.norm_squared());
+    // The largest of the three (the last of equals, as `Iterator::max_by` picks).
+    let (best, n2) = if n12 >= n02 && n12 >= n01 {
+        (c12, n12)
+    } else if n02 >= n01 {
+        (c02, n02)
+    } else {
+        (c01, n01)
+    };
+    let n = n2.sqrt();
     (n > 0.0 && n.is_finite()).then(|| best / n)
 }
 

@@ -111,6 +111,28 @@ fn singular_jacobian_uses_the_pseudo_inverse() {
     assert!((t.velocity.axes[2].z.abs() - 1.0).abs() < 1e-12);
 }
 
+/// Rank 1 (two directions missing): one non-zero semi-axis of each kind, first, along the
+/// one direction Jp spans.
+#[test]
+fn rank_one_jacobian_keeps_its_one_axis_first() {
+    let jp = Matrix3xX::from_column_slice(&[0.0, 0.0, 0.5, 0.0, 0.0, -1.5]);
+    let t = EllipsoidPair::from_translational(&jp, Convention::Thesis);
+    let mu: f64 = 0.25 + 2.25;
+    let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12);
+    assert!(
+        close(t.force.semi_axes, [mu.sqrt(), 0.0, 0.0]),
+        "{:?}",
+        t.force.semi_axes
+    );
+    assert!(
+        close(t.velocity.semi_axes, [1.0 / mu.sqrt(), 0.0, 0.0]),
+        "{:?}",
+        t.velocity.semi_axes
+    );
+    assert!((t.force.axes[0].z.abs() - 1.0).abs() < 1e-12);
+    assert!((t.velocity.axes[0].z.abs() - 1.0).abs() < 1e-12);
+}
+
 fn arb_jp() -> impl Strategy<Value = Matrix3xX> {
     prop::collection::vec(-1.0f64..1.0, 18).prop_map(|v| Matrix3xX::from_column_slice(&v))
 }
