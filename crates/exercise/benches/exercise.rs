@@ -34,6 +34,17 @@ fn bench(c: &mut Criterion) {
             sink.finish().unwrap()
         });
     });
+    g.bench_function("simulate_mcap_logged_on_writer_thread_steps", |b| {
+        b.iter(|| {
+            let mut sink = McapSink::on_writer_thread(
+                Cursor::new(Vec::with_capacity(4 << 20)),
+                LogOptions::default(),
+            )
+            .unwrap();
+            simulate(&cfg, &subject, 1, &mut sink).unwrap();
+            sink.finish().unwrap()
+        });
+    });
     g.bench_function("simulate_mcap_uncompressed_logged_steps", |b| {
         b.iter(|| {
             let mut sink = McapSink::new(

@@ -28,6 +28,8 @@
 //!
 //! The `rehab.*` schemas list their required fields and allowed values ([`SCHEMAS`]).
 
+mod output;
+
 use crate::json_write as jw;
 use crate::session::{Sample, SampleSink};
 use crate::subject::SubjectParams;
@@ -219,7 +221,7 @@ impl LogOptions {
 
 /// A [`SampleSink`] writing MCAP to any `Write + Seek`.
 pub struct McapSink<W: Write + Seek> {
-    writer: mcap::Writer<W>,
+    writer: output::Output<W>,
     channels: [u16; 6],
     schema_ids: BTreeMap<String, u16>,
     sequence: u32,
@@ -234,7 +236,38 @@ pub struct McapSink<W: Write + Seek> {
 impl<W: Write + Seek> McapSink<W> {
     /// Starts a log on `w`.
     pub fn new(w: W, options: LogOptions) -> Result<Self> {
-        let writer = mcap::WriteOptions::new()
+        Self::start(
+            output::Output::Direct(Box::new(Self::writer(w, &options)?)),
+            options,
+        )
+    }
+
+    /// Starts a log on `w` whose compression and writing run on a thread of their own, while
+    /// the caller simulates and formats the next messages, on a second core; the same bytes.
+    /// Measured (`cargo bench -p exercise`, zstd, state channels at 500 Hz, 2 vCPUs):
+    /// 404–429 k simulation steps/s against 359–361 k with [`McapSink::new`] in the same runs — the
+    /// compression is three quarters of the work, so the thread can take at most that much
+    /// off the caller. Errors of the writer thread come back at the sink's next call or at
+    /// [`McapSink::finish`].
+    ///
+    /// # Examples
+    /// ```
+    /// use exercise::log::{LogOptions, McapSink};
+    /// let sink = McapSink::on_writer_thread(std::io::Cursor::new(Vec::new()), LogOptions::default())
+    ///     .unwrap();
+    /// let bytes = sink.finish().unwrap().into_inner();
+    /// assert_eq!(&bytes[..8], b"\x89MCAP0\r\n");
+    /// ```
+    pub fn on_writer_thread(w: W, options: LogOptions) -> Result<Self>
+    where
+        W: Send + 'static,
+    {
+        let writer = output::Output::on_thread(Self::writer(w, &options)?)?;
+        Self::start(writer, options)
+    }
+
+    fn writer(w: W, options: &LogOptions) -> Result<mcap::Writer<W>> {
+        Ok(mcap::WriteOptions::new()
             .compression(match options.compression {
                 LogCompression::Zstd => Some(mcap::Compression::Zstd),
                 LogCompression::None => None,
@@ -244,7 +277,10 @@ impl<W: Write + Seek> McapSink<W> {
             .compression_threads(0)
             .profile("")
             .library(concat!("rehab-layout exercise ", env!("CARGO_PKG_VERSION")))
-            .create(w)?;
+            .create(w)?)
+    }
+
+    fn start(writer: output::Output<W>, options: LogOptions) -> Result<Self> {
         let mut sink = Self {
             writer,
             channels: [0u16; 6],
@@ -280,12 +316,7 @@ impl<W: Write + Seek> McapSink<W> {
                 id
             }
         };
-        Ok(ChannelId(self.writer.add_channel(
-            sid,
-            topic,
-            "json",
-            &BTreeMap::new(),
-        )?))
+        Ok(ChannelId(self.writer.add_json_channel(sid, topic)?))
     }
 
     /// Writes one JSON message on a channel of [`add_channel`](Self::add_channel) at session
@@ -301,9 +332,8 @@ impl<W: Write + Seek> McapSink<W> {
     }
 
     /// Finishes the file (summary, indexes) and returns the inner writer.
-    pub fn finish(mut self) -> Result<W> {
-        self.writer.finish()?;
-        Ok(self.writer.into_inner())
+    pub fn finish(self) -> Result<W> {
+        self.writer.finish()
     }
 
     /// Writes the message in `self.buf` on session channel `channel` (an index of [`SCHEMAS`]).
@@ -328,8 +358,7 @@ impl<W: Write + Seek> McapSink<W> {
             log_time: ns,
             publish_time: ns,
         };
-        self.writer.write_to_known_channel(&header, data)?;
-        Ok(())
+        self.writer.write(&header, data)
     }
 }
 

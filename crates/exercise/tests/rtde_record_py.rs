@@ -172,6 +172,11 @@ fn a_record_py_recording_imports_tared_with_its_repetitions_and_robot_channels()
     let completed = rtde::replay(&tared, &cfg, 5.0, &mut sink).unwrap();
     assert_eq!(completed, 2);
     let bytes = sink.finish().unwrap().into_inner();
+    // On a writer thread, the same bytes (`/robot/state` is added between messages).
+    let mut threaded =
+        McapSink::on_writer_thread(Cursor::new(Vec::new()), LogOptions::default()).unwrap();
+    rtde::replay(&tared, &cfg, 5.0, &mut threaded).unwrap();
+    assert!(bytes == threaded.finish().unwrap().into_inner());
     let log = read_session(&bytes, "replay").unwrap();
     assert_eq!(
         log.config.repetitions, 2,

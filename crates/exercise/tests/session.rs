@@ -446,3 +446,76 @@ fn uncompressed_logs_read_back_like_compressed_ones() {
     assert_eq!(a.samples, b.samples);
     assert_eq!(session_metrics(&a), session_metrics(&b));
 }
+
+/// A log written on a writer thread is the direct writer's, byte for byte: a simulated session
+/// with the 3-D scene (its channels added after the session channels). The RTDE replay, whose
+/// `/robot/state` channel is added between messages, is compared in `rtde_record_py.rs`.
+#[test]
+fn a_log_written_on_a_writer_thread_is_byte_for_byte_the_direct_one() {
+    use exercise::scene::{SceneSink, SessionScene};
+    let cfg = ExerciseConfig {
+        repetitions: 2,
+        ..ExerciseConfig::default()
+    };
+    let robot = kinematics::preset::load("ur5e").unwrap();
+    let scene_log = |threaded: bool| {
+        let w = Cursor::new(Vec::new());
+        let sink = if threaded {
+            McapSink::on_writer_thread(w, LogOptions::default())
+        } else {
+            McapSink::new(w, LogOptions::default())
+        }
+        .unwrap();
+        let mut sink = SceneSink::new(sink, SessionScene::new(robot.clone())).unwrap();
+        simulate(&cfg, &SubjectParams::patient(), 3, &mut sink).unwrap();
+        sink.finish().unwrap().into_inner()
+    };
+    let direct = scene_log(false);
+    assert!(direct.len() > 200_000, "{} bytes", direct.len());
+    assert!(direct == scene_log(true), "the scene logs differ");
+}
+
+/// A writer that fails on the writer thread (a full disk after 100 kB) is an error of the
+/// session or of `finish`, never a hang or a panic.
+#[test]
+fn a_writer_thread_failure_comes_back_as_an_error() {
+    struct FullAfter(Cursor<Vec<u8>>);
+    impl std::io::Write for FullAfter {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            if self.0.get_ref().len() + b.len() > 100_000 {
+                return Err(std::io::Error::other("no space left"));
+            }
+            self.0.write(b)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    impl std::io::Seek for FullAfter {
+        fn seek(&mut self, p: std::io::SeekFrom) -> std::io::Result<u64> {
+            self.0.seek(p)
+        }
+    }
+    let cfg = ExerciseConfig {
+        repetitions: 3,
+        ..ExerciseConfig::default()
+    };
+    let mut sink =
+        McapSink::on_writer_thread(FullAfter(Cursor::new(Vec::new())), LogOptions::default())
+            .unwrap();
+    let simulated = simulate(&cfg, &SubjectParams::patient(), 1, &mut sink);
+    let e = match simulated {
+        Err(e) => e,
+        Ok(_) => sink
+            .finish()
+            .err()
+            .expect("the full writer was not reported"),
+    };
+    let mut chain = e.to_string();
+    let mut source = std::error::Error::source(&e);
+    while let Some(s) = source {
+        chain += &format!(": {s}");
+        source = s.source();
+    }
+    assert!(chain.contains("no space left"), "{chain}");
+}

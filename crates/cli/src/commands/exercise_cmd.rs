@@ -163,8 +163,8 @@ fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions>
         .compression(args.log_compression))
 }
 
-/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink, with the
-/// 3-D channels of `scene` when given. Returns `fill`'s value and the scene steps at which the
+/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink on a writer
+/// thread, with the 3-D channels of `scene` when given. Returns `fill`'s value and the scene steps at which the
 /// robot could not reach the handle.
 fn write_log<T>(
     path: &std::path::Path,
@@ -174,7 +174,12 @@ fn write_log<T>(
 ) -> CliResult<(T, u64)> {
     write_atomic_with(path, |file| {
         let run = || -> exercise::Result<(T, u64)> {
-            let sink = McapSink::new(std::io::BufWriter::new(&mut *file), options)?;
+            // Compressed and written on a thread of its own while the session runs (the
+            // same bytes); the handle is a second one on the same open file.
+            let handle = file
+                .try_clone()
+                .map_err(|e| exercise::Error::Mcap(e.into()))?;
+            let sink = McapSink::on_writer_thread(std::io::BufWriter::new(handle), options)?;
             let (value, unreached, out) = match scene {
                 Some(scene) => {
                     let mut sink = SceneSink::new(sink, scene)?;
