@@ -40,6 +40,7 @@ enum Command {
     Messages(Batch),
     Schema {
         name: String,
+        encoding: String,
         data: Vec<u8>,
         reply: Sender<mcap::McapResult<u16>>,
     },
@@ -85,14 +86,12 @@ impl<W: Write + Seek> Output<W> {
     pub(super) fn add_schema(&mut self, name: &str, encoding: &str, data: &[u8]) -> Result<u16> {
         match self {
             Output::Direct(w) => Ok(w.add_schema(name, encoding, data)?),
-            Output::Thread(t) => {
-                debug_assert_eq!(encoding, "jsonschema");
-                t.ask(|reply| Command::Schema {
-                    name: name.to_string(),
-                    data: data.to_vec(),
-                    reply,
-                })
-            }
+            Output::Thread(t) => t.ask(|reply| Command::Schema {
+                name: name.to_string(),
+                encoding: encoding.to_string(),
+                data: data.to_vec(),
+                reply,
+            }),
         }
     }
 
@@ -155,7 +154,7 @@ impl<W> WriterThread<W> {
         if self.to_writer.send(command).is_ok() {
             return Ok(());
         }
-        self.join().map(|_| ())
+        Err(self.failure())
     }
 
     /// Sends what is gathered, then the command that `make` builds around a reply channel,
@@ -166,8 +165,15 @@ impl<W> WriterThread<W> {
         self.send(make(reply))?;
         match answer.recv() {
             Ok(id) => Ok(id?),
-            Err(_) => self.join().map(|_| 0),
+            Err(_) => Err(self.failure()),
         }
+    }
+
+    /// Why the thread stopped before it was asked to finish.
+    fn failure(&mut self) -> Error {
+        self.join()
+            .err()
+            .unwrap_or_else(|| stopped("the log writer stopped before it was finished"))
     }
 
     /// Waits for the thread's end: its writer, or the error that stopped it.
@@ -203,8 +209,13 @@ fn run<W: Write + Seek>(
                 batch.bytes.clear();
                 let _ = give_back.send(batch);
             }
-            Command::Schema { name, data, reply } => {
-                let id = writer.add_schema(&name, "jsonschema", &data);
+            Command::Schema {
+                name,
+                encoding,
+                data,
+                reply,
+            } => {
+                let id = writer.add_schema(&name, &encoding, &data);
                 let failed = id.is_err();
                 let _ = reply.send(id);
                 if failed {
