@@ -614,16 +614,23 @@ impl Station {
             self.poses
                 .par_iter()
                 .enumerate()
-                .map(|(k, hp)| {
-                    self.pose_score(hp, &shift, self.pose_geometry(&at, k), label, exact)
-                })
+                .map_init(
+                    || Matrix6xX::zeros(self.robot.dof()),
+                    |jac, (k, hp)| {
+                        let geometry = self.pose_geometry(&at, k);
+                        self.pose_score(hp, &shift, geometry, label, exact, jac)
+                    },
+                )
                 .collect::<Result<_>>()?
         } else {
+            // One Jacobian buffer for the 18 poses.
+            let mut jac = Matrix6xX::zeros(self.robot.dof());
             self.poses
                 .iter()
                 .enumerate()
                 .map(|(k, hp)| {
-                    self.pose_score(hp, &shift, self.pose_geometry(&at, k), label, exact)
+                    let geometry = self.pose_geometry(&at, k);
+                    self.pose_score(hp, &shift, geometry, label, exact, &mut jac)
                 })
                 .collect::<Result<_>>()?
         };
@@ -639,7 +646,7 @@ impl Station {
         })
     }
 
-    /// The robot's result at one hand pose, for the base at `-shift`.
+    /// The robot's result at one hand pose, for the base at `-shift` (`jac`: a 6 × dof buffer).
     fn pose_score(
         &self,
         hp: &HumanPose,
@@ -647,6 +654,7 @@ impl Station {
         geometry: PoseGeometry<'_>,
         label: bool,
         exact: bool,
+        jac: &mut Matrix6xX,
     ) -> Result<PoseScore> {
         // The target in a frame at the base position (the robot chain sits at the origin).
         let target = shift * hp.robot_target;
@@ -666,17 +674,16 @@ impl Station {
                 clearance: None,
             });
         }
-        let mut jac = Matrix6xX::zeros(self.robot.dof());
         let RobotAnswer {
             q,
             branch,
             indices,
             clearance: checked,
-        } = self.robot_ik(&target, hp, geometry, exact, &mut jac)?;
+        } = self.robot_ik(&target, hp, geometry, exact, jac)?;
         // The branch policies have scored their pick already; the seeded solve has not.
         let (tool, (v, f)) = match indices {
             Some(scored) => scored,
-            None => self.indices_at(hp, &q, &mut jac)?,
+            None => self.indices_at(hp, &q, jac)?,
         };
         let gap = (tool.translation.vector - target.translation.vector).norm();
         let closed = gap < self.options.closure_tolerance;
