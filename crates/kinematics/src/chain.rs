@@ -397,7 +397,7 @@ impl Chain {
     /// The loop of [`Chain::fk`], for a `q` whose length has been checked.
     #[inline]
     fn end_pose(&self, q: &[f64]) -> Pose {
-        self.with_tip(self.walk(q, |_, _| {}, |_, _| {}))
+        self.with_tip(self.walk(q, None, |_, _| {}, |_, _| {}))
     }
 
     /// `last · flange · tool`, through the tip's [`OriginStep`].
@@ -412,11 +412,13 @@ impl Chain {
     /// to `at_axis(i, ·)`, the frame after it to `moved(i, ·)`; returns the last moved frame.
     ///
     /// The sines and cosines are taken [`SINCOS_BATCH`] joints at a time before the products
-    /// (`libm::sincos`: one argument reduction for both).
+    /// (`libm::sincos`: one argument reduction for both), or from `known_sincos` when the caller
+    /// has them (`(sin, cos)` of `q_i + offset_i` for each joint, checked in length).
     #[inline(always)]
     fn walk(
         &self,
         q: &[f64],
+        known_sincos: Option<&[(f64, f64)]>,
         mut at_axis: impl FnMut(usize, &Pose),
         mut moved: impl FnMut(usize, &Pose),
     ) -> Pose {
@@ -426,9 +428,14 @@ impl Chain {
         while start < n {
             let end = (start + SINCOS_BATCH).min(n);
             let mut sc = [(0.0, 1.0); SINCOS_BATCH];
-            for i in start..end {
-                if self.steps[i].1 == Motion::AboutZ {
-                    sc[i - start] = libm::sincos(q[i] + self.joints[i].offset);
+            match known_sincos {
+                Some(known) => sc[..end - start].copy_from_slice(&known[start..end]),
+                None => {
+                    for i in start..end {
+                        if self.steps[i].1 == Motion::AboutZ {
+                            sc[i - start] = libm::sincos(q[i] + self.joints[i].offset);
+                        }
+                    }
                 }
             }
             for i in start..end {
@@ -457,7 +464,7 @@ impl Chain {
         self.check_len(q)?;
         let mut frames = Vec::with_capacity(self.joints.len() + 2);
         frames.push(self.base);
-        let last = self.walk(q, |_, _| {}, |_, t| frames.push(*t));
+        let last = self.walk(q, None, |_, _| {}, |_, t| frames.push(*t));
         frames.push(self.with_tip(last));
         Ok(frames)
     }
@@ -484,6 +491,53 @@ impl Chain {
     /// # Performance
     /// One pass over the joints, no allocation.
     pub fn jacobian_into(&self, q: &[f64], out: &mut Matrix6xX) -> Result<Pose> {
+        self.jacobian_walk(q, None, out)
+    }
+
+    /// [`Chain::jacobian_into`] with the sines and cosines of the joint angles already known:
+    /// `sincos[i]` is `(sin, cos)` of `q[i] + offset_i` (what a closed-form solver such as
+    /// [`crate::ik::ur::UrSolver`] derives on its way, [`crate::ik::ur::UrSolution::sincos`]);
+    /// the entries of joints that do not turn about their z axis are not read. The same
+    /// Jacobian, without its sine/cosine evaluations.
+    ///
+    /// # Returns
+    /// The tool pose; [`Error::JointCount`] when `q`, `sincos` or `out` does not have `dof()`
+    /// entries.
+    ///
+    /// # Examples
+    /// ```
+    /// use kinematics::{preset, Matrix6xX};
+    /// let ur5e = preset::load("ur5e").unwrap();
+    /// let q = [0.3, -1.2, 1.4, -0.9, 1.1, 0.4];
+    /// let offsets: Vec<f64> = ur5e.joints().iter().map(|j| j.offset).collect();
+    /// let sc: Vec<(f64, f64)> = q.iter().zip(&offsets).map(|(v, o)| (v + o).sin_cos()).collect();
+    /// let (mut a, mut b) = (Matrix6xX::zeros(6), Matrix6xX::zeros(6));
+    /// ur5e.jacobian_into(&q, &mut a).unwrap();
+    /// ur5e.jacobian_from_sincos_into(&q, &sc, &mut b).unwrap();
+    /// assert!((a - b).norm() < 1e-14);
+    /// ```
+    pub fn jacobian_from_sincos_into(
+        &self,
+        q: &[f64],
+        sincos: &[(f64, f64)],
+        out: &mut Matrix6xX,
+    ) -> Result<Pose> {
+        if sincos.len() != self.joints.len() {
+            return Err(Error::JointCount {
+                expected: self.joints.len(),
+                got: sincos.len(),
+            });
+        }
+        self.jacobian_walk(q, Some(sincos), out)
+    }
+
+    #[inline(always)]
+    fn jacobian_walk(
+        &self,
+        q: &[f64],
+        known_sincos: Option<&[(f64, f64)]>,
+        out: &mut Matrix6xX,
+    ) -> Result<Pose> {
         self.check_len(q)?;
         if out.ncols() != self.joints.len() {
             return Err(Error::JointCount {
@@ -493,6 +547,7 @@ impl Chain {
         }
         let last = self.walk(
             q,
+            known_sincos,
             |i, t| {
                 let z = t.rotation * self.joints[i].axis.into_inner();
                 let p = t.translation.vector;

@@ -45,6 +45,55 @@ fn closed_form_round_trip_over_random_configurations() {
     }
 }
 
+/// The sines and cosines a closed-form solution carries are those of its joint angles (with
+/// the DH offsets), and the Jacobian built from them is the one built from the angles: every
+/// branch of 2,000 random targets per UR preset, and wrist-singular ones.
+#[test]
+fn closed_form_sines_and_cosines_are_the_solutions_own() {
+    use kinematics::Matrix6xX;
+    let mut r = rng(37);
+    for name in UR_PRESETS {
+        let chain = preset::load(name).unwrap();
+        let solver = UrSolver::new(&chain).unwrap();
+        let offsets: Vec<f64> = chain.joints().iter().map(|j| j.offset).collect();
+        let (mut a, mut b) = (Matrix6xX::zeros(6), Matrix6xX::zeros(6));
+        let mut checked = 0;
+        for k in 0..2000 {
+            let mut q = random_q(&chain, &mut r);
+            if k % 10 == 0 {
+                q[4] = -offsets[4]; // θ5 = 0: the wrist-singular branch
+            }
+            let target = chain.fk(&q).unwrap();
+            for s in solver.solve(&target).solutions {
+                // Finite and on the target (a near-singular wrist once gave NaN joints).
+                let reached = chain.fk(&s.q).unwrap();
+                let miss = (reached.translation.vector - target.translation.vector).norm()
+                    + (reached.rotation.matrix() - target.rotation.matrix()).norm();
+                assert!(miss < 1e-7, "{name}: {:?} from {q:?} misses by {miss}", s.q);
+                for i in 0..6 {
+                    let (sv, cv) = (s.q[i] + offsets[i]).sin_cos();
+                    let (st, ct) = s.sincos[i];
+                    assert!(
+                        (st - sv).abs() < 1e-9 && (ct - cv).abs() < 1e-9,
+                        "{name} joint {i}: {:?} vs {:?}",
+                        (st, ct),
+                        (sv, cv)
+                    );
+                }
+                let ta = chain.jacobian_into(&s.q, &mut a).unwrap();
+                let tb = chain
+                    .jacobian_from_sincos_into(&s.q, &s.sincos, &mut b)
+                    .unwrap();
+                let gap = (&a - &b).norm();
+                assert!(gap < 1e-9, "{name}: {gap}");
+                assert!((ta.translation.vector - tb.translation.vector).norm() < 1e-9);
+                checked += 1;
+            }
+        }
+        assert!(checked > 8000, "{name}: {checked}");
+    }
+}
+
 #[test]
 fn generic_pose_has_eight_distinct_labelled_branches() {
     let chain = preset::load("ur5e").unwrap();

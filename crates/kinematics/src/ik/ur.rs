@@ -101,6 +101,11 @@ pub struct UrSolution {
     pub branch: Branch,
     /// `|sin θ5| <` [`WRIST_SINGULAR_EPS`]: θ6 was set to make `q6 = 0` and θ4 absorbs the rest.
     pub wrist_singular: bool,
+    /// `(sin θ_i, cos θ_i)` of each DH angle `θ_i = q_i + offset_i`, as the solver derived them
+    /// (for [`crate::Chain::jacobian_from_sincos_into`]: the Jacobian without its own sine and
+    /// cosine evaluations). Not serialised.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub sincos: [(f64, f64); 6],
 }
 
 /// Why a target has fewer than 8 solutions (none of these is an error).
@@ -287,7 +292,14 @@ impl UrSolver {
                     let sg = s5v.signum();
                     let (y, x) = (-self.s4 * w.y * sg, self.s4 * w.x * sg);
                     let h = (x * x + y * y).sqrt();
-                    (libm::atan2(y, x), (y / h, x / h))
+                    if h > 0.0 {
+                        (libm::atan2(y, x), (y / h, x / h))
+                    } else {
+                        // |sin θ5| just above the threshold (acos's rounding near 1 gives
+                        // 1.5·10⁻⁸ for an exactly singular wrist) and no direction left for
+                        // θ6: it is free, as at the singularity.
+                        (r6.offset, r6.offset.sin_cos())
+                    }
                 };
                 let a56 = dh_standard(r5, (s5v, c5), self.alpha_sc[4])
                     * dh_standard(r6, sc6, self.alpha_sc[5]);
@@ -302,6 +314,8 @@ impl UrSolver {
                 let s3_abs = sin_of_acos(c3);
                 let r14 = t14.rotation;
                 let theta234 = libm::atan2(r14[(1, 0)], r14[(0, 0)]);
+                let n234 = r14[(1, 0)].hypot(r14[(0, 0)]);
+                let (s234, c234) = (r14[(1, 0)] / n234, r14[(0, 0)] / n234);
                 let wrist_sine = {
                     // sin(θ5 − offset5): the sign of the wrist joint's value.
                     let (so, co) = self.offset5_sc;
@@ -323,6 +337,9 @@ impl UrSolver {
                     let nv = (vx * vx + vy * vy).sqrt();
                     let (c2, s2) = (dot / (nu * nv), cross / (nu * nv));
                     let theta4 = theta234 - theta2 - theta3;
+                    // sin and cos of θ4 = θ234 − (θ2 + θ3) by the angle identities.
+                    let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
+                    let (s4, c4) = (s234 * c23 - c234 * s23, c234 * c23 + s234 * s23);
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6];
                     let mut q = [0.0; 6];
                     for i in 0..6 {
@@ -337,6 +354,7 @@ impl UrSolver {
                             wrist,
                         },
                         wrist_singular: singular,
+                        sincos: [(st1, ct1), (s2, c2), (s3, c3), (s4, c4), (s5v, c5), sc6],
                     });
                     if a3v == 0.0 {
                         break; // elbow straight: both elbow solutions coincide
