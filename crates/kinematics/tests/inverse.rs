@@ -70,9 +70,9 @@ fn closed_form_sines_and_cosines_are_the_solutions_own() {
                 let miss = (reached.translation.vector - target.translation.vector).norm()
                     + (reached.rotation.matrix() - target.rotation.matrix()).norm();
                 assert!(miss < 1e-7, "{name}: {:?} from {q:?} misses by {miss}", s.q);
-                for i in 0..6 {
-                    let (sv, cv) = (s.q[i] + offsets[i]).sin_cos();
-                    let (st, ct) = s.sincos[i];
+                for (i, ((v, o), &(st, ct))) in s.q.iter().zip(&offsets).zip(&s.sincos).enumerate()
+                {
+                    let (sv, cv) = (v + o).sin_cos();
                     assert!(
                         (st - sv).abs() < 1e-9 && (ct - cv).abs() < 1e-9,
                         "{name} joint {i}: {:?} vs {:?}",

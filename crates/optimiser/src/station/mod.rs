@@ -744,14 +744,28 @@ impl Station {
         jac: &mut Matrix6xX,
     ) -> Result<(Pose, (f64, f64))> {
         let tool = self.robot.jacobian_into(q, jac)?;
+        Ok((tool, self.indices_of(hp, jac)))
+    }
+
+    /// [`Station::indices_at`] for a closed-form solution, with the sines and cosines the
+    /// solver derived (the Jacobian evaluates none of its own).
+    fn indices_at_branch(
+        &self,
+        hp: &HumanPose,
+        s: &kinematics::ik::ur::UrSolution,
+        jac: &mut Matrix6xX,
+    ) -> Result<(Pose, (f64, f64))> {
+        let tool = self.robot.jacobian_from_sincos_into(&s.q, &s.sincos, jac)?;
+        Ok((tool, self.indices_of(hp, jac)))
+    }
+
+    /// The pose's two alignment indices for the robot Jacobian in `jac`.
+    fn indices_of(&self, hp: &HumanPose, jac: &Matrix6xX) -> (f64, f64) {
         let pair = EllipsoidPair::from_jacobian(jac, self.options.convention);
-        Ok((
-            tool,
-            (
-                alignment_index(&hp.velocity, &pair.velocity.normalised()),
-                alignment_index(&hp.force, &pair.force.normalised()),
-            ),
-        ))
+        (
+            alignment_index(&hp.velocity, &pair.velocity.normalised()),
+            alignment_index(&hp.force, &pair.force.normalised()),
+        )
     }
 
     /// Robot configuration at one (base-relative) target, its branch when the policy knows it,
@@ -800,7 +814,7 @@ impl Station {
             if policy == IkPolicy::Limits && !self.robot.within_limits(&s.q, 1e-9) {
                 continue;
             }
-            let at = self.indices_at(hp, &s.q, jac)?;
+            let at = self.indices_at_branch(hp, s, jac)?;
             scored.push(Candidate {
                 q: Cow::Borrowed(&s.q[..]),
                 branch: Some(s.branch),
