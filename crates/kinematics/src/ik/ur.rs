@@ -314,8 +314,8 @@ impl UrSolver {
                 let s3_abs = sin_of_acos(c3);
                 let r14 = t14.rotation;
                 let theta234 = libm::atan2(r14[(1, 0)], r14[(0, 0)]);
-                let n234 = r14[(1, 0)].hypot(r14[(0, 0)]);
-                let (s234, c234) = (r14[(1, 0)] / n234, r14[(0, 0)] / n234);
+                // The first column of a product of rotations: a unit vector to rounding.
+                let (s234, c234) = (r14[(1, 0)], r14[(0, 0)]);
                 let wrist_sine = {
                     // sin(θ5 − offset5): the sign of the wrist joint's value.
                     let (so, co) = self.offset5_sc;
