@@ -34,6 +34,15 @@ fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
         .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
+/// Creates `path` through `create` and registers it for removal, both under the lock that the
+/// signal handler takes: no signal can fall between the creation and the registration.
+fn create_registered<T>(path: &Path, create: impl FnOnce() -> CliResult<T>) -> CliResult<T> {
+    let mut list = pending();
+    let made = create()?;
+    list.push(path.to_path_buf());
+    Ok(made)
+}
+
 fn unregister(list: &mut Vec<PathBuf>, path: &Path) {
     list.retain(|p| p != path);
 }
@@ -64,10 +73,16 @@ fn remove_any(path: &Path) {
 
 /// Removes every temporary file and staging folder of the run (on a signal or a fatal error).
 pub(crate) fn abandon_all() {
+    drop(remove_pending());
+}
+
+/// Removes everything pending and returns the lock, still held.
+fn remove_pending() -> MutexGuard<'static, Vec<PathBuf>> {
     let mut list = pending();
     for p in list.drain(..) {
         remove_any(&p);
     }
+    list
 }
 
 /// Removes the run's temporary files on SIGINT, SIGTERM and SIGHUP, then exits with code 130.
@@ -76,10 +91,7 @@ pub(crate) fn install_signal_cleanup() {
     let _ = ctrlc::set_handler(|| {
         // The lock is held until the process exits: a worker that fails because its folder
         // was just removed cannot report that failure, nor exit with another code, first.
-        let mut list = pending();
-        for p in list.drain(..) {
-            remove_any(&p);
-        }
+        let _held = remove_pending();
         crate::output::write_stderr(format_args!("interrupted: temporary files removed\n"));
         std::process::exit(EXIT_INTERRUPTED);
     });
@@ -167,18 +179,13 @@ pub(crate) fn write_atomic_with<T>(
     let tmp = temp_name(path, "tmp");
     let fail =
         |e: std::io::Error| CliError::failure(format!("{}: cannot write: {e}", path.display()));
-    // Registered under the lock that the signal handler takes: no signal can fall between
-    // the file's creation and its registration.
-    let mut file = {
-        let mut list = pending();
-        let file = fs::OpenOptions::new()
+    let mut file = create_registered(&tmp, || {
+        fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&tmp)
-            .map_err(fail)?;
-        list.push(tmp.clone());
-        file
-    };
+            .map_err(fail)
+    })?;
     let result = fill(&mut file).and_then(|value| {
         file.sync_all().map_err(fail)?;
         drop(file);
@@ -250,16 +257,14 @@ impl OutputDir {
             CliError::failure(format!("{}: cannot create folder: {e}", parent.display()))
         })?;
         let staging = temp_name(dir, "staging");
-        // Created and registered under the signal handler's lock (see `write_atomic_with`).
-        let mut list = pending();
-        fs::create_dir(&staging).map_err(|e| {
-            CliError::failure(format!(
-                "{}: cannot create a staging folder beside it: {e}",
-                dir.display()
-            ))
+        create_registered(&staging, || {
+            fs::create_dir(&staging).map_err(|e| {
+                CliError::failure(format!(
+                    "{}: cannot create a staging folder beside it: {e}",
+                    dir.display()
+                ))
+            })
         })?;
-        list.push(staging.clone());
-        drop(list);
         Ok(Self {
             target: dir.to_path_buf(),
             staging,
