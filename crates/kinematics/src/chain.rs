@@ -610,6 +610,7 @@ impl Chain {
         let flange = mirror(&self.flange);
         let tool = mirror(&self.tool);
         let base = mirror(&self.base);
+        let tip = flange * tool;
         let joints: Vec<Joint> = joints;
         Chain {
             name: self.name.clone(),
@@ -619,8 +620,8 @@ impl Chain {
             flange,
             base,
             tool,
-            tip: flange * tool,
-            tip_step: OriginStep::of(&(flange * tool)),
+            tip,
+            tip_step: OriginStep::of(&tip),
             dh: None,
             geometry: self
                 .geometry

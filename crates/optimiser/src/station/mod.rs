@@ -815,12 +815,12 @@ impl Station {
                 continue;
             }
             let at = self.indices_at_branch(hp, s, jac)?;
-            scored.push(Candidate {
-                q: Cow::Borrowed(&s.q[..]),
-                branch: Some(s.branch),
-                score: self.options.objective.of(at.1 .0, at.1 .1),
-                indices: at,
-            });
+            scored.push(Candidate::new(
+                Cow::Borrowed(&s.q[..]),
+                Some(s.branch),
+                at,
+                self.options.objective,
+            ));
         }
         self.pick(scored, geometry, exact)
     }
@@ -846,13 +846,9 @@ impl Station {
         let mut tjac = Matrix6xX::zeros(self.robot.dof());
         let mut score_into = |q: &[f64], scored: &mut Vec<Candidate<'_>>| -> Result<f64> {
             let at = self.indices_at(hp, q, &mut tjac)?;
-            let m = objective.of(at.1 .0, at.1 .1);
-            scored.push(Candidate {
-                q: Cow::Owned(q.to_vec()),
-                branch: None,
-                indices: at,
-                score: m,
-            });
+            let candidate = Candidate::new(Cow::Owned(q.to_vec()), None, at, objective);
+            let m = candidate.score;
+            scored.push(candidate);
             Ok(m)
         };
         for q in redundant::solutions(&self.robot, target, &self.robot_seed, &self.starts)? {
@@ -874,12 +870,7 @@ impl Station {
                 Ok(objective.of(v, f))
             })?;
             let at = self.indices_at(hp, &q, jac)?;
-            *top = Candidate {
-                q: Cow::Owned(q),
-                branch: None,
-                score: objective.of(at.1 .0, at.1 .1),
-                indices: at,
-            };
+            *top = Candidate::new(Cow::Owned(q), None, at, objective);
         }
         self.pick(scored, geometry, exact)
     }
@@ -928,7 +919,23 @@ struct Candidate<'a> {
 /// [`Station::indices_at`] computes, kept so that the pose picked is not walked again).
 type Scored = (Pose, (f64, f64));
 
-impl Candidate<'_> {
+impl<'a> Candidate<'a> {
+    /// A configuration scored under `objective`.
+    fn new(
+        q: Cow<'a, [f64]>,
+        branch: Option<Branch>,
+        indices: Scored,
+        objective: Objective,
+    ) -> Self {
+        let (_, (velocity, force)) = indices;
+        Self {
+            q,
+            branch,
+            score: objective.of(velocity, force),
+            indices,
+        }
+    }
+
     fn answer(self, clearance: Option<crate::collision::Clearance>) -> RobotAnswer {
         RobotAnswer {
             q: self.q.into_owned(),
