@@ -245,8 +245,8 @@ impl<W: Write + Seek> McapSink<W> {
     /// Starts a log on `w` whose compression and writing run on a thread of their own, while
     /// the caller simulates and formats the next messages, on a second core; the same bytes.
     /// Measured (`cargo bench -p exercise`, zstd, state channels at 500 Hz, 2 vCPUs):
-    /// 404–429 k simulation steps/s against 359–361 k with [`McapSink::new`] in the same runs — the
-    /// compression is three quarters of the work, so the thread can take at most that much
+    /// 404–436 k simulation steps/s against 359–370 k with [`McapSink::new`] in the same runs —
+    /// the compression is three quarters of the work, so the thread can take at most that much
     /// off the caller. Errors of the writer thread come back at the sink's next call or at
     /// [`McapSink::finish`].
     ///

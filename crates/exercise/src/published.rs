@@ -130,6 +130,16 @@ impl Cell {
     pub fn sd_ratio(&self) -> f64 {
         self.simulated.1 / self.published.1
     }
+
+    /// The simulated mean lies within one published std of the published mean.
+    pub fn mean_within_one_sd(&self) -> bool {
+        self.mean_in_sds() <= 1.0
+    }
+
+    /// The simulated std is within a factor 2 of the published one.
+    pub fn sd_within_factor_two(&self) -> bool {
+        (0.5..=2.0).contains(&self.sd_ratio())
+    }
 }
 
 /// Every Table 2–4 cell of `group` for the modes in `summary`.

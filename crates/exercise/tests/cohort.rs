@@ -46,7 +46,7 @@ fn assert_targets(seed: u64) {
                 c.published.0,
                 c.published.1
             );
-            assert!(c.mean_in_sds() <= 1.0, "{name}: {c:?}");
+            assert!(c.mean_within_one_sd(), "{name}: {c:?}");
             all.push(c);
         }
         for st in statements(name, &summary) {
@@ -85,10 +85,7 @@ fn assert_targets(seed: u64) {
             "{name}: the first trial is the slowest"
         );
     }
-    let sd_ok = all
-        .iter()
-        .filter(|c| (0.5..=2.0).contains(&c.sd_ratio()))
-        .count();
+    let sd_ok = all.iter().filter(|c| c.sd_within_factor_two()).count();
     println!(
         "seed {seed}: stds within a factor 2 in {sd_ok} of {}",
         all.len()

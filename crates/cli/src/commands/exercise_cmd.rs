@@ -164,8 +164,8 @@ fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions>
 }
 
 /// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink on a writer
-/// thread, with the 3-D channels of `scene` when given. Returns `fill`'s value and the scene steps at which the
-/// robot could not reach the handle.
+/// thread, with the 3-D channels of `scene` when given. Returns `fill`'s value and the scene
+/// steps at which the robot could not reach the handle.
 fn write_log<T>(
     path: &std::path::Path,
     options: LogOptions,
@@ -493,11 +493,8 @@ fn print_published(cohort: &CohortOut<'_>) {
             c.sd_ratio()
         );
     }
-    let within = all.iter().filter(|c| c.mean_in_sds() <= 1.0).count();
-    let sd_ok = all
-        .iter()
-        .filter(|c| (0.5..=2.0).contains(&c.sd_ratio()))
-        .count();
+    let within = all.iter().filter(|c| c.mean_within_one_sd()).count();
+    let sd_ok = all.iter().filter(|c| c.sd_within_factor_two()).count();
     println!(
         "means within one published std: {within} of {}; stds within a factor 2: {sd_ok} of {}",
         all.len(),
