@@ -3,6 +3,8 @@
 #   session-seed7.mcap — one EASY repetition of a control subject, seed 7, logged every 25th step
 #                        (the 3-D scene too), the clock starting at 1765000000 s;
 #   summary.json       — `rehab-layout optimise --json` on the embedded default scenario.
+# session-seed7-json-state.mcap is not made here: it is the same session written before the state
+# channels were CDR, kept as it was to check that such logs still read.
 # Run it after a change that is meant to change these outputs, and say why in the commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -10,6 +10,10 @@ fn bin() -> Command {
 
 const GOLDEN_LOG: &[u8] = include_bytes!("golden/session-seed7.mcap");
 const GOLDEN_SUMMARY: &str = include_str!("golden/summary.json");
+/// The same session as [`GOLDEN_LOG`], written by the version before the state channels were
+/// CDR: its pose, forces and state are JSON (`foxglove.PoseInFrame`, `rehab.Vector3Stamped`,
+/// `rehab.ExerciseState`). Kept to check that such logs still read.
+const JSON_STATE_LOG: &[u8] = include_bytes!("golden/session-seed7-json-state.mcap");
 
 #[test]
 fn a_session_log_is_byte_for_byte_the_golden_one() {
@@ -46,6 +50,30 @@ fn a_session_log_is_byte_for_byte_the_golden_one() {
     // And the golden log reads back as a session (the reader agrees with the writer).
     let log = exercise::log::read_session(GOLDEN_LOG, "golden").unwrap();
     assert_eq!(log.config.repetitions, 1);
+}
+
+/// A log of the earlier JSON state channels reads back as the same session as its CDR twin:
+/// every sample, to the bit (JSON's shortest round-trip decimals and CDR's raw float64 hold
+/// the same numbers), and the same configuration and start.
+#[test]
+fn a_log_with_json_state_channels_reads_back_like_its_cdr_twin() {
+    let cdr = exercise::log::read_session(GOLDEN_LOG, "cdr").unwrap();
+    let json = exercise::log::read_session(JSON_STATE_LOG, "json").unwrap();
+    assert!(cdr.samples.len() > 100, "{} samples", cdr.samples.len());
+    assert_eq!(cdr.samples, json.samples);
+    assert_eq!(cdr.config, json.config);
+    assert_eq!((cdr.start_ns, cdr.messages), (json.start_ns, json.messages));
+    let encodings = |bytes: &[u8]| {
+        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+        summary
+            .channels
+            .values()
+            .filter(|c| c.topic == "/handle/pose")
+            .map(|c| c.message_encoding.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(encodings(GOLDEN_LOG), ["cdr"]);
+    assert_eq!(encodings(JSON_STATE_LOG), ["json"]);
 }
 
 /// Every number of the summary but the elapsed time, to 1e-12 relative (the same pipeline,

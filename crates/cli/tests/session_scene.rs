@@ -1,6 +1,7 @@
 //! Sessions in 3-D (`simulate`, `import-rtde`): every message validates against the schema its
 //! channel embeds (Foxglove's own, vendored, or the project's `rehab.*` with their required
-//! fields), the frame tree puts the robot's tool on the logged handle pose and matches `fk` of
+//! fields; a CDR message is read field by field from its `ros2msg` schema, to its last byte),
+//! the frame tree puts the robot's tool on the logged handle pose and matches `fk` of
 //! the logged joints, the patient's hand follows the handle, phase changes are logged, and a
 //! recording's own joints drive the robot.
 
@@ -29,8 +30,102 @@ fn ok(args: &[&str]) -> String {
 struct Msg {
     topic: String,
     log_time: u64,
+    schema_name: String,
+    schema_encoding: String,
     schema: String,
     body: serde_json::Value,
+}
+
+/// A reader of CDR messages driven by their `ros2msg` schema, written from the two formats'
+/// definitions (as Foxglove reads them, without the writer's types): the schema's fields in
+/// order, each primitive aligned to its size from the start of the body, strings with their
+/// length and NUL, nested types from the schema's `MSG:` sections.
+mod ros2msg {
+    use serde_json::{Map, Value};
+    use std::collections::BTreeMap;
+
+    type Definitions = BTreeMap<String, Vec<(String, String)>>;
+
+    /// The message as JSON, field names as in the schema; panics on any mismatch.
+    pub(crate) fn decode(schema: &str, data: &[u8]) -> Value {
+        let defs = definitions(schema);
+        assert_eq!(&data[..4], &[0, 1, 0, 0], "little-endian plain CDR");
+        let mut r = Reader {
+            body: &data[4..],
+            at: 0,
+        };
+        let value = r.message(&defs, "");
+        assert!(r.body.len() - r.at < 4, "bytes left after the message");
+        value
+    }
+
+    /// Each type's fields `(type, name)`, the schema's own type under "".
+    fn definitions(schema: &str) -> Definitions {
+        let mut defs = Definitions::new();
+        let (mut name, mut fields) = (String::new(), Vec::new());
+        for line in schema.lines() {
+            let line = line.split('#').next().unwrap().trim();
+            if line.is_empty() {
+                continue;
+            }
+            if line.chars().all(|c| c == '=') {
+                defs.insert(std::mem::take(&mut name), std::mem::take(&mut fields));
+            } else if let Some(n) = line.strip_prefix("MSG: ") {
+                name = n.to_string();
+            } else {
+                let mut words = line.split_whitespace();
+                let (ty, field) = (words.next().unwrap(), words.next().unwrap());
+                fields.push((ty.to_string(), field.to_string()));
+            }
+        }
+        defs.insert(name, fields);
+        defs
+    }
+
+    struct Reader<'a> {
+        body: &'a [u8],
+        at: usize,
+    }
+
+    impl Reader<'_> {
+        fn take<const N: usize>(&mut self) -> [u8; N] {
+            let align = N.min(8);
+            self.at = self.at.div_ceil(align) * align;
+            let bytes = self.body[self.at..self.at + N].try_into().unwrap();
+            self.at += N;
+            bytes
+        }
+
+        fn message(&mut self, defs: &Definitions, ty: &str) -> Value {
+            let fields = defs
+                .get(ty)
+                .unwrap_or_else(|| panic!("no definition of {ty}"));
+            let mut m = Map::new();
+            for (ty, name) in fields {
+                let v = match ty.as_str() {
+                    "float64" => f64::from_le_bytes(self.take()).into(),
+                    "int32" => i32::from_le_bytes(self.take()).into(),
+                    "uint32" => u32::from_le_bytes(self.take()).into(),
+                    "bool" => match self.take::<1>()[0] {
+                        0 => false,
+                        1 => true,
+                        b => panic!("bool {b}"),
+                    }
+                    .into(),
+                    "string" => {
+                        let n = u32::from_le_bytes(self.take()) as usize;
+                        let bytes = &self.body[self.at..self.at + n];
+                        self.at += n;
+                        assert_eq!(bytes.last(), Some(&0), "a string ends in NUL");
+                        String::from_utf8(bytes[..n - 1].to_vec()).unwrap().into()
+                    }
+                    nested => self.message(defs, nested),
+                };
+                m.insert(name.clone(), v);
+            }
+            Value::Object(m)
+        }
+    }
 }
 
 fn messages(path: &Path) -> Vec<Msg> {
@@ -40,21 +135,33 @@ fn messages(path: &Path) -> Vec<Msg> {
         .map(|m| {
             let m = m.unwrap();
             let schema = m.channel.schema.as_ref().unwrap();
+            let text = String::from_utf8(schema.data.to_vec()).unwrap();
+            let body = match (
+                m.channel.message_encoding.as_str(),
+                schema.encoding.as_str(),
+            ) {
+                ("json", "jsonschema") => serde_json::from_slice(&m.data).unwrap(),
+                ("cdr", "ros2msg") => ros2msg::decode(&text, &m.data),
+                other => panic!("{}: encodings {other:?}", m.channel.topic),
+            };
             Msg {
                 topic: m.channel.topic.clone(),
                 log_time: m.log_time,
-                schema: String::from_utf8(schema.data.to_vec()).unwrap(),
-                body: serde_json::from_slice(&m.data).unwrap(),
+                schema_name: schema.name.clone(),
+                schema_encoding: schema.encoding.clone(),
+                schema: text,
+                body,
             }
         })
         .collect()
 }
 
-/// Validates every message against the schema of its channel; the Foxglove ones must be the
-/// vendored files.
+/// Validates every JSON message against the schema of its channel (the CDR ones were read
+/// from theirs); the Foxglove ones must be the vendored files, the state channels ROS 2's
+/// standard messages.
 fn validate_all(msgs: &[Msg]) {
     let mut validators = BTreeMap::new();
-    for m in msgs {
+    for m in msgs.iter().filter(|m| m.schema_encoding == "jsonschema") {
         let v = validators.entry(m.schema.clone()).or_insert_with(|| {
             jsonschema::validator_for(&serde_json::from_str(&m.schema).unwrap()).unwrap()
         });
@@ -65,11 +172,40 @@ fn validate_all(msgs: &[Msg]) {
         ("/tf", exercise::foxglove::FRAME_TRANSFORMS),
         ("/scene", exercise::foxglove::SCENE_UPDATE),
         ("/log", exercise::foxglove::LOG),
-        ("/handle/pose", exercise::foxglove::POSE_IN_FRAME),
     ];
     for (topic, text) in vendored {
         let m = msgs.iter().find(|m| m.topic == topic).unwrap();
         assert_eq!(m.schema, text, "{topic} embeds the vendored schema");
+    }
+    for (topic, name) in [
+        ("/handle/pose", "geometry_msgs/msg/PoseStamped"),
+        ("/patient/force", "geometry_msgs/msg/Vector3Stamped"),
+        ("/robot/force", "geometry_msgs/msg/Vector3Stamped"),
+        ("/exercise/state", "rehab_msgs/msg/ExerciseState"),
+    ] {
+        let m = msgs.iter().find(|m| m.topic == topic).unwrap();
+        assert_eq!(
+            (m.schema_name.as_str(), m.schema_encoding.as_str()),
+            (name, "ros2msg")
+        );
+        let stamp = &m.body["header"]["stamp"];
+        let stamp = if stamp.is_null() {
+            &m.body["stamp"]
+        } else {
+            stamp
+        };
+        let ns =
+            stamp["sec"].as_u64().unwrap() * 1_000_000_000 + stamp["nanosec"].as_u64().unwrap();
+        assert_eq!(ns, m.log_time, "{topic}: the stamp is the log time");
+    }
+    for m in msgs.iter().filter(|m| m.topic == "/exercise/state") {
+        let phase = m.body["phase"].as_str().unwrap();
+        assert!(
+            ["setup", "hold", "guided", "return", "done"].contains(&phase),
+            "{phase}"
+        );
+        assert!(["easy", "medium", "hard"].contains(&m.body["mode"].as_str().unwrap()));
+        assert!(m.body["repetition"].as_u64().unwrap() >= 1);
     }
 }
 
@@ -242,7 +378,7 @@ fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows
     let forces: BTreeMap<u64, Vector3<f64>> = msgs
         .iter()
         .filter(|m| m.topic == "/patient/force")
-        .map(|m| (m.log_time, vec3(&m.body)))
+        .map(|m| (m.log_time, vec3(&m.body["vector"])))
         .collect();
     let mut arrows = 0;
     for m in msgs.iter().filter(|m| m.topic == "/scene").skip(1) {

@@ -12,5 +12,3 @@ pub const SCENE_UPDATE: &str = include_str!("../schemas/foxglove/SceneUpdate.jso
 pub const LOG: &str = include_str!("../schemas/foxglove/Log.json");
 /// `foxglove.Grid`: a 2-D grid of values placed in 3-D (`/map`).
 pub const GRID: &str = include_str!("../schemas/foxglove/Grid.json");
-/// `foxglove.PoseInFrame`: a timestamped pose in a named frame (`/handle/pose`).
-pub const POSE_IN_FRAME: &str = include_str!("../schemas/foxglove/PoseInFrame.json");

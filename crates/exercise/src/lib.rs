@@ -7,7 +7,8 @@
 //!   wander, tremor. A model, not a person: see its documentation for what it leaves out.
 //! * [`session`] — phases, repetitions and the 500 Hz admittance plant, streaming [`Sample`]s
 //!   to a [`session::SampleSink`].
-//! * [`log`] — the MCAP writer (zstd chunks, JSON messages with JSON schemas) and the
+//! * [`log`] — the MCAP writer (zstd chunks; the state channels in ROS 2's CDR with `ros2msg`
+//!   schemas, the others JSON with JSON schemas) and the
 //!   [`log::read_session`] reader, which parses bytes it is given and does no I/O of its own.
 //! * [`report`] — per-repetition and per-mode metrics (Sensors 2023 Tables 2–4).
 //! * [`published`] — the study's published figures and a cohort's comparison, cell by cell.

@@ -1,15 +1,20 @@
-//! Session logs as MCAP: zstd-compressed chunks, JSON messages with JSON schemas, so that the
-//! file opens in Foxglove; and the reader that turns a log's bytes back into samples.
+//! Session logs as MCAP: zstd-compressed chunks, messages whose schemas travel with them, so
+//! that the file opens in Foxglove; and the reader that turns a log's bytes back into samples.
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/handle/pose` | `foxglove.PoseInFrame` | tip position and orientation (identity in simulations, the recorded TCP's in RTDE replays), frame `robot` |
-//! | `/patient/force` | `rehab.Vector3Stamped` | patient force on the handle (N) |
-//! | `/robot/force` | `rehab.Vector3Stamped` | robot force on the handle (N) |
-//! | `/exercise/state` | `rehab.ExerciseState` | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
-//! | `/exercise/events` | `rehab.ExerciseEvent` | phase transitions |
-//! | `/exercise/config` | `rehab.ExerciseConfig` | the configuration, subject and seed, once at the start |
-//! | `/robot/state` | `rehab.RecordedRobot` | RTDE replays only: the tool wrench (`force`, `torque`) and, where recorded, `joint_positions`, `joint_velocities`, `joint_currents`, `joint_torques` |
+//! | `/handle/pose` | `geometry_msgs/msg/PoseStamped` (CDR) | tip position and orientation (identity in simulations, the recorded TCP's in RTDE replays), frame `robot` |
+//! | `/patient/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | patient force on the handle (N), frame `robot` |
+//! | `/robot/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | robot force on the handle (N), frame `robot` |
+//! | `/exercise/state` | `rehab_msgs/msg/ExerciseState` (CDR) | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
+//! | `/exercise/events` | `rehab.ExerciseEvent` (JSON) | phase transitions |
+//! | `/exercise/config` | `rehab.ExerciseConfig` (JSON) | the configuration, subject and seed, once at the start |
+//! | `/robot/state` | `rehab.RecordedRobot` (JSON) | RTDE replays only: the tool wrench (`force`, `torque`) and, where recorded, `joint_positions`, `joint_velocities`, `joint_currents`, `joint_torques` |
+//!
+//! The four channels written at every control step are in ROS 2's encoding — CDR messages
+//! with `ros2msg` schemas ([`ros2`]) — the others JSON with JSON schemas; Foxglove reads both.
+//! [`read_session`] also reads the logs of earlier versions, whose state channels were JSON
+//! (`foxglove.PoseInFrame`, `rehab.Vector3Stamped`, `rehab.ExerciseState`).
 //!
 //! `dist_m` (the tip's distance from `r`) and `d_m` (from `P_f` to its projection on `r`) hold
 //! the geometry in every phase; `k_n_per_m`, `f_parallel_n` and `f_perp_n` are the force law's
@@ -19,16 +24,20 @@
 //!
 //! Every message is stamped with the session's clock: simulation time from the log's start
 //! ([`LogOptions::start_time_ns`], nanoseconds since the Unix epoch; 0 = 1970 unless a start
-//! is given) — log and publish time, and the `timestamp` field. The writer never reads the
+//! is given) — log and publish time, and the message's own stamp (`header.stamp` or `stamp`
+//! in CDR, `timestamp` in JSON; ROS 2's `int32` seconds end on 2038-01-19, a later message is
+//! an error). The writer never reads the
 //! wall clock, so the same session and start give the same bytes; [`read_session`] gives
 //! times from the start (the configuration message's time).
 //!
 //! Other channels (the 3-D scene of [`crate::scene`]) are added with
 //! [`McapSink::add_channel`] and written with [`McapSink::write`].
 //!
-//! The `rehab.*` schemas list their required fields and allowed values ([`SCHEMAS`]).
+//! The `rehab.*` JSON schemas list their required fields and allowed values, the `ros2msg`
+//! schemas their fields' types and meaning ([`SESSION_CHANNELS`]).
 
 mod output;
+pub mod ros2;
 
 use crate::json_write as jw;
 use crate::session::{Sample, SampleSink};
@@ -53,22 +62,6 @@ pub const TOPIC_EVENTS: &str = "/exercise/events";
 /// Topic of the configuration.
 pub const TOPIC_CONFIG: &str = "/exercise/config";
 
-const POSE_SCHEMA: &str = crate::foxglove::POSE_IN_FRAME;
-const VECTOR_SCHEMA: &str = concat!(
-    r#"{"title":"rehab.Vector3Stamped","description":"A force on the handle (N) in the robot frame","type":"object","properties":{"timestamp":"#,
-    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","frame_id":{"type":"string","description":"always robot: the robot base frame"},"x":{"type":"number","description":"N"},"y":{"type":"number","description":"N"},"z":{"type":"number","description":"N"}},"required":["timestamp","frame_id","x","y","z"]}"#
-);
-const STATE_SCHEMA: &str = concat!(
-    r#"{"title":"rehab.ExerciseState","description":"The exercise's state at one control step","type":"object","properties":{"timestamp":"#,
-    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","phase":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"setup: before the first repetition, the robot holds the handle at P_i while the subject rests, then pushes as hard as possible; hold: the robot holds the handle at P_i until the patient pushes harder than the threshold; guided: the patient moves it under the force law; return: the robot brings it back to P_i; done: the last sample"},"#,
-    r#""repetition":{"type":"integer","minimum":1,"description":"1-based repetition"},"mode":{"type":"string","enum":["easy","medium","hard"],"description":"easy: the robot helps along r; medium: free along r; hard: it resists"},"#,
-    r#""dist_m":{"type":"number","minimum":0,"description":"distance of the handle from the line r (m), in every phase"},"d_m":{"type":"number","minimum":0,"description":"distance from P_f to the handle's projection on r (m), in every phase"},"#,
-    r#""k_n_per_m":{"type":"number","minimum":0,"description":"the cone's stiffness (N/m); 0 outside the guided phase"},"f_parallel_n":{"type":"number","description":"robot force along r after saturation (N, + towards P_f); 0 outside the guided phase"},"#,
-    r#""f_perp_n":{"type":"number","minimum":0,"description":"magnitude of the robot force towards r (N); 0 outside the guided phase"},"saturated":{"type":"boolean","description":"whether the robot's total force was capped at the saturation"}},"#,
-    r#""required":["timestamp","phase","repetition","mode","dist_m","d_m","k_n_per_m","f_parallel_n","f_perp_n","saturated"]}"#
-);
 const EVENT_SCHEMA: &str = concat!(
     r#"{"title":"rehab.ExerciseEvent","description":"A phase transition","type":"object","properties":{"timestamp":"#,
     r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
@@ -80,16 +73,86 @@ const CONFIG_SCHEMA: &str = concat!(
     r#","config":{"type":"object","description":"the exercise configuration (data/exercise/README.md: every field, SI units)"},"subject":{"type":"object","description":"the simulated subject's parameters, or the recording's threshold"},"seed":{"type":"integer","minimum":0,"description":"the simulation's random seed (0 for a recording)"}},"required":["timestamp","config","subject","seed"]}"#
 );
 
-/// The schemas of the session channels, `(topic, schema name, JSON schema)`: Foxglove's own
-/// `PoseInFrame` (vendored, MIT, [`crate::foxglove`]) and the project's `rehab.*`, which list
-/// their required fields and allowed values.
-pub const SCHEMAS: [(&str, &str, &str); 6] = [
-    (TOPIC_POSE, "foxglove.PoseInFrame", POSE_SCHEMA),
-    (TOPIC_PATIENT_FORCE, "rehab.Vector3Stamped", VECTOR_SCHEMA),
-    (TOPIC_ROBOT_FORCE, "rehab.Vector3Stamped", VECTOR_SCHEMA),
-    (TOPIC_STATE, "rehab.ExerciseState", STATE_SCHEMA),
-    (TOPIC_EVENTS, "rehab.ExerciseEvent", EVENT_SCHEMA),
-    (TOPIC_CONFIG, "rehab.ExerciseConfig", CONFIG_SCHEMA),
+/// A session channel: its topic and the schema its messages follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SessionChannel {
+    /// The topic.
+    pub topic: &'static str,
+    /// The schema's name (`geometry_msgs/msg/PoseStamped`, `rehab.ExerciseEvent`, …).
+    pub schema_name: &'static str,
+    /// `ros2msg` (the messages are CDR) or `jsonschema` (the messages are JSON).
+    pub schema_encoding: &'static str,
+    /// The schema's text, embedded in the log.
+    pub schema: &'static str,
+}
+
+impl SessionChannel {
+    /// The MCAP message encoding that goes with the schema encoding: `cdr` or `json`.
+    pub fn message_encoding(&self) -> &'static str {
+        message_encoding(self.schema_encoding)
+    }
+}
+
+/// `cdr` for a `ros2msg` schema, `json` for any other.
+fn message_encoding(schema_encoding: &str) -> &'static str {
+    if schema_encoding == ros2::SCHEMA_ENCODING {
+        ros2::MESSAGE_ENCODING
+    } else {
+        "json"
+    }
+}
+
+const fn ros2_channel(
+    topic: &'static str,
+    name: &'static str,
+    schema: &'static str,
+) -> SessionChannel {
+    SessionChannel {
+        topic,
+        schema_name: name,
+        schema_encoding: ros2::SCHEMA_ENCODING,
+        schema,
+    }
+}
+
+const fn json_channel(
+    topic: &'static str,
+    name: &'static str,
+    schema: &'static str,
+) -> SessionChannel {
+    SessionChannel {
+        topic,
+        schema_name: name,
+        schema_encoding: "jsonschema",
+        schema,
+    }
+}
+
+/// The session channels, in the order the sink adds them: the four written at every control
+/// step in ROS 2's CDR ([`ros2`]), the events and the configuration in JSON.
+pub const SESSION_CHANNELS: [SessionChannel; 6] = [
+    ros2_channel(
+        TOPIC_POSE,
+        "geometry_msgs/msg/PoseStamped",
+        ros2::POSE_STAMPED,
+    ),
+    ros2_channel(
+        TOPIC_PATIENT_FORCE,
+        "geometry_msgs/msg/Vector3Stamped",
+        ros2::VECTOR3_STAMPED,
+    ),
+    ros2_channel(
+        TOPIC_ROBOT_FORCE,
+        "geometry_msgs/msg/Vector3Stamped",
+        ros2::VECTOR3_STAMPED,
+    ),
+    ros2_channel(
+        TOPIC_STATE,
+        "rehab_msgs/msg/ExerciseState",
+        ros2::EXERCISE_STATE,
+    ),
+    json_channel(TOPIC_EVENTS, "rehab.ExerciseEvent", EVENT_SCHEMA),
+    json_channel(TOPIC_CONFIG, "rehab.ExerciseConfig", CONFIG_SCHEMA),
 ];
 
 /// Topic of a replayed recording's robot state ([`crate::rtde::RecordedRobot`]).
@@ -128,9 +191,9 @@ pub struct LogOptions {
 /// How the log's chunks are compressed (either opens in Foxglove and every MCAP reader).
 ///
 /// Measured (`cargo bench -p exercise`, one core, state channels at 500 Hz): zstd level 1
-/// 358 k simulation steps/s, uncompressed 610 k; a 3-repetition session's file is about 4.4×
-/// larger uncompressed. LZ4 (mcap's other codec) wrote 375 k steps/s, too little gain for a
-/// third codec.
+/// 589 k simulation steps/s, uncompressed 1.22 M; a 3-repetition session's file is 2.7×
+/// larger uncompressed (4.89 against 1.80 MB). LZ4 (mcap's other codec) wrote 375 k steps/s
+/// against zstd's 358 k when the state channels were JSON, too little gain for a third codec.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LogCompression {
     /// zstd at [`LogOptions::zstd_level`] (the default: the smaller files).
@@ -178,9 +241,9 @@ impl LogOptions {
         Ok(self)
     }
 
-    /// zstd compression level, 1–[`MAX_ZSTD_LEVEL`] (default 1: on session logs, whose
-    /// chunks are small, level 1 writes 1.8× faster than level 3 and its files are 6 % smaller
-    /// — 1.54 vs 1.64 MB for three repetitions with the 3-D scene).
+    /// zstd compression level, 1–[`MAX_ZSTD_LEVEL`] (default 1: on session logs level 1 writes
+    /// 1.15× faster than level 3 and its files are no larger — 1.80 against 1.82 MB for three
+    /// repetitions without the 3-D scene).
     pub fn zstd_level(mut self, level: u32) -> Result<Self> {
         if !(1..=MAX_ZSTD_LEVEL).contains(&level) {
             return Err(Error::InvalidConfig {
@@ -193,7 +256,7 @@ impl LogOptions {
     }
 
     /// How the chunks are compressed (default zstd; [`LogCompression::None`] writes about
-    /// 1.7× faster and 4.4× larger).
+    /// 2× faster and 2.7× larger).
     pub fn compression(mut self, compression: LogCompression) -> Self {
         self.compression = compression;
         self
@@ -245,9 +308,10 @@ impl<W: Write + Seek> McapSink<W> {
     /// Starts a log on `w` whose compression and writing run on a thread of their own, while
     /// the caller simulates and formats the next messages, on a second core; the same bytes.
     /// Measured (`cargo bench -p exercise`, zstd, state channels at 500 Hz, 2 vCPUs):
-    /// 404–436 k simulation steps/s against 359–370 k with [`McapSink::new`] in the same runs —
-    /// the compression is three quarters of the work, so the thread can take at most that much
-    /// off the caller. Errors of the writer thread come back at the sink's next call or at
+    /// 539–631 k simulation steps/s against 587–589 k with [`McapSink::new`] in the same runs.
+    /// With the state channels in CDR the compression is no longer most of a logged step, and
+    /// the hand-off between the threads costs about what the second core saves (when they were
+    /// JSON: 404–436 k against 359–370 k). Errors of the writer thread come back at the sink's next call or at
     /// [`McapSink::finish`].
     ///
     /// # Examples
@@ -292,8 +356,10 @@ impl<W: Write + Seek> McapSink<W> {
             buf: Vec::with_capacity(512),
             recorded: None,
         };
-        for (i, (topic, name, schema)) in SCHEMAS.iter().enumerate() {
-            sink.channels[i] = sink.add_channel(topic, name, schema)?.0;
+        for (i, c) in SESSION_CHANNELS.iter().enumerate() {
+            sink.channels[i] = sink
+                .add_typed_channel(c.topic, c.schema_name, c.schema_encoding, c.schema)?
+                .0;
         }
         Ok(sink)
     }
@@ -306,17 +372,33 @@ impl<W: Write + Seek> McapSink<W> {
         schema_name: &str,
         schema: &str,
     ) -> Result<ChannelId> {
+        self.add_typed_channel(topic, schema_name, "jsonschema", schema)
+    }
+
+    /// Adds a channel whose schema is in `schema_encoding` (`jsonschema`: JSON messages,
+    /// `ros2msg`: CDR messages).
+    fn add_typed_channel(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        schema_encoding: &'static str,
+        schema: &str,
+    ) -> Result<ChannelId> {
         let sid = match self.schema_ids.get(schema_name) {
             Some(id) => *id,
             None => {
                 let id = self
                     .writer
-                    .add_schema(schema_name, "jsonschema", schema.as_bytes())?;
+                    .add_schema(schema_name, schema_encoding, schema.as_bytes())?;
                 self.schema_ids.insert(schema_name.to_string(), id);
                 id
             }
         };
-        Ok(ChannelId(self.writer.add_json_channel(sid, topic)?))
+        Ok(ChannelId(self.writer.add_channel(
+            sid,
+            topic,
+            message_encoding(schema_encoding),
+        )?))
     }
 
     /// Writes one JSON message on a channel of [`add_channel`](Self::add_channel) at session
@@ -336,7 +418,7 @@ impl<W: Write + Seek> McapSink<W> {
         self.writer.finish()
     }
 
-    /// Writes the message in `self.buf` on session channel `channel` (an index of [`SCHEMAS`]).
+    /// Writes the message in `self.buf` on session channel `channel` (an index of [`SESSION_CHANNELS`]).
     fn put(&mut self, channel: usize, t: f64) -> Result<()> {
         self.put_buf(self.channels[channel], t)
     }
@@ -372,19 +454,6 @@ pub fn write_timestamp(buf: &mut Vec<u8>, ns: u64) {
     jw::uint(buf, ns / 1_000_000_000);
     buf.extend_from_slice(br#","nsec":"#);
     jw::uint(buf, ns % 1_000_000_000);
-    buf.push(b'}');
-}
-
-fn vector(buf: &mut Vec<u8>, ns: u64, v: &Vector3) {
-    buf.clear();
-    buf.push(b'{');
-    write_timestamp(buf, ns);
-    buf.extend_from_slice(br#","frame_id":"robot","x":"#);
-    jw::num(buf, v.x);
-    buf.extend_from_slice(br#","y":"#);
-    jw::num(buf, v.y);
-    buf.extend_from_slice(br#","z":"#);
-    jw::num(buf, v.z);
     buf.push(b'}');
 }
 
@@ -429,49 +498,45 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
         if !log {
             return Ok(());
         }
-        let ns = self.stamp_ns(s.t);
-        let b = &mut self.buf;
-        b.clear();
-        b.push(b'{');
-        write_timestamp(b, ns);
-        let p = s.position;
-        let o = s.orientation.quaternion();
-        b.extend_from_slice(br#","frame_id":"robot","pose":{"position":"#);
-        jw::xyz(b, p.x, p.y, p.z);
-        b.extend_from_slice(br#","orientation":"#);
-        jw::xyzw(b, o.i, o.j, o.k, o.w);
-        b.extend_from_slice(b"}}");
+        let stamp = ros2::Time::from_ns(self.stamp_ns(s.t))?;
+        let header = |frame_id| ros2::Header { stamp, frame_id };
+        let (p, o) = (s.position, s.orientation.quaternion());
+        let pose = ros2::PoseStamped {
+            header: header("robot"),
+            pose: ros2::Pose {
+                position: ros2::Xyz::from(&p),
+                orientation: ros2::Quaternion {
+                    x: o.i,
+                    y: o.j,
+                    z: o.k,
+                    w: o.w,
+                },
+            },
+        };
+        ros2::encode(&mut self.buf, &pose)?;
         self.put(0, s.t)?;
-        vector(&mut self.buf, ns, &s.f_patient);
-        self.put(1, s.t)?;
-        vector(&mut self.buf, ns, &s.f_robot);
-        self.put(2, s.t)?;
-        let b = &mut self.buf;
-        b.clear();
-        b.push(b'{');
-        write_timestamp(b, ns);
-        let l = &s.law;
-        b.extend_from_slice(br#","phase":""#);
-        b.extend_from_slice(s.phase.as_str().as_bytes());
-        b.extend_from_slice(br#"","repetition":"#);
-        jw::uint(b, u64::from(s.repetition));
-        b.extend_from_slice(br#","mode":""#);
-        b.extend_from_slice(self.mode.as_bytes());
-        for (key, v) in [
-            (&br#"","dist_m":"#[..], l.dist),
-            (br#","d_m":"#, l.d),
-            (br#","k_n_per_m":"#, l.k),
-            (br#","f_parallel_n":"#, l.f_parallel),
-            (br#","f_perp_n":"#, l.f_perp),
-        ] {
-            b.extend_from_slice(key);
-            jw::num(b, v);
+        for (channel, force) in [(1, &s.f_patient), (2, &s.f_robot)] {
+            let message = ros2::Vector3Stamped {
+                header: header("robot"),
+                vector: ros2::Xyz::from(force),
+            };
+            ros2::encode(&mut self.buf, &message)?;
+            self.put(channel, s.t)?;
         }
-        b.extend_from_slice(if l.saturated {
-            br#","saturated":true}"#
-        } else {
-            br#","saturated":false}"#
-        });
+        let l = &s.law;
+        let state = ros2::ExerciseState {
+            stamp,
+            phase: s.phase.as_str(),
+            repetition: s.repetition,
+            mode: self.mode,
+            dist_m: l.dist,
+            d_m: l.d,
+            k_n_per_m: l.k,
+            f_parallel_n: l.f_parallel,
+            f_perp_n: l.f_perp,
+            saturated: l.saturated,
+        };
+        ros2::encode(&mut self.buf, &state)?;
         self.put(3, s.t)
     }
 
@@ -590,28 +655,10 @@ pub struct SessionLog {
     pub messages: usize,
 }
 
-#[derive(Deserialize)]
-struct PosePosition {
-    x: f64,
-    y: f64,
-    z: f64,
-}
-
-#[derive(Deserialize)]
-struct PoseBody {
-    position: PosePosition,
-}
-
+/// The position of a JSON `foxglove.PoseInFrame` (the pose channel of earlier versions).
 #[derive(Deserialize)]
 struct PoseMsg {
-    pose: PoseBody,
-}
-
-#[derive(Deserialize)]
-struct VectorMsg {
-    x: f64,
-    y: f64,
-    z: f64,
+    pose: ros2::Pose,
 }
 
 #[derive(Deserialize)]
@@ -624,6 +671,11 @@ struct StateMsg<'a> {
 #[derive(Deserialize)]
 struct ConfigMsg {
     config: ExerciseConfig,
+}
+
+/// A JSON message, with the reason as text when it does not parse.
+fn json<'a, T: Deserialize<'a>>(data: &'a [u8]) -> std::result::Result<T, String> {
+    serde_json::from_slice(data).map_err(|e| e.to_string())
 }
 
 #[derive(Default)]
@@ -661,7 +713,8 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
             .with_validate_data_section_crc(true)
             .with_validate_summary_section_crc(true),
     );
-    let mut topics: BTreeMap<u16, String> = BTreeMap::new();
+    // Each channel's topic and whether its messages are CDR (else JSON).
+    let mut topics: BTreeMap<u16, (String, bool)> = BTreeMap::new();
     let mut config = None;
     let mut origin_ns = 0u64;
     let mut by_time: BTreeMap<u64, Partial> = BTreeMap::new();
@@ -684,14 +737,24 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
             .map_err(|e| bad(format!("corrupt MCAP record: {e}")))?;
         let (header, data) = match record {
             mcap::records::Record::Channel(c) => {
-                topics.insert(c.id, c.topic);
+                let cdr = match c.message_encoding.as_str() {
+                    ros2::MESSAGE_ENCODING => true,
+                    "json" => false,
+                    other => {
+                        return Err(bad(format!(
+                            "channel {} ({}) has message encoding '{other}'; the reader knows cdr and json",
+                            c.id, c.topic
+                        )))
+                    }
+                };
+                topics.insert(c.id, (c.topic, cdr));
                 continue;
             }
             mcap::records::Record::Message { header, data } => (header, data),
             _ => continue,
         };
         messages += 1;
-        let topic = topics.get(&header.channel_id).ok_or_else(|| {
+        let (topic, cdr) = topics.get(&header.channel_id).ok_or_else(|| {
             bad(format!(
                 "message on unknown channel {} at {} ns",
                 header.channel_id, header.log_time
@@ -699,43 +762,56 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
         })?;
         let data: &[u8] = &data;
         let log_time = header.log_time;
-        let parse_err =
-            |e: serde_json::Error| bad(format!("message on {topic} at {log_time} ns: {e}"));
+        let at = |reason: String| bad(format!("message on {topic} at {log_time} ns: {reason}"));
         match topic.as_str() {
             TOPIC_CONFIG => {
                 origin_ns = log_time;
-                config = Some(
-                    serde_json::from_slice::<ConfigMsg>(data)
-                        .map_err(parse_err)?
-                        .config,
-                );
+                if *cdr {
+                    return Err(at("the configuration is JSON, its channel says cdr".into()));
+                }
+                config = Some(json::<ConfigMsg>(data).map_err(at)?.config);
             }
             TOPIC_POSE => {
-                let p: PoseMsg = serde_json::from_slice(data).map_err(parse_err)?;
-                by_time.entry(log_time).or_default().position = Some(Vector3::new(
-                    p.pose.position.x,
-                    p.pose.position.y,
-                    p.pose.position.z,
-                ));
+                let p = if *cdr {
+                    let m: ros2::PoseStamped<ros2::SkippedString> =
+                        ros2::decode(data).map_err(at)?;
+                    m.pose.position
+                } else {
+                    json::<PoseMsg>(data).map_err(at)?.pose.position
+                };
+                by_time.entry(log_time).or_default().position = Some(Vector3::new(p.x, p.y, p.z));
                 seen[0] = true;
             }
             TOPIC_PATIENT_FORCE | TOPIC_ROBOT_FORCE => {
-                let v: VectorMsg = serde_json::from_slice(data).map_err(parse_err)?;
+                let v = if *cdr {
+                    let m: ros2::Vector3Stamped<ros2::SkippedString> =
+                        ros2::decode(data).map_err(at)?;
+                    m.vector
+                } else {
+                    json::<ros2::Xyz>(data).map_err(at)?
+                };
+                let v = Vector3::new(v.x, v.y, v.z);
                 let e = by_time.entry(log_time).or_default();
                 if topic == TOPIC_PATIENT_FORCE {
-                    e.f_patient = Some(Vector3::new(v.x, v.y, v.z));
+                    e.f_patient = Some(v);
                     seen[1] = true;
                 } else {
-                    e.f_robot = Some(Vector3::new(v.x, v.y, v.z));
+                    e.f_robot = Some(v);
                     seen[2] = true;
                 }
             }
             TOPIC_STATE => {
-                let s: StateMsg<'_> = serde_json::from_slice(data).map_err(parse_err)?;
-                let phase = Phase::parse(s.phase)
-                    .ok_or_else(|| bad(format!("unknown phase '{}'", s.phase)))?;
-                by_time.entry(log_time).or_default().state =
-                    Some((phase, s.repetition, s.saturated));
+                let state = if *cdr {
+                    let m: ros2::ExerciseState<ros2::SkippedString, ros2::PhaseName> =
+                        ros2::decode(data).map_err(at)?;
+                    (m.phase.0, m.repetition, m.saturated)
+                } else {
+                    let m: StateMsg<'_> = json(data).map_err(at)?;
+                    let phase = Phase::parse(m.phase)
+                        .ok_or_else(|| bad(format!("unknown phase '{}'", m.phase)))?;
+                    (phase, m.repetition, m.saturated)
+                };
+                by_time.entry(log_time).or_default().state = Some(state);
                 seen[3] = true;
             }
             _ => {}

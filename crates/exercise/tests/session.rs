@@ -438,7 +438,8 @@ fn uncompressed_logs_read_back_like_compressed_ones() {
         sink.finish().unwrap().into_inner()
     };
     let (z, n) = (write(LogCompression::Zstd), write(LogCompression::None));
-    assert!(n.len() > 3 * z.len(), "{} vs {} bytes", n.len(), z.len());
+    // 2.7× measured (the CDR state channels compress less than JSON did, 4.4×).
+    assert!(n.len() > 2 * z.len(), "{} vs {} bytes", n.len(), z.len());
     let (a, b) = (
         read_session(&z, "z").unwrap(),
         read_session(&n, "n").unwrap(),

@@ -55,8 +55,8 @@ pub(crate) struct SimulateArgs {
     /// The MCAP file to write (a folder with --cohort).
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// Chunk compression of the logs: zstd (default, small files) or none (about 1.7× faster
-    /// to write, 4.4× larger).
+    /// Chunk compression of the logs: zstd (default, small files) or none (about 2× faster
+    /// to write, 2.7× larger).
     #[arg(long, value_name = "zstd|none", value_parser = log_compression, default_value = "zstd")]
     log_compression: exercise::log::LogCompression,
     /// Print JSON instead of a table.

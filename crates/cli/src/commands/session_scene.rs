@@ -28,8 +28,9 @@ pub(crate) struct SessionSceneArgs {
     /// Leave the 3-D channels (/tf, /scene, /log, /robot/joints) out.
     #[arg(long, conflicts_with_all = ["robot", "base", "scenario", "scene_every"])]
     no_scene: bool,
-    /// Log time of the session's start, seconds since the Unix epoch (default: now; for an
-    /// import, the file's modification time minus the recording's length).
+    /// Log time of the session's start, seconds since the Unix epoch, at most 2147483647
+    /// (2038-01-19, the last second of ROS 2's time stamps) (default: now; for an import, the
+    /// file's modification time minus the recording's length).
     #[arg(long, value_name = "SECONDS")]
     start_time: Option<u64>,
 }
@@ -38,9 +39,11 @@ impl SessionSceneArgs {
     /// The log's start (ns since the Unix epoch): `--start-time`, else `default_ns`.
     pub(crate) fn start_ns(&self, default_ns: impl FnOnce() -> CliResult<u64>) -> CliResult<u64> {
         match self.start_time {
-            Some(s) => s
-                .checked_mul(1_000_000_000)
-                .ok_or_else(|| CliError::input(format!("--start-time: {s} is too far away"))),
+            Some(s) if s > i32::MAX as u64 => Err(CliError::input(format!(
+                "--start-time: {s} is past 2147483647 (2038-01-19T03:14:07Z), the last second \
+                 a ROS 2 time stamp holds"
+            ))),
+            Some(s) => Ok(s * 1_000_000_000),
             None => default_ns(),
         }
     }

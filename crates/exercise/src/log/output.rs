@@ -47,6 +47,7 @@ enum Command {
     Channel {
         schema_id: u16,
         topic: String,
+        message_encoding: &'static str,
         reply: Sender<mcap::McapResult<u16>>,
     },
     Finish,
@@ -95,13 +96,20 @@ impl<W: Write + Seek> Output<W> {
         }
     }
 
-    /// `mcap::Writer::add_channel` for a JSON channel without metadata.
-    pub(super) fn add_json_channel(&mut self, schema_id: u16, topic: &str) -> Result<u16> {
+    /// `mcap::Writer::add_channel` for a channel without metadata whose messages are in
+    /// `message_encoding` (`json` or `cdr`).
+    pub(super) fn add_channel(
+        &mut self,
+        schema_id: u16,
+        topic: &str,
+        message_encoding: &'static str,
+    ) -> Result<u16> {
         match self {
-            Output::Direct(w) => Ok(json_channel(w, schema_id, topic)?),
+            Output::Direct(w) => Ok(channel(w, schema_id, topic, message_encoding)?),
             Output::Thread(t) => t.ask(|reply| Command::Channel {
                 schema_id,
                 topic: topic.to_string(),
+                message_encoding,
                 reply,
             }),
         }
@@ -195,13 +203,14 @@ fn writer_error(what: &str) -> mcap::McapError {
     mcap::McapError::Io(std::io::Error::other(what))
 }
 
-/// A JSON channel without metadata on `writer`.
-fn json_channel<W: Write + Seek>(
+/// A channel without metadata on `writer`.
+fn channel<W: Write + Seek>(
     writer: &mut mcap::Writer<W>,
     schema_id: u16,
     topic: &str,
+    message_encoding: &str,
 ) -> mcap::McapResult<u16> {
-    writer.add_channel(schema_id, topic, "json", &BTreeMap::new())
+    writer.add_channel(schema_id, topic, message_encoding, &BTreeMap::new())
 }
 
 /// Sends the id (or its error) back to the caller; a failure also stops the thread, saying
@@ -251,9 +260,10 @@ fn run<W: Write + Seek>(
             Command::Channel {
                 schema_id,
                 topic,
+                message_encoding,
                 reply,
             } => answer(
-                json_channel(&mut writer, schema_id, &topic),
+                channel(&mut writer, schema_id, &topic, message_encoding),
                 &reply,
                 "a channel could not be added",
             )?,
