@@ -623,16 +623,15 @@ impl Station {
                 )
                 .collect::<Result<_>>()?
         } else {
-            // One Jacobian buffer for the 18 poses.
+            // One Jacobian buffer for the 18 poses, and the scores' room made at once (a
+            // collect through `Result` would grow it by copying).
             let mut jac = Matrix6xX::zeros(self.robot.dof());
-            self.poses
-                .iter()
-                .enumerate()
-                .map(|(k, hp)| {
-                    let geometry = self.pose_geometry(&at, k);
-                    self.pose_score(hp, &shift, geometry, label, exact, &mut jac)
-                })
-                .collect::<Result<_>>()?
+            let mut poses = Vec::with_capacity(self.poses.len());
+            for (k, hp) in self.poses.iter().enumerate() {
+                let geometry = self.pose_geometry(&at, k);
+                poses.push(self.pose_score(hp, &shift, geometry, label, exact, &mut jac)?);
+            }
+            poses
         };
         let sum_v: f64 = poses.iter().map(|p| p.velocity).sum();
         let sum_f: f64 = poses.iter().map(|p| p.force).sum();
