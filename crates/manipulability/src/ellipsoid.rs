@@ -172,17 +172,39 @@ fn sorted_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {
     closed_form_eigen(m).unwrap_or_else(|| iterative_eigen(m))
 }
 
+/// The six distinct entries of a symmetric 3 × 3 matrix, `[m00, m11, m22, m01, m02, m12]`.
+type Symmetric = [f64; 6];
+
+/// `m`'s upper triangle (`m` symmetric, as a Gram matrix is to the bit: `xᵢxⱼ = xⱼxᵢ`).
+fn upper(m: &Matrix3) -> Symmetric {
+    [
+        m[(0, 0)],
+        m[(1, 1)],
+        m[(2, 2)],
+        m[(0, 1)],
+        m[(0, 2)],
+        m[(1, 2)],
+    ]
+}
+
+/// The closed form on the six entries; the formulas (and their operand order) of nalgebra's
+/// `determinant`, `cross` and `norm_squared`, written out for the symmetric case so that no
+/// 3 × 3 matrix is built for `M − λI`.
 fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
-    let p1 = m[(0, 1)].powi(2) + m[(0, 2)].powi(2) + m[(1, 2)].powi(2);
-    let q = m.trace() / 3.0;
-    let p2 = (m[(0, 0)] - q).powi(2) + (m[(1, 1)] - q).powi(2) + (m[(2, 2)] - q).powi(2) + 2.0 * p1;
+    let u = upper(m);
+    let [a, b, c, d, e, f] = u;
+    let p1 = d.powi(2) + e.powi(2) + f.powi(2);
+    let q = (a + b + c) / 3.0;
+    let (a0, b0, c0) = (a - q, b - q, c - q);
+    let p2 = a0.powi(2) + b0.powi(2) + c0.powi(2) + 2.0 * p1;
     let p = (p2 / 6.0).sqrt();
-    let scale = m.amax();
+    let scale = u.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     if !p.is_finite() || p <= 1e-9 * scale {
         return None; // (nearly) a multiple of the identity
     }
-    // r = det((M − qI)/p)/2, without dividing the nine entries.
-    let r = ((m - Matrix3::identity() * q).determinant() / (2.0 * p * p * p)).clamp(-1.0, 1.0);
+    // r = det((M − qI)/p)/2, without dividing the six entries.
+    let det = a0 * (b0 * c0 - f * f) - d * (d * c0 - e * f) + e * (d * f - e * b0);
+    let r = (det / (2.0 * p * p * p)).clamp(-1.0, 1.0);
     let phi = r.acos() / 3.0;
     // cos(φ + 2π/3) = −(cos φ + √3·sin φ)/2: one sine-cosine pair for both roots.
     let (sin_phi, cos_phi) = libm::sincos(phi);
@@ -196,8 +218,8 @@ fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
     // The eigenvector of the better isolated extreme eigenvalue first, then the middle one
     // orthogonalised against it; the third completes the right-handed frame.
     let (first, first_idx) = if l1 - l2 >= l2 - l3 { (l1, 0) } else { (l3, 2) };
-    let v_first = null_vector(m, first)?;
-    let mut v2 = null_vector(m, l2)?;
+    let v_first = null_vector(&u, first)?;
+    let mut v2 = null_vector(&u, l2)?;
     v2 -= v_first * v2.dot(&v_first);
     let n2 = v2.norm();
     if n2 < 1e-6 {
@@ -213,13 +235,14 @@ fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
     Some(([l1, l2, l3], vectors))
 }
 
-/// A unit vector spanning the null space of `M − λI` (assumed one-dimensional).
-fn null_vector(m: &Matrix3, lambda: f64) -> Option<Vector3> {
-    let a = m - Matrix3::identity() * lambda;
-    let (r0, r1, r2): (Vector3, Vector3, Vector3) = (
-        a.row(0).transpose(),
-        a.row(1).transpose(),
-        a.row(2).transpose(),
+/// A unit vector spanning the null space of `M − λI` (assumed one-dimensional), `M` given by
+/// its upper triangle: the longest cross product of two of the rows.
+fn null_vector(m: &Symmetric, lambda: f64) -> Option<Vector3> {
+    let [a, b, c, d, e, f] = *m;
+    let (r0, r1, r2) = (
+        Vector3::new(a - lambda, d, e),
+        Vector3::new(d, b - lambda, f),
+        Vector3::new(e, f, c - lambda),
     );
     let (c01, c02, c12) = (r0.cross(&r1), r0.cross(&r2), r1.cross(&r2));
     let (n01, n02, n12) = (c01.norm_squared(), c02.norm_squared(), c12.norm_squared());
@@ -259,14 +282,20 @@ fn iterative_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {
     (values, vectors)
 }
 
-/// `Jp·Jpᵀ` without allocating.
+/// `Jp·Jpᵀ` without allocating: the six distinct sums of `xᵢxⱼ` over the columns (in column
+/// order, as `Σ c·cᵀ` adds them), mirrored.
 pub(crate) fn gram<S: RawStorage<f64, U3, Dyn>>(jp: &Matrix<f64, U3, Dyn, S>) -> Matrix3 {
-    let mut m = Matrix3::zeros();
-    for k in 0..jp.ncols() {
-        let c = Vector3::new(jp[(0, k)], jp[(1, k)], jp[(2, k)]);
-        m += c * c.transpose();
+    let [mut xx, mut yy, mut zz, mut xy, mut xz, mut yz] = [0.0; 6];
+    for c in jp.column_iter() {
+        let (x, y, z) = (c[0], c[1], c[2]);
+        xx += x * x;
+        yy += y * y;
+        zz += z * z;
+        xy += x * y;
+        xz += x * z;
+        yz += y * z;
     }
-    m
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
 #[cfg(test)]
