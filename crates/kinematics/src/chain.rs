@@ -77,19 +77,49 @@ fn steps_of(joints: &[Joint]) -> Vec<(OriginStep, Motion)> {
 /// DH origin: `Rx(α)` with its translation) costs 12 flops for the rotation instead of a full
 /// 3 × 3 product, a quarter turn about x (α = ±90°, the most common DH twist) or no rotation
 /// (α = 0) none; any other origin takes the general product. Derived from the joints, never
-/// set on its own.
+/// set on its own. Its translation goes through a [`Shift`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum OriginStep {
     /// The origin's rotation is the identity: only its translation moves the frame.
-    Translate,
+    Translate { shift: Shift },
     /// The origin's rotation is `Rx(±90°)`, `s` = ±1 (`cos α` below 10⁻¹⁵: the rounding of
     /// cos(π/2) in floating point, 6·10⁻¹⁷, is taken as the exact zero it stands for).
-    QuarterX { s: f64 },
+    QuarterX { s: f64, shift: Shift },
     /// The origin's rotation is `Rx` with these `cos α`, `sin α` (its first row and column are
     /// exactly `e_x`).
-    AboutX { c: f64, s: f64 },
+    AboutX { c: f64, s: f64, shift: Shift },
     /// A general origin.
     General,
+}
+
+/// Which components of an origin's translation `o` are non-zero: a DH origin's is `(a, 0, d)`,
+/// and on most joints `a` or `d` is 0 too. `p += R·o` then takes the columns of `R` that a
+/// non-zero component multiplies (3 products for one, 6 for two, instead of 9; the sum skips
+/// only exact zeros, so it is the same number).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Shift {
+    /// `o = 0`.
+    None,
+    /// Only `o.x`.
+    X,
+    /// Only `o.z`.
+    Z,
+    /// `o.x` and `o.z`.
+    Xz,
+    /// Any other.
+    Any,
+}
+
+impl Shift {
+    fn of(o: &Vector3) -> Self {
+        match (o.x != 0.0, o.y != 0.0, o.z != 0.0) {
+            (false, false, false) => Shift::None,
+            (true, false, false) => Shift::X,
+            (false, false, true) => Shift::Z,
+            (true, false, true) => Shift::Xz,
+            _ => Shift::Any,
+        }
+    }
 }
 
 impl OriginStep {
@@ -105,13 +135,17 @@ impl OriginStep {
         if !about_x {
             return OriginStep::General;
         }
+        let shift = Shift::of(&origin.translation.vector);
         let (c, s) = (m[(1, 1)], m[(2, 1)]);
         if c == 1.0 && s == 0.0 {
-            OriginStep::Translate
+            OriginStep::Translate { shift }
         } else if c.abs() < 1e-15 && (s.abs() - 1.0).abs() < 1e-15 {
-            OriginStep::QuarterX { s: s.signum() }
+            OriginStep::QuarterX {
+                s: s.signum(),
+                shift,
+            }
         } else {
-            OriginStep::AboutX { c, s }
+            OriginStep::AboutX { c, s, shift }
         }
     }
 }
@@ -119,32 +153,57 @@ impl OriginStep {
 /// `t ← t · origin`, through `step` (see [`OriginStep`]).
 #[inline(always)]
 fn apply_origin(t: &mut Pose, origin: &Pose, step: OriginStep) {
-    if step == OriginStep::General {
-        *t *= *origin;
-        return;
-    }
+    let shift = match step {
+        OriginStep::General => {
+            *t *= *origin;
+            return;
+        }
+        OriginStep::Translate { shift }
+        | OriginStep::QuarterX { shift, .. }
+        | OriginStep::AboutX { shift, .. } => shift,
+    };
     let o = origin.translation.vector;
     let m = t.rotation.matrix_mut_unchecked();
     let p = &mut t.translation.vector;
-    for r in 0..3 {
-        p[r] += m[(r, 0)] * o.x + m[(r, 1)] * o.y + m[(r, 2)] * o.z;
+    match shift {
+        Shift::None => {}
+        Shift::X => {
+            for r in 0..3 {
+                p[r] += m[(r, 0)] * o.x;
+            }
+        }
+        Shift::Z => {
+            for r in 0..3 {
+                p[r] += m[(r, 2)] * o.z;
+            }
+        }
+        Shift::Xz => {
+            for r in 0..3 {
+                p[r] += m[(r, 0)] * o.x + m[(r, 2)] * o.z;
+            }
+        }
+        Shift::Any => {
+            for r in 0..3 {
+                p[r] += m[(r, 0)] * o.x + m[(r, 1)] * o.y + m[(r, 2)] * o.z;
+            }
+        }
     }
     match step {
-        OriginStep::QuarterX { s } => {
+        OriginStep::QuarterX { s, .. } => {
             for r in 0..3 {
                 let (y, z) = (m[(r, 1)], m[(r, 2)]);
                 m[(r, 1)] = z * s;
                 m[(r, 2)] = -y * s;
             }
         }
-        OriginStep::AboutX { c, s } => {
+        OriginStep::AboutX { c, s, .. } => {
             for r in 0..3 {
                 let (y, z) = (m[(r, 1)], m[(r, 2)]);
                 m[(r, 1)] = y * c + z * s;
                 m[(r, 2)] = z * c - y * s;
             }
         }
-        OriginStep::Translate | OriginStep::General => {}
+        OriginStep::Translate { .. } | OriginStep::General => {}
     }
 }
 
