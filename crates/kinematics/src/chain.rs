@@ -604,31 +604,40 @@ impl Chain {
                 got: out.ncols(),
             });
         }
+        // Column-major 6 × n: joint i's column is `data[6i..6i + 6]`.
+        let data = out.as_mut_slice();
         let last = self.walk(
             q,
             known_sincos,
             |i, t| {
-                let z = t.rotation * self.joints[i].axis.into_inner();
+                let m = t.rotation.matrix();
+                // A joint about its local z: the axis is the frame's third column (what the
+                // product with e_z gives, to the bit).
+                let z = if self.steps[i].1 == Motion::AboutZ {
+                    Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)])
+                } else {
+                    t.rotation * self.joints[i].axis.into_inner()
+                };
                 let p = t.translation.vector;
-                // Store axis (angular rows) and joint origin (linear rows); fixed up below.
-                out.fixed_view_mut::<3, 1>(0, i).copy_from(&p);
-                out.fixed_view_mut::<3, 1>(3, i).copy_from(&z);
+                // Store joint origin (linear rows) and axis (angular rows); fixed up below.
+                let col = &mut data[6 * i..6 * i + 6];
+                col[..3].copy_from_slice(p.as_slice());
+                col[3..].copy_from_slice(z.as_slice());
             },
             |_, _| {},
         );
         let end = self.with_tip(last);
         let pe = end.translation.vector;
-        for (i, j) in self.joints.iter().enumerate() {
-            let z = Vector3::new(out[(3, i)], out[(4, i)], out[(5, i)]);
+        for (col, j) in data.chunks_exact_mut(6).zip(&self.joints) {
+            let z = Vector3::new(col[3], col[4], col[5]);
             match j.kind {
                 JointKind::Revolute => {
-                    let p = Vector3::new(out[(0, i)], out[(1, i)], out[(2, i)]);
-                    let lin = z.cross(&(pe - p));
-                    out.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
+                    let p = Vector3::new(col[0], col[1], col[2]);
+                    col[..3].copy_from_slice(z.cross(&(pe - p)).as_slice());
                 }
                 JointKind::Prismatic => {
-                    out.fixed_view_mut::<3, 1>(0, i).copy_from(&z);
-                    out.fixed_view_mut::<3, 1>(3, i).fill(0.0);
+                    col[..3].copy_from_slice(z.as_slice());
+                    col[3..].fill(0.0);
                 }
             }
         }
