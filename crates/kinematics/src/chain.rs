@@ -487,13 +487,10 @@ impl Chain {
         while start < n {
             let end = (start + SINCOS_BATCH).min(n);
             let mut sc = [(0.0, 1.0); SINCOS_BATCH];
-            match known_sincos {
-                Some(known) => sc[..end - start].copy_from_slice(&known[start..end]),
-                None => {
-                    for i in start..end {
-                        if self.steps[i].1 == Motion::AboutZ {
-                            sc[i - start] = libm::sincos(q[i] + self.joints[i].offset);
-                        }
+            if known_sincos.is_none() {
+                for i in start..end {
+                    if self.steps[i].1 == Motion::AboutZ {
+                        sc[i - start] = libm::sincos(q[i] + self.joints[i].offset);
                     }
                 }
             }
@@ -504,7 +501,12 @@ impl Chain {
                     apply_origin(&mut t, &j.origin, origin);
                 }
                 at_axis(i, &t);
-                apply_motion(&mut t, j, motion, sc[i - start], q[i]);
+                // The caller's own (no copy of them into the batch).
+                let sincos = match known_sincos {
+                    Some(known) => known[i],
+                    None => sc[i - start],
+                };
+                apply_motion(&mut t, j, motion, sincos, q[i]);
                 moved(i, &t);
             }
             start = end;
