@@ -198,6 +198,65 @@ impl Placed {
             .sup(&(self.aabb.0 - other.aabb.1))
             .sup(&Vector3::zeros());
         let coarse = balls.max(gap.norm());
+        match self.enclosing_distance(other) {
+            Some(d) => coarse.max(d),
+            None => coarse,
+        }
+    }
+
+    /// Whether [`Placed::lower_bound`] is at least `t` (m), found with the cheapest test that
+    /// decides it: the bounding balls' gap against `t` without a square root, then the boxes',
+    /// then (a capsule and a cylinder) the enclosing capsule's distance. The broad phase asks
+    /// this of every pair, and most pairs are decided by their balls.
+    ///
+    /// # Examples
+    /// ```
+    /// use kinematics::geometry::{Shape, Solid};
+    /// use kinematics::Pose;
+    /// use optimiser::collision::Collider;
+    /// let ball = |x: f64| {
+    ///     let at = Pose::translation(x, 0.0, 0.0);
+    ///     let solid = Solid::new("b", at, Shape::Sphere { radius: 0.1 }).unwrap();
+    ///     Collider::new(&solid).unwrap().placed(&Pose::identity())
+    /// };
+    /// let (a, b) = (ball(0.0), ball(1.0)); // 0.8 m apart
+    /// assert!(a.bound_at_least(&b, 0.5) && !a.bound_at_least(&b, 0.9));
+    /// ```
+    #[inline]
+    pub fn bound_at_least(&self, other: &Placed, t: f64) -> bool {
+        // |Δc| − r1 − r2 ≥ t  ⇔  |Δc|² ≥ (t + r1 + r2)² (or the right side is ≤ 0).
+        let reach = t + self.ball.1 + other.ball.1;
+        if reach <= 0.0 || (self.ball.0 - other.ball.0).norm_squared() >= reach * reach {
+            return true;
+        }
+        let gap = (other.aabb.0 - self.aabb.1)
+            .sup(&(self.aabb.0 - other.aabb.1))
+            .sup(&Vector3::zeros());
+        if t <= 0.0 || gap.norm_squared() >= t * t {
+            return true;
+        }
+        self.enclosing_distance(other).is_some_and(|d| d >= t)
+    }
+
+    /// Whether [`Placed::lower_bound`] is above 0 (the pair is apart by its bounds), with the
+    /// cheapest test that decides it, as [`Placed::bound_at_least`] does.
+    #[inline]
+    pub fn apart(&self, other: &Placed) -> bool {
+        let reach = self.ball.1 + other.ball.1;
+        if (self.ball.0 - other.ball.0).norm_squared() > reach * reach {
+            return true;
+        }
+        let gap = (other.aabb.0 - self.aabb.1).sup(&(self.aabb.0 - other.aabb.1));
+        if gap.x > 0.0 || gap.y > 0.0 || gap.z > 0.0 {
+            return true;
+        }
+        self.enclosing_distance(other).is_some_and(|d| d > 0.0)
+    }
+
+    /// Between a capsule and a shape with an enclosing capsule (a cylinder): the distance
+    /// between the capsule and that enclosing capsule.
+    #[inline]
+    fn enclosing_distance(&self, other: &Placed) -> Option<f64> {
         match (&self.kind, &other.kind) {
             (
                 PlacedKind::Swept { a, b, radius },
@@ -212,8 +271,8 @@ impl Placed {
                     ..
                 },
                 PlacedKind::Swept { a, b, radius },
-            ) => coarse.max(capsule_distance((a, b, *radius), (c, d, *r))),
-            _ => coarse,
+            ) => Some(capsule_distance((a, b, *radius), (c, d, *r))),
+            _ => None,
         }
     }
 
@@ -575,6 +634,18 @@ mod tests {
             let (b1, b2) = (c.ball, cyl.ball);
             let balls = (b1.0 - b2.0).norm() - b1.1 - b2.1;
             tighter += usize::from(c.lower_bound(&cyl) > balls + 0.01);
+            // The broad phase's test says what the bound says, away from the rounding of the
+            // squares it compares (1e-12 m either side of t).
+            let lb = c.lower_bound(&cyl);
+            for t in [-0.1, 0.0, 0.02, 0.1, 0.5, lb - 1e-9, lb + 1e-9] {
+                if (lb - t).abs() > 1e-12 {
+                    assert_eq!(c.bound_at_least(&cyl, t), lb >= t, "t = {t}, bound {lb}");
+                    assert_eq!(cyl.bound_at_least(&c, t), lb >= t, "t = {t}, bound {lb}");
+                }
+            }
+            if lb.abs() > 1e-12 {
+                assert_eq!(c.apart(&cyl), lb > 0.0, "bound {lb}");
+            }
         }
         assert!(
             tighter > 500,

@@ -407,7 +407,7 @@ impl Collisions {
             let p = c.placed(&frame);
             base_solids.push(p.clone());
             for (o, name) in &self.fixed {
-                if p.lower_bound(o) >= nearest.0 {
+                if p.bound_at_least(o, nearest.0) {
                     continue;
                 }
                 let d = p.distance(o);
@@ -419,7 +419,7 @@ impl Collisions {
         let mut overlap = None;
         'mounts: for (m, c) in mounted.iter().zip(&self.mounted) {
             for (o, name) in &self.fixed {
-                if m.lower_bound(o) <= 0.0 && m.distance(o) <= 0.0 {
+                if !m.apart(o) && m.distance(o) <= 0.0 {
                     overlap = Some((c.name.clone(), name.clone()));
                     break 'mounts;
                 }
@@ -502,11 +502,15 @@ impl Collisions {
                 }
                 // Broad phase: a pair whose bounds are farther apart than the best so far (or,
                 // when only feasibility is asked, than the margin and apart) cannot matter.
-                let lb = robot[i].lower_bound(o);
                 let skip = if exact {
-                    lb >= best.clearance_m
+                    robot[i].bound_at_least(o, best.clearance_m)
                 } else {
-                    lb >= best.clearance_m.min(self.clearance_m) && lb > 0.0
+                    let t = best.clearance_m.min(self.clearance_m);
+                    if t > 0.0 {
+                        robot[i].bound_at_least(o, t)
+                    } else {
+                        robot[i].apart(o)
+                    }
                 };
                 if skip {
                     continue;
@@ -526,7 +530,7 @@ impl Collisions {
             best.other = name(j);
         }
         for &(i, j) in &self.self_pairs {
-            if robot[i].lower_bound(&robot[j]) > 0.0 {
+            if robot[i].apart(&robot[j]) {
                 continue;
             }
             if robot[i].distance(&robot[j]) <= 0.0 {
