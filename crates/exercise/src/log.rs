@@ -102,28 +102,19 @@ fn message_encoding(schema_encoding: &str) -> &'static str {
     }
 }
 
-const fn ros2_channel(
-    topic: &'static str,
-    name: &'static str,
-    schema: &'static str,
-) -> SessionChannel {
-    SessionChannel {
-        topic,
-        schema_name: name,
-        schema_encoding: ros2::SCHEMA_ENCODING,
-        schema,
-    }
-}
+/// The MCAP schema encoding of a JSON schema.
+const JSON_SCHEMA_ENCODING: &str = "jsonschema";
 
-const fn json_channel(
+const fn channel(
     topic: &'static str,
-    name: &'static str,
+    schema_name: &'static str,
+    schema_encoding: &'static str,
     schema: &'static str,
 ) -> SessionChannel {
     SessionChannel {
         topic,
-        schema_name: name,
-        schema_encoding: "jsonschema",
+        schema_name,
+        schema_encoding,
         schema,
     }
 }
@@ -131,28 +122,42 @@ const fn json_channel(
 /// The session channels, in the order the sink adds them: the four written at every control
 /// step in ROS 2's CDR ([`ros2`]), the events and the configuration in JSON.
 pub const SESSION_CHANNELS: [SessionChannel; 6] = [
-    ros2_channel(
+    channel(
         TOPIC_POSE,
         "geometry_msgs/msg/PoseStamped",
+        ros2::SCHEMA_ENCODING,
         ros2::POSE_STAMPED,
     ),
-    ros2_channel(
+    channel(
         TOPIC_PATIENT_FORCE,
         "geometry_msgs/msg/Vector3Stamped",
+        ros2::SCHEMA_ENCODING,
         ros2::VECTOR3_STAMPED,
     ),
-    ros2_channel(
+    channel(
         TOPIC_ROBOT_FORCE,
         "geometry_msgs/msg/Vector3Stamped",
+        ros2::SCHEMA_ENCODING,
         ros2::VECTOR3_STAMPED,
     ),
-    ros2_channel(
+    channel(
         TOPIC_STATE,
         "rehab_msgs/msg/ExerciseState",
+        ros2::SCHEMA_ENCODING,
         ros2::EXERCISE_STATE,
     ),
-    json_channel(TOPIC_EVENTS, "rehab.ExerciseEvent", EVENT_SCHEMA),
-    json_channel(TOPIC_CONFIG, "rehab.ExerciseConfig", CONFIG_SCHEMA),
+    channel(
+        TOPIC_EVENTS,
+        "rehab.ExerciseEvent",
+        JSON_SCHEMA_ENCODING,
+        EVENT_SCHEMA,
+    ),
+    channel(
+        TOPIC_CONFIG,
+        "rehab.ExerciseConfig",
+        JSON_SCHEMA_ENCODING,
+        CONFIG_SCHEMA,
+    ),
 ];
 
 /// Topic of a replayed recording's robot state ([`crate::rtde::RecordedRobot`]).
@@ -372,7 +377,7 @@ impl<W: Write + Seek> McapSink<W> {
         schema_name: &str,
         schema: &str,
     ) -> Result<ChannelId> {
-        self.add_typed_channel(topic, schema_name, "jsonschema", schema)
+        self.add_typed_channel(topic, schema_name, JSON_SCHEMA_ENCODING, schema)
     }
 
     /// Adds a channel whose schema is in `schema_encoding` (`jsonschema`: JSON messages,

@@ -206,22 +206,32 @@ pub(super) struct ExerciseState<S, P> {
     pub(super) saturated: bool,
 }
 
-/// A CDR string read and let go (the decoder lends strings only for the length of a call).
+/// Reads a CDR string through `read` (the decoder lends strings only for the length of a
+/// call, so a type that keeps nothing of them, or only what it parses, reads them this way).
+struct StrVisitor<F> {
+    read: F,
+    expecting: &'static str,
+}
+
+impl<T, F: FnOnce(&str) -> std::result::Result<T, String>> Visitor<'_> for StrVisitor<F> {
+    type Value = T;
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.expecting)
+    }
+    fn visit_str<E: de::Error>(self, s: &str) -> std::result::Result<T, E> {
+        (self.read)(s).map_err(E::custom)
+    }
+}
+
+/// A CDR string read and let go.
 pub(super) struct SkippedString;
 
 impl<'de> Deserialize<'de> for SkippedString {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct Skip;
-        impl Visitor<'_> for Skip {
-            type Value = SkippedString;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("a string")
-            }
-            fn visit_str<E: de::Error>(self, _: &str) -> std::result::Result<SkippedString, E> {
-                Ok(SkippedString)
-            }
-        }
-        d.deserialize_str(Skip)
+        d.deserialize_str(StrVisitor {
+            read: |_: &str| Ok(SkippedString),
+            expecting: "a string",
+        })
     }
 }
 
@@ -231,19 +241,14 @@ pub(super) struct PhaseName(pub(super) Phase);
 
 impl<'de> Deserialize<'de> for PhaseName {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct Name;
-        impl Visitor<'_> for Name {
-            type Value = PhaseName;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("setup, hold, guided, return or done")
-            }
-            fn visit_str<E: de::Error>(self, s: &str) -> std::result::Result<PhaseName, E> {
+        d.deserialize_str(StrVisitor {
+            read: |s: &str| {
                 Phase::parse(s)
                     .map(PhaseName)
-                    .ok_or_else(|| E::custom(format!("unknown phase '{s}'")))
-            }
-        }
-        d.deserialize_str(Name)
+                    .ok_or_else(|| format!("unknown phase '{s}'"))
+            },
+            expecting: "setup, hold, guided, return or done",
+        })
     }
 }
 
