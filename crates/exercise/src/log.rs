@@ -316,8 +316,8 @@ impl<W: Write + Seek> McapSink<W> {
     /// 539–631 k simulation steps/s against 587–589 k with [`McapSink::new`] in the same runs.
     /// With the state channels in CDR the compression is no longer most of a logged step, and
     /// the hand-off between the threads costs about what the second core saves (when they were
-    /// JSON: 404–436 k against 359–370 k). Errors of the writer thread come back at the sink's next call or at
-    /// [`McapSink::finish`].
+    /// JSON: 404–436 k against 359–370 k). Errors of the writer thread come back at the sink's
+    /// next call or at [`McapSink::finish`].
     ///
     /// # Examples
     /// ```
@@ -423,7 +423,8 @@ impl<W: Write + Seek> McapSink<W> {
         self.writer.finish()
     }
 
-    /// Writes the message in `self.buf` on session channel `channel` (an index of [`SESSION_CHANNELS`]).
+    /// Writes the message in `self.buf` on session channel `channel` (an index of
+    /// [`SESSION_CHANNELS`]).
     fn put(&mut self, channel: usize, t: f64) -> Result<()> {
         self.put_buf(self.channels[channel], t)
     }
@@ -504,10 +505,14 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
             return Ok(());
         }
         let stamp = ros2::Time::from_ns(self.stamp_ns(s.t))?;
-        let header = |frame_id| ros2::Header { stamp, frame_id };
+        // Every state message is in the robot's base frame.
+        let header = ros2::Header {
+            stamp,
+            frame_id: "robot",
+        };
         let (p, o) = (s.position, s.orientation.quaternion());
         let pose = ros2::PoseStamped {
-            header: header("robot"),
+            header,
             pose: ros2::Pose {
                 position: ros2::Xyz::from(&p),
                 orientation: ros2::Quaternion {
@@ -522,7 +527,7 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
         self.put(0, s.t)?;
         for (channel, force) in [(1, &s.f_patient), (2, &s.f_robot)] {
             let message = ros2::Vector3Stamped {
-                header: header("robot"),
+                header,
                 vector: ros2::Xyz::from(force),
             };
             ros2::encode(&mut self.buf, &message)?;

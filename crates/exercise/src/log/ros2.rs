@@ -136,7 +136,7 @@ impl Time {
 }
 
 /// `std_msgs/Header`; `S` is `&str` when writing, [`SkippedString`] when reading.
-#[derive(Serialize, Deserialize)]
+#[derive(Clone, Copy, Serialize, Deserialize)]
 pub(super) struct Header<S> {
     pub(super) stamp: Time,
     pub(super) frame_id: S,
