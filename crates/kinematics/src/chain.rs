@@ -78,17 +78,36 @@ fn steps_of(joints: &[Joint]) -> Vec<(OriginStep, Motion)> {
 /// 3 × 3 product, a quarter turn about x (α = ±90°, the most common DH twist) or no rotation
 /// (α = 0) none; any other origin takes the general product. Derived from the joints, never
 /// set on its own. Its translation goes through a [`Shift`].
+///
+/// Plain data with a fixed layout and both numbers always set, on purpose: the compiler may
+/// load `c` and `s` as one pair of lanes in any branch. As an enum with the numbers inside its
+/// variants, a quarter turn's pair took in the tag of its `Shift` and padding, which reads as a
+/// denormal number; multiplied in the unused lane, each such product cost a microcode assist
+/// of ≈ 150 cycles (FK at 220 ns instead of 75 in builds that did it, the Jacobian walk of a
+/// station evaluation 4 % slower; none with the processor set to flush denormals, which showed
+/// the cause).
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum OriginStep {
-    /// The origin's rotation is the identity: only its translation moves the frame.
-    Translate { shift: Shift },
-    /// The origin's rotation is `Rx(±90°)`, `s` = ±1 (`cos α` below 10⁻¹⁵: the rounding of
-    /// cos(π/2) in floating point, 6·10⁻¹⁷, is taken as the exact zero it stands for).
-    QuarterX { s: f64, shift: Shift },
-    /// The origin's rotation is `Rx` with these `cos α`, `sin α` (its first row and column are
-    /// exactly `e_x`).
-    AboutX { c: f64, s: f64, shift: Shift },
-    /// A general origin.
+#[repr(C)]
+struct OriginStep {
+    turn: Turn,
+    shift: Shift,
+    /// `cos α` of the turn about x (1 without one, 0 for a quarter turn).
+    c: f64,
+    /// `sin α` of the turn about x (0 without one, ±1 for a quarter turn).
+    s: f64,
+}
+
+/// The rotation of an origin, as an [`OriginStep`] applies it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Turn {
+    /// The identity: only the origin's translation moves the frame.
+    None,
+    /// `Rx(±90°)`: `s` = ±1 and `c` = 0 (`cos α` below 10⁻¹⁵: the rounding of cos(π/2) in
+    /// floating point, 6·10⁻¹⁷, is taken as the exact zero it stands for).
+    QuarterX,
+    /// `Rx` with `cos α = c`, `sin α = s` (its first row and column are exactly `e_x`).
+    AboutX,
+    /// Any other origin: the full product.
     General,
 }
 
@@ -132,20 +151,22 @@ impl OriginStep {
             && m[(0, 2)] == 0.0
             && m[(1, 1)] == m[(2, 2)]
             && m[(2, 1)] == -m[(1, 2)];
+        let step = |turn, c, s| OriginStep {
+            turn,
+            shift: Shift::of(&origin.translation.vector),
+            c,
+            s,
+        };
         if !about_x {
-            return OriginStep::General;
+            return step(Turn::General, 1.0, 0.0);
         }
-        let shift = Shift::of(&origin.translation.vector);
         let (c, s) = (m[(1, 1)], m[(2, 1)]);
         if c == 1.0 && s == 0.0 {
-            OriginStep::Translate { shift }
+            step(Turn::None, 1.0, 0.0)
         } else if c.abs() < 1e-15 && (s.abs() - 1.0).abs() < 1e-15 {
-            OriginStep::QuarterX {
-                s: s.signum(),
-                shift,
-            }
+            step(Turn::QuarterX, 0.0, s.signum())
         } else {
-            OriginStep::AboutX { c, s, shift }
+            step(Turn::AboutX, c, s)
         }
     }
 }
@@ -153,15 +174,11 @@ impl OriginStep {
 /// `t ← t · origin`, through `step` (see [`OriginStep`]).
 #[inline(always)]
 fn apply_origin(t: &mut Pose, origin: &Pose, step: OriginStep) {
-    let shift = match step {
-        OriginStep::General => {
-            *t *= *origin;
-            return;
-        }
-        OriginStep::Translate { shift }
-        | OriginStep::QuarterX { shift, .. }
-        | OriginStep::AboutX { shift, .. } => shift,
-    };
+    let OriginStep { turn, shift, c, s } = step;
+    if turn == Turn::General {
+        *t *= *origin;
+        return;
+    }
     let o = origin.translation.vector;
     let m = t.rotation.matrix_mut_unchecked();
     let p = &mut t.translation.vector;
@@ -188,22 +205,22 @@ fn apply_origin(t: &mut Pose, origin: &Pose, step: OriginStep) {
             }
         }
     }
-    match step {
-        OriginStep::QuarterX { s, .. } => {
+    match turn {
+        Turn::QuarterX => {
             for r in 0..3 {
                 let (y, z) = (m[(r, 1)], m[(r, 2)]);
                 m[(r, 1)] = z * s;
                 m[(r, 2)] = -y * s;
             }
         }
-        OriginStep::AboutX { c, s, .. } => {
+        Turn::AboutX => {
             for r in 0..3 {
                 let (y, z) = (m[(r, 1)], m[(r, 2)]);
                 m[(r, 1)] = y * c + z * s;
                 m[(r, 2)] = z * c - y * s;
             }
         }
-        OriginStep::Translate { .. } | OriginStep::General => {}
+        Turn::None | Turn::General => {}
     }
 }
 
