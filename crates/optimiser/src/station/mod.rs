@@ -898,10 +898,17 @@ impl Station {
             }
             return Ok(top.map_or_else(|| RobotAnswer::seed(&self.robot_seed), |t| t.answer(None)));
         };
-        let mut scored = candidates.into_iter().collect::<Result<Vec<_>>>()?;
-        scored.sort_by(|a, b| b.score.total_cmp(&a.score));
+        let mut scored = candidates
+            .into_iter()
+            .map(|c| c.map(Some))
+            .collect::<Result<Vec<_>>>()?;
+        // Best first (a stable sort: the first of equals first), ordering indices rather than
+        // moving the candidates, which carry their tool poses.
+        let score = |i: usize| scored[i].as_ref().map_or(f64::NEG_INFINITY, |c| c.score);
+        let mut order: Vec<usize> = (0..scored.len()).collect();
+        order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
         let mut first = None;
-        for candidate in scored {
+        for candidate in order.into_iter().filter_map(|i| scored[i].take()) {
             let frames = self.robot.link_frames(&candidate.q)?;
             let cl = c.check_at(at, &frames, arm, exact);
             let keeps = cl.feasible(c.clearance_m());
