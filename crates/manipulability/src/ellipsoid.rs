@@ -121,8 +121,57 @@ impl EllipsoidPair {
         jp: &Matrix<f64, U3, Dyn, S>,
         convention: Convention,
     ) -> Self {
-        let m = gram(jp);
-        let (mu, vecs) = sorted_eigen(&m);
+        Self::from_gram(&gram(jp), convention)
+    }
+
+    /// From `M = Jp·Jpᵀ` itself ([`translational_gram`] of a Jacobian), as
+    /// [`EllipsoidPair::from_translational`] computes it.
+    ///
+    /// # Examples
+    /// ```
+    /// use manipulability::{translational_gram, Convention, EllipsoidPair};
+    /// use manipulability::nalgebra::Matrix6xX;
+    /// let j = Matrix6xX::from_fn(6, |r, c| if r == c { 1.0 + r as f64 } else { 0.0 });
+    /// let m = translational_gram(&j);
+    /// let pair = EllipsoidPair::from_gram(&m, Convention::Textbook);
+    /// assert_eq!(pair, EllipsoidPair::from_jacobian(&j, Convention::Textbook));
+    /// assert!((pair.velocity.semi_axes[0] - 3.0).abs() < 1e-12);
+    /// ```
+    pub fn from_gram(m: &Matrix3, convention: Convention) -> Self {
+        let (mu, vecs) = sorted_eigen(m);
+        Self::from_spectrum(mu, vecs, convention)
+    }
+
+    /// [`EllipsoidPair::from_gram`] of two matrices at once, bit for bit the same results.
+    ///
+    /// # Performance
+    /// An eigen-decomposition is a chain of dependent square roots, divisions, an `acos` and a
+    /// `sincos`; the two chains interleaved, the processor works on one while the other waits:
+    /// about two thirds of the time of two calls (scoring the closed form's eight branches in
+    /// pairs took a station evaluation from 29.5 to 26.6 µs, `cargo bench -p optimiser
+    /// --bench station`).
+    ///
+    /// # Examples
+    /// ```
+    /// use manipulability::{Convention, EllipsoidPair};
+    /// use manipulability::nalgebra::Matrix3;
+    /// let a = Matrix3::new(4.0, 1.0, 0.0, 1.0, 3.0, 0.5, 0.0, 0.5, 1.0);
+    /// let b = Matrix3::from_diagonal_element(2.0);
+    /// let [pa, pb] = EllipsoidPair::from_gram_pair([&a, &b], Convention::Thesis);
+    /// assert_eq!(pa, EllipsoidPair::from_gram(&a, Convention::Thesis));
+    /// assert_eq!(pb, EllipsoidPair::from_gram(&b, Convention::Thesis));
+    /// ```
+    pub fn from_gram_pair(m: [&Matrix3; 2], convention: Convention) -> [Self; 2] {
+        let [(mu0, v0), (mu1, v1)] = sorted_eigen_pair(m);
+        [
+            Self::from_spectrum(mu0, v0, convention),
+            Self::from_spectrum(mu1, v1, convention),
+        ]
+    }
+
+    /// Both ellipsoids from `M`'s eigenvalues (descending) and unit eigenvectors.
+    #[inline(always)]
+    fn from_spectrum(mu: [f64; 3], vecs: [Vector3; 3], convention: Convention) -> Self {
         let cut = mu[0] * SINGULAR_RTOL;
         let mu = mu.map(|v| if v > cut && v > 0.0 { v } else { 0.0 });
         // μ descending → sqrt semi-axes descending.
@@ -172,6 +221,25 @@ fn sorted_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {
     closed_form_eigen(m).unwrap_or_else(|| iterative_eigen(m))
 }
 
+/// The closed form ([`Cubic`]); `None` where it falls back.
+#[inline(always)]
+fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
+    let cubic = Cubic::of(m);
+    cubic.eigen(cubic.third_angle_sincos())
+}
+
+/// [`sorted_eigen`] of two matrices, each step of the closed form taken for both before the
+/// next (the same operations on each, so the same bits).
+fn sorted_eigen_pair(m: [&Matrix3; 2]) -> [([f64; 3], [Vector3; 3]); 2] {
+    let cubic = [Cubic::of(m[0]), Cubic::of(m[1])];
+    let angle = [cubic[0].third_angle_sincos(), cubic[1].third_angle_sincos()];
+    let eigen = [cubic[0].eigen(angle[0]), cubic[1].eigen(angle[1])];
+    [
+        eigen[0].unwrap_or_else(|| iterative_eigen(m[0])),
+        eigen[1].unwrap_or_else(|| iterative_eigen(m[1])),
+    ]
+}
+
 /// The six distinct entries of a symmetric 3 × 3 matrix, `[m00, m11, m22, m01, m02, m12]`.
 type Symmetric = [f64; 6];
 
@@ -187,52 +255,89 @@ fn upper(m: &Matrix3) -> Symmetric {
     ]
 }
 
-/// The closed form on the six entries; the formulas (and their operand order) of nalgebra's
-/// `determinant`, `cross` and `norm_squared`, written out for the symmetric case so that no
-/// 3 × 3 matrix is built for `M − λI`.
-fn closed_form_eigen(m: &Matrix3) -> Option<([f64; 3], [Vector3; 3])> {
-    let u = upper(m);
-    let [a, b, c, d, e, f] = u;
-    let p1 = d.powi(2) + e.powi(2) + f.powi(2);
-    let q = (a + b + c) / 3.0;
-    let (a0, b0, c0) = (a - q, b - q, c - q);
-    let p2 = a0.powi(2) + b0.powi(2) + c0.powi(2) + 2.0 * p1;
-    let p = (p2 / 6.0).sqrt();
-    let scale = u.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    if !p.is_finite() || p <= 1e-9 * scale {
-        return None; // (nearly) a multiple of the identity
+/// The closed form on the six entries, up to its angle: the characteristic cubic of `M` in the
+/// trigonometric form `λ = q + 2p·cos(φ + 2πk/3)`, `cos 3φ = r`. The formulas (and their
+/// operand order) are those of nalgebra's `determinant`, `cross` and `norm_squared`, written
+/// out for the symmetric case so that no 3 × 3 matrix is built for `M − λI`.
+struct Cubic {
+    entries: Symmetric,
+    q: f64,
+    p: f64,
+    r: f64,
+    /// The largest entry's magnitude.
+    scale: f64,
+}
+
+impl Cubic {
+    #[inline(always)]
+    fn of(m: &Matrix3) -> Self {
+        let u = upper(m);
+        let [a, b, c, d, e, f] = u;
+        let p1 = d.powi(2) + e.powi(2) + f.powi(2);
+        let q = (a + b + c) / 3.0;
+        let (a0, b0, c0) = (a - q, b - q, c - q);
+        let p2 = a0.powi(2) + b0.powi(2) + c0.powi(2) + 2.0 * p1;
+        let p = (p2 / 6.0).sqrt();
+        let scale = u.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        // r = det((M − qI)/p)/2, without dividing the six entries.
+        let det = a0 * (b0 * c0 - f * f) - d * (d * c0 - e * f) + e * (d * f - e * b0);
+        let r = (det / (2.0 * p * p * p)).clamp(-1.0, 1.0);
+        Self {
+            entries: u,
+            q,
+            p,
+            r,
+            scale,
+        }
     }
-    // r = det((M − qI)/p)/2, without dividing the six entries.
-    let det = a0 * (b0 * c0 - f * f) - d * (d * c0 - e * f) + e * (d * f - e * b0);
-    let r = (det / (2.0 * p * p * p)).clamp(-1.0, 1.0);
-    let phi = r.acos() / 3.0;
-    // cos(φ + 2π/3) = −(cos φ + √3·sin φ)/2: one sine-cosine pair for both roots.
-    let (sin_phi, cos_phi) = libm::sincos(phi);
-    let l1 = q + 2.0 * p * cos_phi;
-    let l3 = q - p * (cos_phi + 3f64.sqrt() * sin_phi);
-    let l2 = 3.0 * q - l1 - l3;
-    let gap = 1e-6 * scale.max(f64::MIN_POSITIVE);
-    if (l1 - l2).abs() < gap || (l2 - l3).abs() < gap {
-        return None;
+
+    /// `(sin φ, cos φ)` for `φ = acos(r)/3`.
+    #[inline(always)]
+    fn third_angle_sincos(&self) -> (f64, f64) {
+        libm::sincos(self.r.acos() / 3.0)
     }
-    // The eigenvector of the better isolated extreme eigenvalue first, then the middle one
-    // orthogonalised against it; the third completes the right-handed frame.
-    let (first, first_idx) = if l1 - l2 >= l2 - l3 { (l1, 0) } else { (l3, 2) };
-    let v_first = null_vector(&u, first)?;
-    let mut v2 = null_vector(&u, l2)?;
-    v2 -= v_first * v2.dot(&v_first);
-    let n2 = v2.norm();
-    if n2 < 1e-6 {
-        return None;
+
+    /// The eigenvalues (descending) and unit eigenvectors; `None` when the closed form does not
+    /// determine them well (see [`sorted_eigen`]).
+    #[inline(always)]
+    fn eigen(&self, (sin_phi, cos_phi): (f64, f64)) -> Option<([f64; 3], [Vector3; 3])> {
+        let Self {
+            entries: u,
+            q,
+            p,
+            scale,
+            ..
+        } = *self;
+        if !p.is_finite() || p <= 1e-9 * scale {
+            return None; // (nearly) a multiple of the identity
+        }
+        // cos(φ + 2π/3) = −(cos φ + √3·sin φ)/2: one sine-cosine pair for both roots.
+        let l1 = q + 2.0 * p * cos_phi;
+        let l3 = q - p * (cos_phi + 3f64.sqrt() * sin_phi);
+        let l2 = 3.0 * q - l1 - l3;
+        let gap = 1e-6 * scale.max(f64::MIN_POSITIVE);
+        if (l1 - l2).abs() < gap || (l2 - l3).abs() < gap {
+            return None;
+        }
+        // The eigenvector of the better isolated extreme eigenvalue first, then the middle one
+        // orthogonalised against it; the third completes the right-handed frame.
+        let (first, first_idx) = if l1 - l2 >= l2 - l3 { (l1, 0) } else { (l3, 2) };
+        let v_first = null_vector(&u, first)?;
+        let mut v2 = null_vector(&u, l2)?;
+        v2 -= v_first * v2.dot(&v_first);
+        let n2 = v2.norm();
+        if n2 < 1e-6 {
+            return None;
+        }
+        v2 /= n2;
+        let v_other = v_first.cross(&v2);
+        let vectors = if first_idx == 0 {
+            [v_first, v2, v_other]
+        } else {
+            [v_other, v2, v_first]
+        };
+        Some(([l1, l2, l3], vectors))
     }
-    v2 /= n2;
-    let v_other = v_first.cross(&v2);
-    let vectors = if first_idx == 0 {
-        [v_first, v2, v_other]
-    } else {
-        [v_other, v2, v_first]
-    };
-    Some(([l1, l2, l3], vectors))
 }
 
 /// A unit vector spanning the null space of `M − λI` (assumed one-dimensional), `M` given by
@@ -280,6 +385,21 @@ fn iterative_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {
         }
     });
     (values, vectors)
+}
+
+/// `J_p·J_pᵀ` of a 6 × n geometric Jacobian (its first three rows): the symmetric matrix whose
+/// eigen-decomposition gives both ellipsoids ([`EllipsoidPair::from_gram`]).
+///
+/// # Examples
+/// ```
+/// use manipulability::translational_gram;
+/// use manipulability::nalgebra::Matrix6xX;
+/// let j = Matrix6xX::from_fn(2, |r, c| if r == c { 2.0 } else { 0.0 });
+/// let m = translational_gram(&j);
+/// assert_eq!((m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)]), (4.0, 4.0, 0.0, 0.0));
+/// ```
+pub fn translational_gram(j: &Matrix6xX) -> Matrix3 {
+    gram(&j.fixed_rows::<3>(0))
 }
 
 /// `Jp·Jpᵀ` without allocating: the six distinct sums of `xᵢxⱼ` over the columns (in column
@@ -336,5 +456,50 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 1900);
+    }
+
+    /// The pair form is two single decompositions to the bit: on random Gram matrices, and on
+    /// pairs where one or both take the iterative fallback (a multiple of the identity, a
+    /// double eigenvalue, rank one, zero).
+    #[test]
+    fn a_pair_of_decompositions_is_two_single_ones_to_the_bit() {
+        let mut seed = 3u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut mats: Vec<Matrix3> = (0..400)
+            .map(|_| {
+                let a = crate::nalgebra::Matrix3x6::<f64>::from_fn(|_, _| rnd());
+                a * a.transpose()
+            })
+            .collect();
+        let u = Vector3::new(0.6, 0.0, 0.8);
+        mats.extend([
+            Matrix3::from_diagonal_element(2.5),
+            Matrix3::from_diagonal(&Vector3::new(3.0, 1.0, 1.0)),
+            u * u.transpose(),
+            Matrix3::zeros(),
+        ]);
+        let bits = |p: &EllipsoidPair| {
+            [p.velocity, p.force].map(|e| {
+                let axes = e.axes.map(|a| a.map(f64::to_bits));
+                (e.semi_axes.map(f64::to_bits), axes)
+            })
+        };
+        let n = mats.len();
+        for convention in [Convention::Thesis, Convention::Textbook] {
+            for i in 0..n {
+                // Each matrix beside its neighbour and beside each special one.
+                for j in [(i + 1) % n, n - 4, n - 3, n - 2, n - 1] {
+                    let pair = EllipsoidPair::from_gram_pair([&mats[i], &mats[j]], convention);
+                    let single =
+                        [&mats[i], &mats[j]].map(|m| EllipsoidPair::from_gram(m, convention));
+                    assert_eq!(pair.map(|p| bits(&p)), single.map(|p| bits(&p)), "{i} {j}");
+                }
+            }
+        }
     }
 }

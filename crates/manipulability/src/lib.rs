@@ -19,7 +19,9 @@ mod ellipsoid;
 mod index;
 mod measures;
 
-pub use ellipsoid::{Convention, Ellipsoid, EllipsoidKind, EllipsoidPair, SINGULAR_RTOL};
+pub use ellipsoid::{
+    translational_gram, Convention, Ellipsoid, EllipsoidKind, EllipsoidPair, SINGULAR_RTOL,
+};
 pub use index::alignment_index;
 pub use measures::{
     force_capacity, force_capacity_general, inverse_condition_number, yoshikawa, yoshikawa_general,

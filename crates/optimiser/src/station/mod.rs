@@ -19,9 +19,9 @@ pub mod robot_ik;
 
 use crate::{Error, Result};
 use kinematics::human::HumanArm;
-use kinematics::ik::ur::{Branch, UrSolver};
+use kinematics::ik::ur::{Branch, UrSolution, UrSolver};
 use kinematics::{Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
-use manipulability::{alignment_index, Convention, Ellipsoid, EllipsoidPair};
+use manipulability::{alignment_index, translational_gram, Convention, Ellipsoid, EllipsoidPair};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
@@ -746,23 +746,57 @@ impl Station {
         Ok((tool, self.indices_of(hp, jac)))
     }
 
-    /// [`Station::indices_at`] for a closed-form solution, with the sines and cosines the
+    /// The tool pose and `J_p J_pᵀ` of a closed-form solution, with the sines and cosines the
     /// solver derived (the Jacobian evaluates none of its own).
+    fn gram_at_branch(
+        &self,
+        s: &UrSolution,
+        jac: &mut Matrix6xX,
+    ) -> Result<(Pose, kinematics::Matrix3)> {
+        let tool = self.robot.jacobian_from_sincos_into(&s.q, &s.sincos, jac)?;
+        Ok((tool, translational_gram(jac)))
+    }
+
+    /// [`Station::indices_at`] for two closed-form solutions at once: their ellipsoids come
+    /// from one [`EllipsoidPair::from_gram_pair`] (the same numbers as one at a time, in about
+    /// two thirds of the time).
+    fn indices_at_branches(
+        &self,
+        hp: &HumanPose,
+        s: [&UrSolution; 2],
+        jac: &mut Matrix6xX,
+    ) -> Result<[Scored; 2]> {
+        let (tool0, m0) = self.gram_at_branch(s[0], jac)?;
+        let (tool1, m1) = self.gram_at_branch(s[1], jac)?;
+        let [p0, p1] = EllipsoidPair::from_gram_pair([&m0, &m1], self.options.convention);
+        Ok([
+            (tool0, self.indices_of_pair(hp, &p0)),
+            (tool1, self.indices_of_pair(hp, &p1)),
+        ])
+    }
+
+    /// [`Station::indices_at`] for one closed-form solution.
     fn indices_at_branch(
         &self,
         hp: &HumanPose,
-        s: &kinematics::ik::ur::UrSolution,
+        s: &UrSolution,
         jac: &mut Matrix6xX,
-    ) -> Result<(Pose, (f64, f64))> {
-        let tool = self.robot.jacobian_from_sincos_into(&s.q, &s.sincos, jac)?;
-        Ok((tool, self.indices_of(hp, jac)))
+    ) -> Result<Scored> {
+        let (tool, m) = self.gram_at_branch(s, jac)?;
+        let pair = EllipsoidPair::from_gram(&m, self.options.convention);
+        Ok((tool, self.indices_of_pair(hp, &pair)))
     }
 
-    /// The pose's two alignment indices for the robot Jacobian in `jac`. The thesis
-    /// normalises both ellipsoids first; the index is a ratio of sums of `σᵢ·σ′ᵢ`, unchanged
-    /// when either ellipsoid is scaled, so the robot's is used as it is.
+    /// The pose's two alignment indices for the robot Jacobian in `jac`.
     fn indices_of(&self, hp: &HumanPose, jac: &Matrix6xX) -> (f64, f64) {
         let pair = EllipsoidPair::from_jacobian(jac, self.options.convention);
+        self.indices_of_pair(hp, &pair)
+    }
+
+    /// The pose's two alignment indices for the robot's ellipsoids. The thesis normalises both
+    /// ellipsoids first; the index is a ratio of sums of `σᵢ·σ′ᵢ`, unchanged when either
+    /// ellipsoid is scaled, so the robot's is used as it is.
+    fn indices_of_pair(&self, hp: &HumanPose, pair: &EllipsoidPair) -> (f64, f64) {
         (
             alignment_index(&hp.velocity, &pair.velocity),
             alignment_index(&hp.force, &pair.force),
@@ -810,18 +844,34 @@ impl Station {
                     |(_, s)| RobotAnswer::on_branch(s, None, None),
                 ));
         }
-        let candidates = sols
-            .iter()
-            .filter(|s| policy != IkPolicy::Limits || self.robot.within_limits(&s.q, 1e-9))
-            .map(|s| {
-                let at = self.indices_at_branch(hp, s, jac)?;
-                Ok(Candidate::new(
-                    Cow::Borrowed(&s.q[..]),
-                    Some(s.branch),
-                    at,
-                    self.options.objective,
-                ))
-            });
+        let kept = || {
+            sols.iter()
+                .filter(|s| policy != IkPolicy::Limits || self.robot.within_limits(&s.q, 1e-9))
+        };
+        // The closed form's (at most eight) solutions scored two at a time, the ellipsoids'
+        // pair form; any beyond eight one at a time below.
+        let mut scored: [Option<Scored>; 8] = [None; 8];
+        let mut waiting: Option<(usize, &UrSolution)> = None;
+        for (k, s) in kept().enumerate().take(scored.len()) {
+            match waiting.take() {
+                None => waiting = Some((k, s)),
+                Some((i, first)) => {
+                    [scored[i], scored[k]] =
+                        self.indices_at_branches(hp, [first, s], jac)?.map(Some);
+                }
+            }
+        }
+        if let Some((i, last)) = waiting {
+            scored[i] = Some(self.indices_at_branch(hp, last, jac)?);
+        }
+        let objective = self.options.objective;
+        let candidates = kept().enumerate().map(|(k, s)| {
+            let at = match scored.get(k).copied().flatten() {
+                Some(at) => at,
+                None => self.indices_at_branch(hp, s, jac)?,
+            };
+            Ok(Candidate::of_branch(s, at, objective))
+        });
         self.pick(candidates, geometry, exact)
     }
 
@@ -936,6 +986,11 @@ struct Candidate<'a> {
 type Scored = (Pose, (f64, f64));
 
 impl<'a> Candidate<'a> {
+    /// A closed-form solution scored under `objective` (borrowing its joint values).
+    fn of_branch(s: &'a UrSolution, indices: Scored, objective: Objective) -> Self {
+        Self::new(Cow::Borrowed(&s.q[..]), Some(s.branch), indices, objective)
+    }
+
     /// A configuration scored under `objective`.
     fn new(
         q: Cow<'a, [f64]>,
@@ -965,7 +1020,7 @@ impl<'a> Candidate<'a> {
 impl RobotAnswer {
     /// A closed-form branch's configuration.
     fn on_branch(
-        s: &kinematics::ik::ur::UrSolution,
+        s: &UrSolution,
         indices: Option<Scored>,
         clearance: Option<crate::collision::Clearance>,
     ) -> Self {
