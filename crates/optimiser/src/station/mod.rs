@@ -680,11 +680,11 @@ impl Station {
             clearance: checked,
         } = self.robot_ik(&target, hp, geometry, exact, jac)?;
         // The branch policies have scored their pick already; the seeded solve has not.
-        let (tool, (v, f)) = match indices {
+        let (tool_position, (v, f)) = match indices {
             Some(scored) => scored,
             None => self.indices_at(hp, &q, jac)?,
         };
-        let gap = (tool.translation.vector - target.translation.vector).norm();
+        let gap = (tool_position - target.translation.vector).norm();
         let closed = gap < self.options.closure_tolerance;
         let clearance = match (&self.collisions, geometry, checked) {
             (Some(_), _, Some(done)) if closed => Some(done),
@@ -735,26 +735,21 @@ impl Station {
         Ok(EllipsoidPair::from_jacobian(&jac, self.options.convention))
     }
 
-    /// The robot's tool pose at `q` and the pose's two alignment indices there.
-    fn indices_at(
-        &self,
-        hp: &HumanPose,
-        q: &[f64],
-        jac: &mut Matrix6xX,
-    ) -> Result<(Pose, (f64, f64))> {
+    /// The robot's tool position at `q` and the pose's two alignment indices there.
+    fn indices_at(&self, hp: &HumanPose, q: &[f64], jac: &mut Matrix6xX) -> Result<Scored> {
         let tool = self.robot.jacobian_into(q, jac)?;
-        Ok((tool, self.indices_of(hp, jac)))
+        Ok((tool.translation.vector, self.indices_of(hp, jac)))
     }
 
-    /// The tool pose and `J_p J_pᵀ` of a closed-form solution, with the sines and cosines the
-    /// solver derived (the Jacobian evaluates none of its own).
+    /// The tool position and `J_p J_pᵀ` of a closed-form solution, with the sines and cosines
+    /// the solver derived (the Jacobian evaluates none of its own).
     fn gram_at_branch(
         &self,
         s: &UrSolution,
         jac: &mut Matrix6xX,
-    ) -> Result<(Pose, kinematics::Matrix3)> {
+    ) -> Result<(Vector3, kinematics::Matrix3)> {
         let tool = self.robot.jacobian_from_sincos_into(&s.q, &s.sincos, jac)?;
-        Ok((tool, translational_gram(jac)))
+        Ok((tool.translation.vector, translational_gram(jac)))
     }
 
     /// [`Station::indices_at`] for two closed-form solutions at once: their ellipsoids come
@@ -953,7 +948,7 @@ impl Station {
             .map(|c| c.map(Some))
             .collect::<Result<Vec<_>>>()?;
         // Best first (a stable sort: the first of equals first), ordering indices rather than
-        // moving the candidates, which carry their tool poses.
+        // moving the candidates.
         let score = |i: usize| scored[i].as_ref().map_or(f64::NEG_INFINITY, |c| c.score);
         let mut order: Vec<usize> = (0..scored.len()).collect();
         order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
@@ -981,9 +976,9 @@ struct Candidate<'a> {
     score: f64,
 }
 
-/// The tool pose at a configuration and the velocity and force indices there (what
+/// The tool position at a configuration and the velocity and force indices there (what
 /// [`Station::indices_at`] computes, kept so that the pose picked is not walked again).
-type Scored = (Pose, (f64, f64));
+type Scored = (Vector3, (f64, f64));
 
 impl<'a> Candidate<'a> {
     /// A closed-form solution scored under `objective` (borrowing its joint values).
@@ -1052,7 +1047,7 @@ struct RobotAnswer {
     branch: Option<Branch>,
     /// The collision check of `q`, when the policy made it (with the requested exactness).
     clearance: Option<crate::collision::Clearance>,
-    /// The tool pose and the velocity and force indices, when the policy already computed
+    /// The tool position and the velocity and force indices, when the policy already computed
     /// them.
     indices: Option<Scored>,
 }
