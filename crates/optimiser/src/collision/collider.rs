@@ -179,6 +179,48 @@ enum PlacedKind {
     },
 }
 
+/// A ball and a box around several placed solids: an other solid whose bounds keep a distance
+/// from these keeps it from each of the solids inside, so a check can skip it for all of them
+/// with one test.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Bounds {
+    ball: (Point3, f64),
+    aabb: (Point3, Point3),
+}
+
+impl Bounds {
+    /// Around all of `solids`; `None` for none. The ball is centred on the box and reaches
+    /// every solid's ball, with 1 nm to spare for its rounding.
+    pub(crate) fn around(solids: &[Placed]) -> Option<Self> {
+        let (first, rest) = solids.split_first()?;
+        let aabb = rest.iter().fold(first.aabb, |(lo, hi), p| {
+            (lo.inf(&p.aabb.0), hi.sup(&p.aabb.1))
+        });
+        let centre = Point3::from((aabb.0.coords + aabb.1.coords) * 0.5);
+        let radius = solids
+            .iter()
+            .map(|p| (p.ball.0 - centre).norm() + p.ball.1)
+            .fold(0.0, f64::max);
+        Some(Self {
+            ball: (centre, radius + 1e-9),
+            aabb,
+        })
+    }
+
+    /// Whether `other` is at least `t` away from every solid inside, by the two tests of
+    /// [`Placed::bound_at_least`] that need no shape (`false`: undecided).
+    pub(crate) fn at_least(&self, other: &Placed, t: f64) -> bool {
+        let reach = t + self.ball.1 + other.ball.1;
+        if reach <= 0.0 || (self.ball.0 - other.ball.0).norm_squared() >= reach * reach {
+            return true;
+        }
+        let gap = (other.aabb.0 - self.aabb.1)
+            .sup(&(self.aabb.0 - other.aabb.1))
+            .sup(&Vector3::zeros());
+        t <= 0.0 || gap.norm_squared() >= t * t
+    }
+}
+
 /// The distance between two capsules (segments and radii; 0 when they meet).
 fn capsule_distance(s1: (&Point3, &Point3, f64), s2: (&Point3, &Point3, f64)) -> f64 {
     let (l1, l2) = closest_points_segment_segment_with_locations_nD((s1.0, s1.1), (s2.0, s2.1));
@@ -660,5 +702,45 @@ mod tests {
         let id = Pose::identity();
         let (p1, p2) = (c1.placed(&id), c2.placed(&id));
         assert!(p1.lower_bound(&p2) <= p1.distance(&p2));
+    }
+
+    /// A bound around several solids decides only what every solid inside would: whenever it
+    /// says an other is at least `t` away, each solid's exact distance to it is at least `t`
+    /// (random capsules, at random thresholds); and it does decide far others.
+    #[test]
+    fn bounds_around_solids_skip_an_other_only_when_each_solid_is_that_far() {
+        let mut state = 11u64;
+        let mut point = |scale: f64| [0; 3].map(|_| uniform(&mut state) * scale);
+        let (mut decided, mut far_decided) = (0, 0);
+        for _ in 0..300 {
+            let solids: Vec<Placed> = (0..5)
+                .map(|_| {
+                    let a = point(0.6);
+                    let b = point(0.6);
+                    capsule(a, b, 0.05).placed(&Pose::identity())
+                })
+                .collect();
+            let around = Bounds::around(&solids).unwrap();
+            for _ in 0..20 {
+                let centre = point(2.0);
+                let end = [centre[0] + 0.1, centre[1], centre[2] + 0.2];
+                let other = capsule(centre, end, 0.04).placed(&Pose::identity());
+                let nearest = solids
+                    .iter()
+                    .map(|p| p.distance(&other))
+                    .fold(f64::INFINITY, f64::min);
+                for t in [0.01, 0.1, 0.3, 0.8] {
+                    if around.at_least(&other, t) {
+                        decided += 1;
+                        assert!(nearest >= t, "{nearest} < {t}");
+                    }
+                }
+                let far = capsule([5.0, 5.0, 5.0], [5.0, 5.0, 6.0], 0.1).placed(&Pose::identity());
+                far_decided += usize::from(around.at_least(&far, 1.0));
+            }
+        }
+        assert!(decided > 1000, "{decided}");
+        assert_eq!(far_decided, 6000);
+        assert!(Bounds::around(&[]).is_none());
     }
 }

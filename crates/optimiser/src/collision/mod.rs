@@ -492,11 +492,21 @@ impl Collisions {
                 self.fixed[j - na - nm].1.clone()
             }
         };
+        // The others at least the best distance so far from a bound around the whole robot:
+        // no pair with them can come nearer than that (the best only falls), whichever test
+        // the loop would use, so they are left out whole.
+        let around = collider::Bounds::around(&robot);
+        let far: Vec<bool> = others
+            .iter()
+            .map(|(o, _)| around.is_some_and(|b| b.at_least(o, best.clearance_m)))
+            .collect();
         let mut best_pair: Option<(usize, usize)> = None;
         'outer: for (i, (link, _, touch)) in self.robot.iter().enumerate() {
             for (j, (o, kind)) in others.iter().enumerate() {
                 // The base's solids against the fixed ones were measured in `at`.
-                let skip = may_touch(*link, *touch, *kind) || (*kind == Other::Fixed && *link == 0);
+                let skip = far[j]
+                    || may_touch(*link, *touch, *kind)
+                    || (*kind == Other::Fixed && *link == 0);
                 if skip {
                     continue;
                 }
