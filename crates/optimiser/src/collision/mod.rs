@@ -481,7 +481,16 @@ impl Collisions {
             .zip(arm_kinds)
             .chain(at.mounted.iter().map(|p| (p, Other::Mount)))
             .chain(self.fixed.iter().map(|(p, _)| (p, Other::Fixed)));
-        let others: Vec<(&Placed, Other)> = others.collect();
+        // With each, whether it is at least the best distance so far from a bound around the
+        // whole robot: no pair with it can come nearer than that (the best only falls),
+        // whichever test the loop would use, so it is left out whole.
+        let around = collider::Bounds::around(&robot);
+        let others: Vec<(&Placed, Other, bool)> = others
+            .map(|(o, kind)| {
+                let far = around.is_some_and(|b| b.at_least(o, best.clearance_m));
+                (o, kind, far)
+            })
+            .collect();
         let name = |j: usize| -> String {
             let (na, nm) = (arm.len(), at.mounted.len());
             if j < na {
@@ -492,19 +501,11 @@ impl Collisions {
                 self.fixed[j - na - nm].1.clone()
             }
         };
-        // The others at least the best distance so far from a bound around the whole robot:
-        // no pair with them can come nearer than that (the best only falls), whichever test
-        // the loop would use, so they are left out whole.
-        let around = collider::Bounds::around(&robot);
-        let far: Vec<bool> = others
-            .iter()
-            .map(|(o, _)| around.is_some_and(|b| b.at_least(o, best.clearance_m)))
-            .collect();
         let mut best_pair: Option<(usize, usize)> = None;
         'outer: for (i, (link, _, touch)) in self.robot.iter().enumerate() {
-            for (j, (o, kind)) in others.iter().enumerate() {
+            for (j, (o, kind, far)) in others.iter().enumerate() {
                 // The base's solids against the fixed ones were measured in `at`.
-                let skip = far[j]
+                let skip = *far
                     || may_touch(*link, *touch, *kind)
                     || (*kind == Other::Fixed && *link == 0);
                 if skip {
