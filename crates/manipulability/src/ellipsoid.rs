@@ -148,7 +148,7 @@ impl EllipsoidPair {
     /// An eigen-decomposition is a chain of dependent square roots, divisions, an `acos` and a
     /// `sincos`; the two chains interleaved, the processor works on one while the other waits:
     /// about two thirds of the time of two calls (scoring the closed form's eight branches in
-    /// pairs took a station evaluation from 29.5 to 26.6 µs, `cargo bench -p optimiser
+    /// pairs took a station evaluation from 29.5 to 25.0–26.5 µs, `cargo bench -p optimiser
     /// --bench station`).
     ///
     /// # Examples
