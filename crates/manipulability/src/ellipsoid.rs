@@ -422,17 +422,21 @@ pub(crate) fn gram<S: RawStorage<f64, U3, Dyn>>(jp: &Matrix<f64, U3, Dyn, S>) ->
 mod tests {
     use super::*;
 
-    /// The closed form agrees with the iterative solver (eigenvalues to 1e-12 relative,
-    /// eigenvectors up to sign) on well-separated spectra.
-    #[test]
-    fn closed_form_eigen_agrees_with_the_iterative_solver() {
-        let mut seed = 1u64;
-        let mut rnd = || {
+    /// Deterministic uniform draws in [−1, 1) (a linear congruential generator).
+    fn uniform_draws(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed = seed
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        }
+    }
+
+    /// The closed form agrees with the iterative solver (eigenvalues to 1e-12 relative,
+    /// eigenvectors up to sign) on well-separated spectra.
+    #[test]
+    fn closed_form_eigen_agrees_with_the_iterative_solver() {
+        let mut rnd = uniform_draws(1);
         let mut checked = 0;
         for _ in 0..2000 {
             let a = Matrix3::from_fn(|_, _| rnd());
@@ -463,13 +467,7 @@ mod tests {
     /// double eigenvalue, rank one, zero).
     #[test]
     fn a_pair_of_decompositions_is_two_single_ones_to_the_bit() {
-        let mut seed = 3u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rnd = uniform_draws(3);
         let mut mats: Vec<Matrix3> = (0..400)
             .map(|_| {
                 let a = crate::nalgebra::Matrix3x6::<f64>::from_fn(|_, _| rnd());

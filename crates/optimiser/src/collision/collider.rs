@@ -210,15 +210,29 @@ impl Bounds {
     /// Whether `other` is at least `t` away from every solid inside, by the two tests of
     /// [`Placed::bound_at_least`] that need no shape (`false`: undecided).
     pub(crate) fn at_least(&self, other: &Placed, t: f64) -> bool {
-        let reach = t + self.ball.1 + other.ball.1;
-        if reach <= 0.0 || (self.ball.0 - other.ball.0).norm_squared() >= reach * reach {
-            return true;
-        }
-        let gap = (other.aabb.0 - self.aabb.1)
-            .sup(&(self.aabb.0 - other.aabb.1))
-            .sup(&Vector3::zeros());
-        t <= 0.0 || gap.norm_squared() >= t * t
+        balls_or_boxes_at_least(&self.ball, &self.aabb, other, t)
     }
+}
+
+/// Whether a ball and a box (around one solid or several) are at least `t` from `other`'s, by
+/// the cheapest test that decides it: the balls' gap against the threshold without a square
+/// root, then the boxes' (`false`: undecided).
+#[inline]
+fn balls_or_boxes_at_least(
+    ball: &(Point3, f64),
+    aabb: &(Point3, Point3),
+    other: &Placed,
+    t: f64,
+) -> bool {
+    // |Δc| − r1 − r2 ≥ t  ⇔  |Δc|² ≥ (t + r1 + r2)² (or the right side is ≤ 0).
+    let reach = t + ball.1 + other.ball.1;
+    if reach <= 0.0 || (ball.0 - other.ball.0).norm_squared() >= reach * reach {
+        return true;
+    }
+    let gap = (other.aabb.0 - aabb.1)
+        .sup(&(aabb.0 - other.aabb.1))
+        .sup(&Vector3::zeros());
+    t <= 0.0 || gap.norm_squared() >= t * t
 }
 
 /// The distance between two capsules (segments and radii; 0 when they meet).
@@ -266,18 +280,8 @@ impl Placed {
     /// ```
     #[inline]
     pub fn bound_at_least(&self, other: &Placed, t: f64) -> bool {
-        // |Δc| − r1 − r2 ≥ t  ⇔  |Δc|² ≥ (t + r1 + r2)² (or the right side is ≤ 0).
-        let reach = t + self.ball.1 + other.ball.1;
-        if reach <= 0.0 || (self.ball.0 - other.ball.0).norm_squared() >= reach * reach {
-            return true;
-        }
-        let gap = (other.aabb.0 - self.aabb.1)
-            .sup(&(self.aabb.0 - other.aabb.1))
-            .sup(&Vector3::zeros());
-        if t <= 0.0 || gap.norm_squared() >= t * t {
-            return true;
-        }
-        self.enclosing_distance(other).is_some_and(|d| d >= t)
+        balls_or_boxes_at_least(&self.ball, &self.aabb, other, t)
+            || self.enclosing_distance(other).is_some_and(|d| d >= t)
     }
 
     /// Whether [`Placed::lower_bound`] is above 0 (the pair is apart by its bounds), with the
