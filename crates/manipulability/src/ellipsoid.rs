@@ -107,7 +107,7 @@ pub struct EllipsoidPair {
 impl EllipsoidPair {
     /// From a 6 × n geometric Jacobian (its first three rows are used).
     pub fn from_jacobian(j: &Matrix6xX, convention: Convention) -> Self {
-        Self::from_translational(&j.fixed_rows::<3>(0), convention)
+        Self::from_gram(&translational_gram(j), convention)
     }
 
     /// From a 3 × n translational Jacobian `Jp`.
