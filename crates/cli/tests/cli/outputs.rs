@@ -1,15 +1,11 @@
 //! Outputs that never destroy anything: interrupted runs, replaced files' permissions, whole
 //! `--out` folders, and standard output that is closed or full.
-#![cfg(unix)]
 
+use crate::harness::{bin, temp_dir};
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-}
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
@@ -49,7 +45,7 @@ fn interrupt(dir: &Path, args: &[&str], signal: &str) -> Option<i32> {
 
 #[test]
 fn an_interrupted_session_leaves_the_previous_log_and_no_temporary_file() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     std::fs::write(dir.path().join("keep.mcap"), b"previous").unwrap();
     // 40 repetitions logged at 500 Hz take seconds: long enough to be interrupted.
     let code = interrupt(
@@ -67,7 +63,7 @@ fn an_interrupted_session_leaves_the_previous_log_and_no_temporary_file() {
 
 #[test]
 fn a_terminated_cohort_leaves_no_staging_folder() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     let code = interrupt(
         dir.path(),
         &[
@@ -87,7 +83,7 @@ fn a_terminated_cohort_leaves_no_staging_folder() {
 
 #[test]
 fn a_replaced_log_keeps_its_permissions_and_a_new_one_follows_the_umask() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     let old = dir.path().join("old.mcap");
     std::fs::write(&old, b"x").unwrap();
     std::fs::set_permissions(&old, std::fs::Permissions::from_mode(0o640)).unwrap();
@@ -120,7 +116,7 @@ fn a_replaced_log_keeps_its_permissions_and_a_new_one_follows_the_umask() {
 
 #[test]
 fn an_out_folder_is_replaced_whole_by_the_next_run() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     let run = |cohort: &str| {
         let out = bin()
             .args([
@@ -196,7 +192,7 @@ fn a_broken_pipe_exits_141_without_a_panic() {
 /// not allowed the test says so and checks nothing.
 #[test]
 fn a_full_disk_names_the_file_and_leaves_nothing() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     let mnt = dir.path().join("small");
     std::fs::create_dir(&mnt).unwrap();
     let mounted = Command::new("mount")

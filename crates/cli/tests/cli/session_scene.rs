@@ -5,156 +5,11 @@
 //! the logged joints, the patient's hand follows the handle, phase changes are logged, and a
 //! recording's own joints drive the robot.
 
-use kinematics::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use crate::harness::mcap::{messages, quat, vec3, Msg, Tree};
+use crate::harness::{ok, temp_dir};
+use kinematics::nalgebra::{UnitQuaternion, Vector3};
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
-
-struct Msg {
-    topic: String,
-    log_time: u64,
-    schema_name: String,
-    schema_encoding: String,
-    schema: String,
-    body: serde_json::Value,
-}
-
-/// A reader of CDR messages driven by their `ros2msg` schema, written from the two formats'
-/// definitions (as Foxglove reads them, without the writer's types): the schema's fields in
-/// order, each primitive aligned to its size from the start of the body, strings with their
-/// length and NUL, nested types from the schema's `MSG:` sections.
-mod ros2msg {
-    use serde_json::{Map, Value};
-    use std::collections::BTreeMap;
-
-    type Definitions = BTreeMap<String, Vec<(String, String)>>;
-
-    /// The message as JSON, field names as in the schema; panics on any mismatch.
-    pub(crate) fn decode(schema: &str, data: &[u8]) -> Value {
-        let defs = definitions(schema);
-        assert_eq!(&data[..4], &[0, 1, 0, 0], "little-endian plain CDR");
-        let mut r = Reader {
-            body: &data[4..],
-            at: 0,
-        };
-        let value = r.message(&defs, "");
-        assert!(r.body.len() - r.at < 4, "bytes left after the message");
-        value
-    }
-
-    /// Each type's fields `(type, name)`, the schema's own type under "".
-    fn definitions(schema: &str) -> Definitions {
-        let mut defs = Definitions::new();
-        let (mut name, mut fields) = (String::new(), Vec::new());
-        for line in schema.lines() {
-            let line = line.split('#').next().unwrap().trim();
-            if line.is_empty() {
-                continue;
-            }
-            if line.chars().all(|c| c == '=') {
-                defs.insert(std::mem::take(&mut name), std::mem::take(&mut fields));
-            } else if let Some(n) = line.strip_prefix("MSG: ") {
-                name = n.to_string();
-            } else {
-                let mut words = line.split_whitespace();
-                let (ty, field) = (words.next().unwrap(), words.next().unwrap());
-                fields.push((ty.to_string(), field.to_string()));
-            }
-        }
-        defs.insert(name, fields);
-        defs
-    }
-
-    struct Reader<'a> {
-        body: &'a [u8],
-        at: usize,
-    }
-
-    impl Reader<'_> {
-        fn take<const N: usize>(&mut self) -> [u8; N] {
-            let align = N.min(8);
-            self.at = self.at.div_ceil(align) * align;
-            let bytes = self.body[self.at..self.at + N].try_into().unwrap();
-            self.at += N;
-            bytes
-        }
-
-        fn message(&mut self, defs: &Definitions, ty: &str) -> Value {
-            let fields = defs
-                .get(ty)
-                .unwrap_or_else(|| panic!("no definition of {ty}"));
-            let mut m = Map::new();
-            for (ty, name) in fields {
-                let v = match ty.as_str() {
-                    "float64" => f64::from_le_bytes(self.take()).into(),
-                    "int32" => i32::from_le_bytes(self.take()).into(),
-                    "uint32" => u32::from_le_bytes(self.take()).into(),
-                    "bool" => match self.take::<1>()[0] {
-                        0 => false,
-                        1 => true,
-                        b => panic!("bool {b}"),
-                    }
-                    .into(),
-                    "string" => {
-                        let n = u32::from_le_bytes(self.take()) as usize;
-                        let bytes = &self.body[self.at..self.at + n];
-                        self.at += n;
-                        assert_eq!(bytes.last(), Some(&0), "a string ends in NUL");
-                        String::from_utf8(bytes[..n - 1].to_vec()).unwrap().into()
-                    }
-                    nested => self.message(defs, nested),
-                };
-                m.insert(name.clone(), v);
-            }
-            Value::Object(m)
-        }
-    }
-}
-
-fn messages(path: &Path) -> Vec<Msg> {
-    let bytes = std::fs::read(path).unwrap();
-    mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            let schema = m.channel.schema.as_ref().unwrap();
-            let text = String::from_utf8(schema.data.to_vec()).unwrap();
-            let body = match (
-                m.channel.message_encoding.as_str(),
-                schema.encoding.as_str(),
-            ) {
-                ("json", "jsonschema") => serde_json::from_slice(&m.data).unwrap(),
-                ("cdr", "ros2msg") => ros2msg::decode(&text, &m.data),
-                other => panic!("{}: encodings {other:?}", m.channel.topic),
-            };
-            Msg {
-                topic: m.channel.topic.clone(),
-                log_time: m.log_time,
-                schema_name: schema.name.clone(),
-                schema_encoding: schema.encoding.clone(),
-                schema: text,
-                body,
-            }
-        })
-        .collect()
-}
 
 /// Validates every JSON message against the schema of its channel (the CDR ones were read
 /// from theirs); the Foxglove ones must be the vendored files, the state channels ROS 2's
@@ -219,48 +74,6 @@ fn entity_ids(m: &Msg) -> Vec<&str> {
         .collect()
 }
 
-type Iso = Isometry3<f64>;
-
-fn vec3(v: &serde_json::Value) -> Vector3<f64> {
-    let f = |k: &str| v[k].as_f64().unwrap();
-    Vector3::new(f("x"), f("y"), f("z"))
-}
-
-fn quat(r: &serde_json::Value) -> UnitQuaternion<f64> {
-    let f = |k: &str| r[k].as_f64().unwrap();
-    UnitQuaternion::from_quaternion(Quaternion::new(f("w"), f("x"), f("y"), f("z")))
-}
-
-/// A transform buffer that keeps the latest transform of every child frame, as Foxglove does.
-#[derive(Default)]
-struct Tree(BTreeMap<String, (String, Iso)>);
-
-impl Tree {
-    fn add(&mut self, tf: &serde_json::Value) {
-        for t in tf["transforms"].as_array().unwrap() {
-            let iso = Iso::from_parts(
-                Translation3::from(vec3(&t["translation"])),
-                quat(&t["rotation"]),
-            );
-            self.0.insert(
-                t["child_frame_id"].as_str().unwrap().into(),
-                (t["parent_frame_id"].as_str().unwrap().into(), iso),
-            );
-        }
-    }
-
-    fn world(&self, frame: &str) -> Iso {
-        let mut pose = Iso::identity();
-        let mut at = frame.to_string();
-        while at != "world" {
-            let (parent, t) = self.0.get(&at).unwrap_or_else(|| panic!("no {at}"));
-            pose = t * pose;
-            at = parent.clone();
-        }
-        pose
-    }
-}
-
 fn simulate(dir: &Path, name: &str, extra: &[&str]) -> (Vec<Msg>, String) {
     let out = dir.join(name);
     let mut args = vec![
@@ -279,7 +92,7 @@ fn simulate(dir: &Path, name: &str, extra: &[&str]) -> (Vec<Msg>, String) {
 
 #[test]
 fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows_its_schema() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let (msgs, _) = simulate(d.path(), "s.mcap", &[]);
     validate_all(&msgs);
     // The log starts at the given clock time.
@@ -410,7 +223,7 @@ fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows
 
 #[test]
 fn in_a_station_the_patients_hand_follows_the_handle() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     // The thesis station; a lateral reach in front of the patient (robot frame).
     let (msgs, _) = simulate(
         d.path(),
@@ -460,7 +273,7 @@ fn in_a_station_the_patients_hand_follows_the_handle() {
 
 #[test]
 fn a_recordings_own_joints_drive_the_robot() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     // A recording whose TCP poses are fk of its joints: a slow sweep of the UR5e.
     let robot = kinematics::preset::load("ur5e").unwrap();
     let mut csv = String::from("timestamp actual_q_0 actual_q_1 actual_q_2 actual_q_3 actual_q_4 actual_q_5 actual_TCP_pose_0 actual_TCP_pose_1 actual_TCP_pose_2 actual_TCP_pose_3 actual_TCP_pose_4 actual_TCP_pose_5 actual_TCP_force_0 actual_TCP_force_1 actual_TCP_force_2 actual_TCP_force_3 actual_TCP_force_4 actual_TCP_force_5\n");
@@ -574,7 +387,7 @@ fn a_recordings_own_joints_drive_the_robot() {
 
 #[test]
 fn an_import_without_joints_solves_them_and_its_clock_starts_before_the_file_was_written() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let file = d.path().join("sample.csv");
     std::fs::write(&file, exercise::rtde::SAMPLE_SESSION).unwrap();
     let out = d.path().join("sample.mcap");

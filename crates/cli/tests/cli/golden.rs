@@ -2,22 +2,18 @@
 //! `scripts/make-golden.sh`. A difference means an output changed: if that was meant, run the
 //! script and say why in the commit.
 
-use std::process::Command;
+use crate::harness::{bin, temp_dir};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-}
-
-const GOLDEN_LOG: &[u8] = include_bytes!("golden/session-seed7.mcap");
-const GOLDEN_SUMMARY: &str = include_str!("golden/summary.json");
+const GOLDEN_LOG: &[u8] = include_bytes!("../golden/session-seed7.mcap");
+const GOLDEN_SUMMARY: &str = include_str!("../golden/summary.json");
 /// The same session as [`GOLDEN_LOG`], written by the version before the state channels were
 /// CDR: its pose, forces and state are JSON (`foxglove.PoseInFrame`, `rehab.Vector3Stamped`,
 /// `rehab.ExerciseState`). Kept to check that such logs still read.
-const JSON_STATE_LOG: &[u8] = include_bytes!("golden/session-seed7-json-state.mcap");
+const JSON_STATE_LOG: &[u8] = include_bytes!("../golden/session-seed7-json-state.mcap");
 
 #[test]
 fn a_session_log_is_byte_for_byte_the_golden_one() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = temp_dir();
     let path = dir.path().join("s.mcap");
     let out = bin()
         .args([
@@ -45,7 +41,7 @@ fn a_session_log_is_byte_for_byte_the_golden_one() {
     let bytes = std::fs::read(&path).unwrap();
     assert!(
         bytes == GOLDEN_LOG,
-        "the log differs from tests/golden/session-seed7.mcap"
+        "the log differs from crates/cli/tests/golden/session-seed7.mcap"
     );
     // And the golden log reads back as a session (the reader agrees with the writer).
     let log = exercise::log::read_session(GOLDEN_LOG, "golden").unwrap();

@@ -2,33 +2,8 @@
 //! unsharded run row for row, a killed batch resumes where it stopped, a failing case does
 //! not stop the others, and bad studies, shards and folders are refused with exit code 2.
 
+use crate::harness::{bin, fails_in, ok_in, run_in, temp_dir};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn ok(dir: &Path, args: &[&str]) {
-    let out = run_in(dir, args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
-fn fails(dir: &Path, args: &[&str], code: i32, needle: &str) {
-    let out = run_in(dir, args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(code), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-}
 
 /// The rows of a `cases.jsonl` without their wall times (the one field that differs).
 fn rows(path: &Path) -> Vec<serde_json::Value> {
@@ -56,14 +31,14 @@ const STUDY: &str = "name = \"t\"\n[axes]\nside = [\"right\", \"left\"]\nheight 
 
 #[test]
 fn shards_run_apart_and_merged_equal_the_unsharded_run_row_for_row() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     std::fs::write(dir.join("study.toml"), STUDY).unwrap();
-    ok(dir, &["batch", "study.toml", "--out", "all"]);
+    ok_in(dir, &["batch", "study.toml", "--out", "all"]);
     let all = rows(&dir.join("all/cases.jsonl"));
     assert_eq!(all.len(), 8);
     for k in 1..=3 {
-        ok(
+        ok_in(
             dir,
             &[
                 "batch",
@@ -76,7 +51,7 @@ fn shards_run_apart_and_merged_equal_the_unsharded_run_row_for_row() {
         );
     }
     // In any order of folders.
-    ok(dir, &["merge", "s2", "s3", "s1", "--out", "merged"]);
+    ok_in(dir, &["merge", "s2", "s3", "s1", "--out", "merged"]);
     assert_eq!(rows(&dir.join("merged/cases.jsonl")), all);
     assert_eq!(
         csv(&dir.join("merged/cases.csv")),
@@ -89,8 +64,8 @@ fn shards_run_apart_and_merged_equal_the_unsharded_run_row_for_row() {
         .collect();
     assert_eq!(s2, [1, 4, 7]);
     // A missing shard and a shard given twice are named.
-    fails(dir, &["merge", "s1", "s2", "--out", "m"], 2, "missing");
-    fails(
+    fails_in(dir, &["merge", "s1", "s2", "--out", "m"], 2, "missing");
+    fails_in(
         dir,
         &["merge", "s1", "s1", "s2", "s3", "--out", "m"],
         2,
@@ -101,11 +76,11 @@ fn shards_run_apart_and_merged_equal_the_unsharded_run_row_for_row() {
 
 #[test]
 fn a_killed_batch_resumes_where_it_stopped() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     std::fs::write(dir.join("study.toml"), STUDY).unwrap();
-    ok(dir, &["batch", "study.toml", "--out", "all"]);
-    ok(dir, &["batch", "study.toml", "--out", "cut"]);
+    ok_in(dir, &["batch", "study.toml", "--out", "all"]);
+    ok_in(dir, &["batch", "study.toml", "--out", "cut"]);
     // As a kill leaves it: three whole rows and a torn fourth.
     let full = std::fs::read_to_string(dir.join("cut/cases.jsonl")).unwrap();
     let lines: Vec<&str> = full.lines().collect();
@@ -118,7 +93,7 @@ fn a_killed_batch_resumes_where_it_stopped() {
     );
     std::fs::write(dir.join("cut/cases.jsonl"), torn).unwrap();
     // Not without --resume: nothing is overwritten.
-    fails(dir, &["batch", "study.toml", "--out", "cut"], 2, "--resume");
+    fails_in(dir, &["batch", "study.toml", "--out", "cut"], 2, "--resume");
     let out = run_in(
         dir,
         &["batch", "study.toml", "--out", "cut", "--resume", "--json"],
@@ -140,7 +115,7 @@ fn a_killed_batch_resumes_where_it_stopped() {
     let mut bad = before.clone();
     bad.extend_from_slice(b"{\"not\": \"a row\"}\n");
     std::fs::write(dir.join("cut/cases.jsonl"), &bad).unwrap();
-    fails(
+    fails_in(
         dir,
         &["batch", "study.toml", "--out", "cut", "--resume"],
         2,
@@ -153,7 +128,7 @@ fn a_killed_batch_resumes_where_it_stopped() {
         "name = \"o\"\n[axes]\nheight = [1.6]\n",
     )
     .unwrap();
-    fails(
+    fails_in(
         dir,
         &["batch", "other.toml", "--out", "all", "--resume"],
         2,
@@ -163,7 +138,7 @@ fn a_killed_batch_resumes_where_it_stopped() {
 
 #[test]
 fn a_failing_case_is_recorded_and_the_others_run() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     // The closed-form `nearest` policy needs a UR arm: the Panda's case fails when it runs.
     std::fs::write(
@@ -171,7 +146,7 @@ fn a_failing_case_is_recorded_and_the_others_run() {
         "name = \"f\"\n[axes]\nrobot = [\"ur5e\", \"panda\"]\nik_policy = [\"nearest\"]\n",
     )
     .unwrap();
-    fails(
+    fails_in(
         dir,
         &["batch", "study.toml", "--out", "f"],
         1,
@@ -182,12 +157,12 @@ fn a_failing_case_is_recorded_and_the_others_run() {
     assert_eq!(errors.lines().count(), 1);
     assert!(errors.contains("UR-family"), "{errors}");
     // The merged folder accounts for the failed case: present once, as a failure.
-    ok(dir, &["merge", "f", "--out", "m"]);
+    ok_in(dir, &["merge", "f", "--out", "m"]);
 }
 
 #[test]
 fn bad_studies_and_shards_are_refused() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     let cases = [
         ("name = \"x\"\n[axes]\nheigth = [1.7]\n", "heigth"),
@@ -205,19 +180,19 @@ fn bad_studies_and_shards_are_refused() {
     ];
     for (text, needle) in cases {
         std::fs::write(dir.join("s.toml"), text).unwrap();
-        fails(dir, &["batch", "s.toml", "--out", "o"], 2, needle);
+        fails_in(dir, &["batch", "s.toml", "--out", "o"], 2, needle);
         assert!(!dir.join("o").exists(), "{text}");
     }
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
     for shard in ["0/3", "4/3", "1/0", "x", "2"] {
-        fails(
+        fails_in(
             dir,
             &["batch", "s.toml", "--out", "o", "--shard", shard],
             2,
             "--shard",
         );
     }
-    fails(
+    fails_in(
         dir,
         &["batch", "s.toml", "--shard", "auto"],
         2,
@@ -226,7 +201,7 @@ fn bad_studies_and_shards_are_refused() {
     // A folder holding something else is not written into.
     std::fs::create_dir(dir.join("busy")).unwrap();
     std::fs::write(dir.join("busy/notes.txt"), "keep").unwrap();
-    fails(dir, &["batch", "s.toml", "--out", "busy"], 2, "other files");
+    fails_in(dir, &["batch", "s.toml", "--out", "busy"], 2, "other files");
     assert_eq!(
         std::fs::read_to_string(dir.join("busy/notes.txt")).unwrap(),
         "keep"
@@ -235,11 +210,11 @@ fn bad_studies_and_shards_are_refused() {
 
 #[test]
 fn shard_auto_reads_slurm_and_kubernetes_indices() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
     let index_of = |envs: &[(&str, &str)], extra: &[&str], out: &str| -> Vec<u64> {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_rehab-layout"));
+        let mut c = bin();
         c.current_dir(dir)
             .args(["batch", "s.toml", "--out", out, "--shard", "auto"])
             .args(extra)
@@ -277,14 +252,14 @@ fn shard_auto_reads_slurm_and_kubernetes_indices() {
 
 #[test]
 fn a_study_of_given_bases_evaluates_them_as_index_does() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     std::fs::write(
         dir.join("bases.toml"),
         "name = \"b\"\nbases = [[-0.2, 1.1, 0.0], [0.4, 0.0, 0.0]]\n[axes]\nik_policy = [\"seeded\", \"best\"]\n",
     )
     .unwrap();
-    ok(dir, &["batch", "bases.toml", "--out", "b"]);
+    ok_in(dir, &["batch", "bases.toml", "--out", "b"]);
     let rows = rows(&dir.join("b/cases.jsonl"));
     assert_eq!(rows.len(), 2);
     for (row, policy) in rows.iter().zip(["seeded", "best"]) {
@@ -318,11 +293,11 @@ fn a_study_of_given_bases_evaluates_them_as_index_does() {
     assert!(header.lines().next().unwrap().contains("base1_velocity"));
     // Shards of different studies do not merge.
     std::fs::write(dir.join("other.toml"), STUDY).unwrap();
-    ok(
+    ok_in(
         dir,
         &["batch", "other.toml", "--out", "o", "--shard", "1/2"],
     );
-    fails(
+    fails_in(
         dir,
         &["merge", "b", "o", "--out", "m"],
         2,

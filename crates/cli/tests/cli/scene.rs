@@ -1,69 +1,14 @@
 //! `rehab-layout scene`: every message validates against Foxglove's published schemas, and the
 //! frame tree composes to the poses `fk` computes for the configurations `index` reports.
 
-use std::path::Path;
-use std::process::{Command, Output};
+use crate::harness::mcap::{messages, Iso, Tree};
+use crate::harness::{json, run, temp_dir};
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = run(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-/// (topic, log time, message) of every message of an MCAP file.
-fn messages(path: &Path) -> Vec<(String, u64, serde_json::Value)> {
-    let bytes = std::fs::read(path).unwrap();
-    mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .map(|m| {
-            let m = m.unwrap();
-            (
-                m.channel.topic.clone(),
-                m.log_time,
-                serde_json::from_slice(&m.data).unwrap(),
-            )
-        })
-        .collect()
-}
-
-type Iso = kinematics::nalgebra::Isometry3<f64>;
-
-fn iso(t: &serde_json::Value) -> Iso {
-    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
-    let (tr, r) = (&t["translation"], &t["rotation"]);
-    Iso::from_parts(
-        kinematics::nalgebra::Translation3::new(f(tr, "x"), f(tr, "y"), f(tr, "z")),
-        kinematics::nalgebra::UnitQuaternion::from_quaternion(
-            kinematics::nalgebra::Quaternion::new(f(r, "w"), f(r, "x"), f(r, "y"), f(r, "z")),
-        ),
-    )
-}
-
-/// The pose of `frame` in `world` from one FrameTransforms message.
+/// The pose of `frame` in `world` from one FrameTransforms message alone.
 fn compose(tf: &serde_json::Value, frame: &str) -> Iso {
-    let list = tf["transforms"].as_array().unwrap();
-    let mut pose = Iso::identity();
-    let mut at = frame.to_string();
-    while at != "world" {
-        let t = list
-            .iter()
-            .find(|t| t["child_frame_id"] == at.as_str())
-            .unwrap_or_else(|| panic!("no transform to {at}"));
-        pose = iso(t) * pose;
-        at = t["parent_frame_id"].as_str().unwrap().to_string();
-    }
-    pose
+    let mut tree = Tree::default();
+    tree.add(tf);
+    tree.world(frame)
 }
 
 fn close_to_fk(pose: &Iso, fk: &serde_json::Value, what: &str) {
@@ -86,7 +31,7 @@ fn close_to_fk(pose: &Iso, fk: &serde_json::Value, what: &str) {
 
 #[test]
 fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let out = d.path().join("station.mcap");
     let base = "-0.2,1.1,0";
     let o = run(&[
@@ -102,14 +47,15 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
     let msgs = messages(&out);
     assert_eq!(msgs.len(), 36);
     // Log time: one pose per second from the given start.
-    assert_eq!(msgs[0].1, 1_765_000_000_000_000_000);
-    assert_eq!(msgs[35].1, 1_765_000_017_000_000_000);
+    assert_eq!(msgs[0].log_time, 1_765_000_000_000_000_000);
+    assert_eq!(msgs[35].log_time, 1_765_000_017_000_000_000);
     // Schemas (vendored from foxglove/schemas).
     let schema =
         |text: &str| jsonschema::validator_for(&serde_json::from_str(text).unwrap()).unwrap();
     let tf_schema = schema(exercise::foxglove::FRAME_TRANSFORMS);
     let scene_schema = schema(exercise::foxglove::SCENE_UPDATE);
-    for (topic, _, m) in &msgs {
+    for msg in &msgs {
+        let (topic, m) = (&msg.topic, &msg.body);
         let v = if topic == "/tf" {
             &tf_schema
         } else {
@@ -119,16 +65,16 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
         assert!(errors.is_empty(), "{topic}: {errors:?}");
     }
     // The validators do bite: a negative time and a text colour are refused.
-    let mut broken = msgs[0].2.clone();
+    let mut broken = msgs[0].body.clone();
     broken["transforms"][0]["timestamp"]["sec"] = serde_json::json!(-1);
     assert!(!tf_schema.is_valid(&broken));
-    let mut broken = msgs[1].2.clone();
+    let mut broken = msgs[1].body.clone();
     broken["entities"][0]["frame_id"] = serde_json::json!(3);
     assert!(!scene_schema.is_valid(&broken));
     // The tree against fk, at three poses, for the robot's tool and the patient's hand.
     let index = json(&["index", "--base", base, "--json"]);
     for k in [0usize, 7, 17] {
-        let tf = &msgs[2 * k].2;
+        let tf = &msgs[2 * k].body;
         let pose = &index["poses"][k];
         let q = |key: &str| -> String {
             pose[key]
@@ -166,7 +112,7 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
         ]);
         close_to_fk(&compose(tf, "arm_hand"), &arm, &format!("arm pose {k}"));
         // The scene draws the robot's solids in its link frames and the patient in the world.
-        let scene = &msgs[2 * k + 1].2;
+        let scene = &msgs[2 * k + 1].body;
         let frames: Vec<&str> = scene["entities"]
             .as_array()
             .unwrap()
@@ -187,7 +133,7 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
 
 #[test]
 fn a_scene_of_a_bad_base_or_output_is_refused() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let o = run(&[
         "scene",
         "--base",
@@ -209,7 +155,7 @@ fn a_scene_of_a_bad_base_or_output_is_refused() {
 
 #[test]
 fn the_station_drawing_is_svg_with_both_views_and_every_solid() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let svg = d.path().join("station.svg");
     let o = run(&[
         "scene",
@@ -256,7 +202,7 @@ fn the_station_drawing_is_svg_with_both_views_and_every_solid() {
 
 #[test]
 fn the_scene_shows_force_ellipsoids_when_asked() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let size_of = |kind: &str| -> serde_json::Value {
         let out = d.path().join(format!("{kind}.mcap"));
         let o = run(&[
@@ -272,7 +218,7 @@ fn the_scene_shows_force_ellipsoids_when_asked() {
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let msgs = messages(&out);
-        let pose = msgs[1].2["entities"]
+        let pose = msgs[1].body["entities"]
             .as_array()
             .unwrap()
             .iter()
@@ -292,7 +238,7 @@ fn the_scene_shows_force_ellipsoids_when_asked() {
 /// height, and marks each optimum where summary.json puts it.
 #[test]
 fn the_optimisation_maps_are_grids_with_the_csv_values_and_the_optima_marked() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path().join("out");
     let o = run(&["optimise", "--out", dir.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -315,7 +261,7 @@ fn the_optimisation_maps_are_grids_with_the_csv_values_and_the_optima_marked() {
             .collect();
         for (k, objective) in ["velocity", "force"].iter().enumerate() {
             let topic = format!("/map/{name}/{objective}");
-            let (_, _, g) = msgs.iter().find(|(t, _, _)| *t == topic).unwrap();
+            let g = &msgs.iter().find(|m| m.topic == topic).unwrap().body;
             let errors: Vec<String> = grid_schema.iter_errors(g).map(|e| e.to_string()).collect();
             assert!(errors.is_empty(), "{topic}: {errors:?}");
             let data = base64_decode(g["data"].as_str().unwrap());
@@ -344,7 +290,7 @@ fn the_optimisation_maps_are_grids_with_the_csv_values_and_the_optima_marked() {
     }
     assert_eq!(grids, 4);
     // The optima: one marker per plane and objective, at summary.json's refined bases.
-    let (_, _, optima) = msgs.iter().find(|(t, _, _)| t == "/map/optima").unwrap();
+    let optima = &msgs.iter().find(|m| m.topic == "/map/optima").unwrap().body;
     let balls = optima["entities"][0]["spheres"].as_array().unwrap();
     assert_eq!(balls.len(), 4);
     let first = &summary["planes"][0]["refined"]["velocity"]["base"];

@@ -1,16 +1,8 @@
 //! `rehab-layout check`: exit 0 when a station meets its bar, 1 with a JUnit failure per
 //! criterion when it does not, 2 for a bad station file.
 
+use crate::harness::{run_in, temp_dir};
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rehab-layout"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("binary runs")
-}
 
 fn station(check: &str) -> String {
     format!(
@@ -47,7 +39,7 @@ fn junit(path: &Path) -> (usize, usize) {
 
 #[test]
 fn a_station_that_meets_its_bar_passes_and_one_below_it_fails_the_job() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     std::fs::write(
         dir.join("good.toml"),
@@ -109,7 +101,7 @@ fn a_station_that_meets_its_bar_passes_and_one_below_it_fails_the_job() {
 
 #[test]
 fn a_bad_station_file_exits_2() {
-    let d = tempfile::tempdir().unwrap();
+    let d = temp_dir();
     let dir = d.path();
     for (text, needle) in [
         ("name = \"x\"\n".to_string(), "no [check]"),
