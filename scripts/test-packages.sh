@@ -9,7 +9,7 @@ root=$(pwd)
 cargo package --workspace --no-verify --allow-dirty --exclude workspace-tests >/dev/null
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
-crates=(kinematics manipulability optimiser exercise rehab-layout)
+crates=(kinematics manipulability viewer optimiser exercise rehab-layout)
 version=$(cargo metadata --no-deps --format-version 1 | python3 -c 'import json,sys; print([p["version"] for p in json.load(sys.stdin)["packages"] if p["name"]=="kinematics"][0])')
 {
   echo "[workspace]"

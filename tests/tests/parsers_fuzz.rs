@@ -68,7 +68,7 @@ fn small_log() -> Vec<u8> {
             repetitions: 1,
             ..Default::default()
         };
-        let opts = LogOptions::default().every(25).unwrap();
+        let opts = LogOptions::default().with_every(25);
         let mut sink = McapSink::new(Cursor::new(Vec::new()), opts).unwrap();
         exercise::session::simulate(&cfg, &SubjectParams::control(), 3, &mut sink).unwrap();
         sink.finish().unwrap().into_inner()

@@ -24,7 +24,6 @@ mod commands;
 mod drawing;
 mod error;
 mod files;
-mod finite;
 mod obstacles;
 mod output;
 mod plot;

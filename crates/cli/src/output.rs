@@ -85,7 +85,7 @@ fn clean(v: f64) -> f64 {
 /// `value` as pretty JSON, refused if any number in it is NaN or infinite (JSON cannot say
 /// so, and a silent `null` would be a wrong answer); `what` names the output in the error.
 pub(crate) fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> {
-    crate::finite::check(value).map_err(|path| {
+    viewer::finite::check(value).map_err(|path| {
         CliError::failure(format!(
             "{what}: the result has a non-finite number ({path}); nothing written"
         ))

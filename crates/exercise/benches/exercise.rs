@@ -49,7 +49,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut sink = McapSink::new(
                 Cursor::new(Vec::with_capacity(4 << 20)),
-                LogOptions::default().compression(exercise::log::LogCompression::None),
+                LogOptions::default().with_compression(exercise::log::LogCompression::None),
             )
             .unwrap();
             simulate(&cfg, &subject, 1, &mut sink).unwrap();

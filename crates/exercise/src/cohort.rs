@@ -67,7 +67,7 @@ pub fn run(
     base: &ExerciseConfig,
     seed: u64,
     out: Option<&Path>,
-    log: LogOptions,
+    log: &LogOptions,
 ) -> Result<Vec<ModeSummary>> {
     let bad = |field: &str, reason: String| {
         Err(Error::InvalidConfig {
@@ -112,7 +112,7 @@ pub fn run(
                         prior_sessions: protocol_position(mode),
                         ..individual.clone()
                     };
-                    let mut metrics = MetricsSink::decimated(log.decimation());
+                    let mut metrics = MetricsSink::decimated(log.every);
                     match out {
                         Some(dir) => {
                             let path = dir.join(log_name(i, mode));
@@ -125,7 +125,8 @@ pub fn run(
                                 .create_new(true)
                                 .open(&path)
                                 .map_err(io)?;
-                            let mut mcap = McapSink::new(std::io::BufWriter::new(file), log)?;
+                            let mut mcap =
+                                McapSink::new(std::io::BufWriter::new(file), log.clone())?;
                             simulate(
                                 &cfg,
                                 &person,

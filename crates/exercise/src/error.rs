@@ -37,9 +37,9 @@ pub enum Error {
         /// What was not finite.
         what: String,
     },
-    /// The MCAP layer failed.
-    #[error("MCAP: {0}")]
-    Mcap(#[from] mcap::McapError),
+    /// Writing the log failed (the MCAP layer, or a message that cannot be written).
+    #[error(transparent)]
+    Write(#[from] viewer::Error),
 }
 
 impl Error {
@@ -47,7 +47,7 @@ impl Error {
     /// naming the file and the operating system's reason; other errors are kept.
     pub fn at(self, path: &std::path::Path) -> Error {
         match self {
-            Error::Mcap(mcap::McapError::Io(source)) => Error::Io {
+            Error::Write(viewer::Error::Mcap(mcap::McapError::Io(source))) => Error::Io {
                 path: path.display().to_string(),
                 source,
             },

@@ -14,15 +14,13 @@
 //! * [`published`] — the study's published figures and a cohort's comparison, cell by cell.
 //! * [`scene`] — the session in 3-D beside its own channels: the robot's joints (recorded or
 //!   by IK) on `/tf`, the exercise line, stiffness cone and forces on `/scene`, phase changes
-//!   on `/log` ([`foxglove`]: the Foxglove schemas they follow).
+//!   on `/log` (Foxglove's messages, as [`viewer`] models them).
 //! * [`rtde`] — a recorded session from the cobot's RTDE CSV log, as the same samples.
 #![warn(missing_docs)]
 
 pub mod cohort;
 pub mod config;
 mod error;
-pub mod foxglove;
-mod json_write;
 pub mod law;
 pub mod log;
 pub mod published;

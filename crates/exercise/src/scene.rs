@@ -36,15 +36,21 @@
 //! assert!(bytes.len() > 1000);
 //! ```
 
-use crate::json_write as jw;
-use crate::log::{write_timestamp, ChannelId, McapSink};
+use crate::log::McapSink;
 use crate::session::{Sample, SampleSink};
 use crate::subject::SubjectParams;
 use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
 use kinematics::ik::ur::UrSolver;
 use kinematics::ik::{self as numerical, IkOptions};
 use kinematics::{Chain, Pose, Rotation3};
+use serde::Serialize;
 use std::io::{Seek, Write};
+use viewer::draw::{self, palette};
+use viewer::message::{
+    CylinderPrimitive, FrameTransform, FrameTransforms, LinePrimitive, Log, LogLevel, PoseValue,
+    SceneEntity, SceneUpdate, SizedPrimitive, Time,
+};
+use viewer::{schema, ChannelId, FrameId, Schema};
 
 /// Topic of the frame tree.
 pub const TOPIC_TF: &str = "/tf";
@@ -67,12 +73,15 @@ pub const RECORDED_TCP_TOLERANCE_M: f64 = 1e-3;
 pub const ARROW_M_PER_N: f64 = 0.01;
 
 /// The schema of `/robot/joints`.
-pub const JOINTS_SCHEMA: &str = concat!(
-    r#"{"title":"rehab.JointPositions","description":"The robot's joint positions at one instant","type":"object","properties":{"timestamp":"#,
-    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","names":{"type":"array","items":{"type":"string"}},"positions":{"type":"array","items":{"type":"number"},"description":"rad (revolute) or m (prismatic), in the order of names"},"#,
-    r#""source":{"type":"string","enum":["recorded","ik"]},"reached":{"type":"boolean","description":"whether the tool is at the handle pose"},"residual_m":{"type":"number","minimum":0,"description":"distance between the tool and the handle"}},"#,
-    r#""required":["timestamp","names","positions","source","reached","residual_m"]}"#
+pub const JOINTS_SCHEMA: Schema = Schema::json(
+    "rehab.JointPositions",
+    concat!(
+        r#"{"title":"rehab.JointPositions","description":"The robot's joint positions at one instant","type":"object","properties":{"timestamp":"#,
+        r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
+        r#","names":{"type":"array","items":{"type":"string"}},"positions":{"type":"array","items":{"type":"number"},"description":"rad (revolute) or m (prismatic), in the order of names"},"#,
+        r#""source":{"type":"string","enum":["recorded","ik"]},"reached":{"type":"boolean","description":"whether the tool is at the handle pose"},"residual_m":{"type":"number","minimum":0,"description":"distance between the tool and the handle"}},"#,
+        r#""required":["timestamp","names","positions","source","reached","residual_m"]}"#
+    ),
 );
 
 /// The handle's orientation the robot holds, in the robot frame.
@@ -108,7 +117,7 @@ pub struct SessionScene {
     world_from_robot: Pose,
     tool: ToolOrientation,
     initial: Option<Vec<f64>>,
-    entities: Vec<serde_json::Value>,
+    entities: Vec<SceneEntity>,
     arm: Option<PatientArm>,
     every: u32,
 }
@@ -148,9 +157,10 @@ impl SessionScene {
         self
     }
 
-    /// `foxglove.SceneEntity` JSON values drawn once at the start (robot solids in the
-    /// `robot_link_i` frames, the patient, furniture in `world`).
-    pub fn entities(mut self, entities: Vec<serde_json::Value>) -> Self {
+    /// Entities drawn once at the start (robot solids in the `robot_link_i` frames,
+    /// [`viewer::draw::robot_entities`]; the patient and the furniture in `world`), stamped
+    /// with the session's start.
+    pub fn entities(mut self, entities: Vec<SceneEntity>) -> Self {
         self.entities = entities;
         self
     }
@@ -201,15 +211,6 @@ impl SessionScene {
     }
 }
 
-/// Frame `i` of a chain of `dof` joints: `{prefix}{i}`, the root for 0, `tip` for `dof + 1`.
-fn frame_name(i: usize, dof: usize, root: &str, prefix: &str, tip: &str) -> String {
-    match i {
-        0 => root.to_string(),
-        i if i == dof + 1 => tip.to_string(),
-        i => format!("{prefix}{i}"),
-    }
-}
-
 /// The shortest signed angle from `a` to `b`.
 fn wrapped(b: f64, a: f64) -> f64 {
     let d = (b - a).rem_euclid(std::f64::consts::TAU);
@@ -226,16 +227,36 @@ pub struct SceneSink<W: Write + Seek> {
     inner: McapSink<W>,
     scene: SessionScene,
     ur: Option<UrSolver>,
-    robot_frames: Vec<String>,
-    arm_frames: Vec<String>,
+    robot_frames: Vec<FrameId>,
+    arm_frames: Vec<FrameId>,
     names: Vec<String>,
-    channels: [ChannelId; 4],
+    channels: Channels,
     q: Vec<f64>,
     arm_q: Vec<f64>,
     step: u64,
     unreached: u64,
     warned: bool,
-    buf: Vec<u8>,
+    /// The `/tf` message, its room kept from one scene step to the next.
+    tf: FrameTransforms,
+}
+
+/// The 3-D channels.
+struct Channels {
+    tf: ChannelId,
+    scene: ChannelId,
+    log: ChannelId,
+    joints: ChannelId,
+}
+
+/// `/robot/joints`: the robot's joints at one scene step.
+#[derive(Serialize)]
+struct JointPositions<'a> {
+    timestamp: Time,
+    names: &'a [String],
+    positions: &'a [f64],
+    source: &'static str,
+    reached: bool,
+    residual_m: f64,
 }
 
 impl<W: Write + Seek> SceneSink<W> {
@@ -245,34 +266,18 @@ impl<W: Write + Seek> SceneSink<W> {
     /// A scene whose initial joints or arm seed do not fit its chains, or an MCAP error.
     pub fn new(mut inner: McapSink<W>, scene: SessionScene) -> Result<Self> {
         scene.validate()?;
-        let channels = [
-            inner.add_channel(
-                TOPIC_TF,
-                "foxglove.FrameTransforms",
-                crate::foxglove::FRAME_TRANSFORMS,
-            )?,
-            inner.add_channel(
-                TOPIC_SCENE,
-                "foxglove.SceneUpdate",
-                crate::foxglove::SCENE_UPDATE,
-            )?,
-            inner.add_channel(TOPIC_LOG, "foxglove.Log", crate::foxglove::LOG)?,
-            inner.add_channel(TOPIC_JOINTS, "rehab.JointPositions", JOINTS_SCHEMA)?,
-        ];
+        let channels = Channels {
+            tf: inner.add_channel(TOPIC_TF, &schema::FRAME_TRANSFORMS)?,
+            scene: inner.add_channel(TOPIC_SCENE, &schema::SCENE_UPDATE)?,
+            log: inner.add_channel(TOPIC_LOG, &schema::LOG)?,
+            joints: inner.add_channel(TOPIC_JOINTS, &JOINTS_SCHEMA)?,
+        };
         let robot = &scene.robot;
-        let n = robot.dof();
-        let robot_frames = (0..=n + 1)
-            .map(|i| frame_name(i, n, "robot_base", "robot_link_", "robot_tool"))
-            .collect();
+        let robot_frames = FrameId::robot_chain(robot.dof());
         let arm_frames = scene
             .arm
             .as_ref()
-            .map(|a| {
-                let m = a.chain.dof();
-                (0..=m + 1)
-                    .map(|i| frame_name(i, m, "arm_base", "arm_link_", "arm_hand"))
-                    .collect()
-            })
+            .map(|a| FrameId::arm_chain(a.chain.dof()))
             .unwrap_or_default();
         let names = robot.joints().iter().map(|j| j.name.clone()).collect();
         let q = scene.initial.clone().unwrap_or_else(|| {
@@ -299,7 +304,7 @@ impl<W: Write + Seek> SceneSink<W> {
             step: 0,
             unreached: 0,
             warned: false,
-            buf: Vec::with_capacity(4096),
+            tf: FrameTransforms::default(),
             scene,
         })
     }
@@ -414,19 +419,6 @@ impl<W: Write + Seek> SceneSink<W> {
         Ok(())
     }
 
-    fn write_transforms(
-        buf: &mut Vec<u8>,
-        ns: u64,
-        names: &[String],
-        frames: &[Pose],
-        first: &mut bool,
-    ) {
-        for i in 1..frames.len() {
-            let rel = frames[i - 1].inverse() * frames[i];
-            transform(buf, ns, &names[i - 1], &names[i], &rel, first);
-        }
-    }
-
     /// `/tf`, `/robot/joints` and the moving part of `/scene` at one scene step.
     fn scene_step(&mut self, s: &Sample, world_static: bool) -> Result<()> {
         let (reached, residual) = self.follow_robot(s)?;
@@ -445,12 +437,12 @@ impl<W: Write + Seek> SceneSink<W> {
                         s.t, s.position.x, s.position.y, s.position.z
                     )
                 };
-                self.log(s.t, 3, &text)?;
+                self.log(s.t, LogLevel::Warning, text)?;
             }
         } else {
             self.warned = false;
         }
-        let ns = self.inner.stamp_ns(s.t);
+        let ts = self.inner.stamp(s.t);
         let err = |e: kinematics::Error| Error::InvalidConfig {
             field: "robot joints".into(),
             reason: e.to_string(),
@@ -459,285 +451,135 @@ impl<W: Write + Seek> SceneSink<W> {
         let hand_world =
             self.scene.world_from_robot * kinematics::geometry::Point3::from(s.position);
         self.follow_arm(&hand_world.coords)?;
-        let b = &mut self.buf;
-        b.clear();
-        b.extend_from_slice(br#"{"transforms":["#);
-        let mut first = true;
+        let mut tf = std::mem::take(&mut self.tf);
+        tf.transforms.clear();
         if world_static {
             let base = self.scene.world_from_robot * frames[0];
-            transform(b, ns, "world", "robot_base", &base, &mut first);
+            tf.transforms.push(FrameTransform::new(
+                ts,
+                FrameId::World,
+                FrameId::RobotBase,
+                &base,
+            ));
         }
-        Self::write_transforms(b, ns, &self.robot_frames, &frames, &mut first);
+        draw::chain_transforms(ts, &self.robot_frames, &frames, &mut tf.transforms);
         let arm_frames = match &self.scene.arm {
             Some(arm) => Some(arm.chain.link_frames(&self.arm_q).map_err(err)?),
             None => None,
         };
         if let Some(af) = &arm_frames {
             if world_static {
-                transform(b, ns, "world", "arm_base", &af[0], &mut first);
+                tf.transforms.push(FrameTransform::new(
+                    ts,
+                    FrameId::World,
+                    FrameId::ArmBase,
+                    &af[0],
+                ));
             }
-            Self::write_transforms(b, ns, &self.arm_frames, af, &mut first);
+            draw::chain_transforms(ts, &self.arm_frames, af, &mut tf.transforms);
         }
-        b.extend_from_slice(b"]}");
-        let channel = self.channels[0];
-        self.inner.write(channel, s.t, &self.buf)?;
-        // Joint positions.
-        let b = &mut self.buf;
-        b.clear();
-        b.push(b'{');
-        write_timestamp(b, ns);
-        b.extend_from_slice(br#","names":["#);
-        for (i, n) in self.names.iter().enumerate() {
-            if i > 0 {
-                b.push(b',');
-            }
-            jw::string(b, n);
-        }
-        b.extend_from_slice(br#"],"positions":["#);
-        for (i, v) in self.q.iter().enumerate() {
-            if i > 0 {
-                b.push(b',');
-            }
-            jw::num(b, *v);
-        }
-        b.extend_from_slice(if s.joints.is_some() {
-            br#"],"source":"recorded""#
-        } else {
-            br#"],"source":"ik""#
-        });
-        b.extend_from_slice(if reached {
-            br#","reached":true,"residual_m":"#
-        } else {
-            br#","reached":false,"residual_m":"#
-        });
-        jw::num(b, residual);
-        b.push(b'}');
-        let channel = self.channels[3];
-        self.inner.write(channel, s.t, &self.buf)?;
+        self.inner
+            .write_json(self.channels.tf, TOPIC_TF, s.t, &tf)?;
+        let joints = JointPositions {
+            timestamp: ts,
+            names: &self.names,
+            positions: &self.q,
+            source: if s.joints.is_some() { "recorded" } else { "ik" },
+            reached,
+            residual_m: residual,
+        };
+        self.inner
+            .write_json(self.channels.joints, TOPIC_JOINTS, s.t, &joints)?;
         // Forces at the handle, and the arm.
         let rot = self.scene.world_from_robot.rotation;
-        let b = &mut self.buf;
-        b.clear();
-        b.extend_from_slice(br#"{"deletions":[],"entities":["#);
-        entity_open(b, ns, "world", "exercise/forces", false);
-        let mut first = true;
-        for (f, c) in [(s.f_patient, RED), (s.f_robot, BLUE)] {
-            arrow(b, &hand_world.coords, &(rot * f), c, &mut first);
+        let mut forces = SceneEntity::new(ts, FrameId::World, "exercise/forces");
+        for (f, c) in [
+            (s.f_patient, palette::PATIENT_FORCE),
+            (s.f_robot, palette::ROBOT_FORCE),
+        ] {
+            forces.arrows.extend(draw::force_arrow(
+                &hand_world.coords,
+                &(rot * f),
+                ARROW_M_PER_N,
+                c,
+            ));
         }
-        entity_close(b);
+        let mut update = SceneUpdate::of(vec![forces]);
         if let (Some(arm), Some(af)) = (&self.scene.arm, &arm_frames) {
-            b.push(b',');
-            entity_open(b, ns, "world", "patient/arm", false);
-            b.extend_from_slice(
-                br#"],"cubes":[],"spheres":[],"cylinders":[],"lines":[{"type":0,"pose":"#,
-            );
-            pose(b, &Pose::identity());
-            b.extend_from_slice(br#","thickness":0.07,"scale_invariant":false,"points":["#);
-            for (k, &i) in arm.drawn_frames.iter().enumerate() {
-                if k > 0 {
-                    b.push(b',');
-                }
-                vec3(b, &af[i].translation.vector);
-            }
-            b.extend_from_slice(br#"],"color":"#);
-            colour(b, SKIN);
-            b.extend_from_slice(br#","colors":[],"indices":[]}"#);
-            entity_close_after_lines(b);
+            let mut line = SceneEntity::new(ts, FrameId::World, "patient/arm");
+            let points = arm
+                .drawn_frames
+                .iter()
+                .map(|&i| af[i].translation.vector.into())
+                .collect();
+            line.lines
+                .push(LinePrimitive::strip(points, 0.07, palette::SKIN));
+            update.entities.push(line);
         }
-        b.extend_from_slice(b"]}");
-        let channel = self.channels[1];
-        self.inner.write(channel, s.t, &self.buf)
+        self.inner
+            .write_json(self.channels.scene, TOPIC_SCENE, s.t, &update)
     }
 
-    fn log(&mut self, t: f64, level: u8, text: &str) -> Result<()> {
-        let ns = self.inner.stamp_ns(t);
-        let b = &mut self.buf;
-        b.clear();
-        b.push(b'{');
-        write_timestamp(b, ns);
-        b.extend_from_slice(br#","level":"#);
-        jw::uint(b, u64::from(level));
-        b.extend_from_slice(br#","message":"#);
-        jw::string(b, text);
-        b.extend_from_slice(br#","name":"exercise","file":"","line":0}"#);
-        let channel = self.channels[2];
-        self.inner.write(channel, t, &self.buf)
+    fn log(&mut self, t: f64, level: LogLevel, text: String) -> Result<()> {
+        let line = Log::new(self.inner.stamp(t), level, "exercise", text);
+        self.inner
+            .write_json(self.channels.log, TOPIC_LOG, t, &line)
     }
 
     /// The entities drawn once: the caller's, the exercise line and the stiffness cone.
     fn fixed_scene(&mut self, config: &ExerciseConfig) -> Result<()> {
-        let ns = self.inner.stamp_ns(0.0);
+        let ts = self.inner.stamp(0.0);
         let w = &self.scene.world_from_robot;
         let a = (w * kinematics::geometry::Point3::from(config.start())).coords;
         let f = (w * kinematics::geometry::Point3::from(config.target())).coords;
-        let mut body = serde_json::json!({"deletions": [], "entities": []});
-        let ts = serde_json::json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000});
-        let list = body["entities"].as_array_mut().expect("a list");
-        for e in &self.scene.entities {
-            let mut e = e.clone();
-            e["timestamp"] = ts.clone();
-            list.push(e);
-        }
-        let text = serde_json::to_string(&body).map_err(|e| Error::InvalidConfig {
-            field: "scene entities".into(),
-            reason: format!("cannot be written: {e}"),
-        })?;
-        let mut b = text.into_bytes();
-        // Remove the closing `]}` and append the exercise.
-        b.truncate(b.len() - 2);
-        if !self.scene.entities.is_empty() {
-            b.push(b',');
-        }
+        let mut entities: Vec<SceneEntity> = self
+            .scene
+            .entities
+            .iter()
+            .map(|e| SceneEntity {
+                timestamp: ts,
+                ..e.clone()
+            })
+            .collect();
         let axis = f - a;
         let length = axis.norm();
         let along = Rotation3::rotation_between(&Vector3::z(), &axis).unwrap_or_else(|| {
             Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
         });
-        entity_open(&mut b, ns, "world", "exercise/line", false);
-        b.extend_from_slice(br#"],"cubes":[],"spheres":["#);
-        for (k, (p, c)) in [(a, GREEN), (f, GOLD)].iter().enumerate() {
-            if k > 0 {
-                b.push(b',');
-            }
-            b.extend_from_slice(br#"{"pose":"#);
-            pose(
-                &mut b,
-                &Pose::from_parts((*p).into(), Rotation3::identity()),
-            );
-            b.extend_from_slice(br#","size":{"x":0.03,"y":0.03,"z":0.03},"color":"#);
-            colour(&mut b, *c);
-            b.push(b'}');
+        let mut line = SceneEntity::new(ts, FrameId::World, "exercise/line");
+        for (p, c) in [(a, palette::START), (f, palette::END)] {
+            line.spheres.push(SizedPrimitive {
+                pose: PoseValue::at(&p),
+                size: viewer::message::Vector3::repeat(0.03),
+                color: c,
+            });
         }
         // The cone: apex at P_f, radius σ·|P_f − P_i| at P_i (ρ = σ·d).
-        b.extend_from_slice(br#"],"cylinders":[{"pose":"#);
-        pose(&mut b, &Pose::from_parts(((a + f) / 2.0).into(), along));
         let d = 2.0 * config.sigma * length;
-        b.extend_from_slice(br#","size":"#);
-        jw::xyz(&mut b, d, d, length);
-        b.extend_from_slice(br#","bottom_scale":1,"top_scale":0,"color":"#);
-        colour(&mut b, CONE);
-        b.extend_from_slice(br#"}],"lines":[{"type":0,"pose":"#);
-        pose(&mut b, &Pose::identity());
-        b.extend_from_slice(br#","thickness":0.004,"scale_invariant":false,"points":["#);
-        vec3(&mut b, &a);
-        b.push(b',');
-        vec3(&mut b, &f);
-        b.extend_from_slice(br#"],"color":"#);
-        colour(&mut b, GOLD);
-        b.extend_from_slice(br#","colors":[],"indices":[]}"#);
-        entity_close_after_lines(&mut b);
-        b.extend_from_slice(b"]}");
-        let channel = self.channels[1];
-        self.inner.write(channel, 0.0, &b)
+        line.cylinders.push(CylinderPrimitive {
+            pose: PoseValue::from(&Pose::from_parts(((a + f) / 2.0).into(), along)),
+            size: viewer::message::Vector3 {
+                x: d,
+                y: d,
+                z: length,
+            },
+            bottom_scale: 1.0,
+            top_scale: 0.0,
+            color: palette::CONE,
+        });
+        line.lines.push(LinePrimitive::strip(
+            vec![a.into(), f.into()],
+            0.004,
+            palette::END,
+        ));
+        entities.push(line);
+        self.inner.write_json(
+            self.channels.scene,
+            TOPIC_SCENE,
+            0.0,
+            &SceneUpdate::of(entities),
+        )
     }
-}
-
-type Rgba = [f64; 4];
-const RED: Rgba = [0.9, 0.2, 0.2, 1.0];
-const BLUE: Rgba = [0.2, 0.4, 1.0, 1.0];
-const GREEN: Rgba = [0.2, 0.8, 0.3, 1.0];
-const GOLD: Rgba = [1.0, 0.8, 0.2, 1.0];
-const CONE: Rgba = [1.0, 0.8, 0.2, 0.15];
-const SKIN: Rgba = [0.95, 0.75, 0.6, 0.9];
-
-fn vec3(b: &mut Vec<u8>, v: &Vector3) {
-    jw::xyz(b, v.x, v.y, v.z);
-}
-
-fn quat(b: &mut Vec<u8>, r: &Rotation3) {
-    let q = kinematics::nalgebra::UnitQuaternion::from_rotation_matrix(r);
-    jw::xyzw(b, q.i, q.j, q.k, q.w);
-}
-
-fn pose(b: &mut Vec<u8>, p: &Pose) {
-    b.extend_from_slice(br#"{"position":"#);
-    vec3(b, &p.translation.vector);
-    b.extend_from_slice(br#","orientation":"#);
-    quat(b, &p.rotation);
-    b.push(b'}');
-}
-
-fn colour(b: &mut Vec<u8>, c: Rgba) {
-    b.extend_from_slice(br#"{"r":"#);
-    jw::num(b, c[0]);
-    b.extend_from_slice(br#","g":"#);
-    jw::num(b, c[1]);
-    b.extend_from_slice(br#","b":"#);
-    jw::num(b, c[2]);
-    b.extend_from_slice(br#","a":"#);
-    jw::num(b, c[3]);
-    b.push(b'}');
-}
-
-fn transform(b: &mut Vec<u8>, ns: u64, parent: &str, child: &str, p: &Pose, first: &mut bool) {
-    if !*first {
-        b.push(b',');
-    }
-    *first = false;
-    b.push(b'{');
-    write_timestamp(b, ns);
-    b.extend_from_slice(br#","parent_frame_id":"#);
-    jw::string(b, parent);
-    b.extend_from_slice(br#","child_frame_id":"#);
-    jw::string(b, child);
-    b.extend_from_slice(br#","translation":"#);
-    vec3(b, &p.translation.vector);
-    b.extend_from_slice(br#","rotation":"#);
-    quat(b, &p.rotation);
-    b.push(b'}');
-}
-
-/// Opens a `SceneEntity` up to its `arrows` list (left open).
-fn entity_open(b: &mut Vec<u8>, ns: u64, frame: &str, id: &str, frame_locked: bool) {
-    b.push(b'{');
-    write_timestamp(b, ns);
-    b.extend_from_slice(br#","frame_id":"#);
-    jw::string(b, frame);
-    b.extend_from_slice(br#","id":"#);
-    jw::string(b, id);
-    b.extend_from_slice(if frame_locked {
-        br#","lifetime":{"sec":0,"nsec":0},"frame_locked":true,"metadata":[],"arrows":["#
-    } else {
-        br#","lifetime":{"sec":0,"nsec":0},"frame_locked":false,"metadata":[],"arrows":["#
-    });
-}
-
-/// Closes an entity opened by [`entity_open`] right after its arrows.
-fn entity_close(b: &mut Vec<u8>) {
-    b.extend_from_slice(
-        br#"],"cubes":[],"spheres":[],"cylinders":[],"lines":[],"triangles":[],"texts":[],"models":[]}"#,
-    );
-}
-
-/// Closes an entity after its `lines` list's last element.
-fn entity_close_after_lines(b: &mut Vec<u8>) {
-    b.extend_from_slice(br#"],"triangles":[],"texts":[],"models":[]}"#);
-}
-
-/// An arrow for force `f` (world frame) with its tail at `at`, 0.01 m per N; none for a
-/// force under 0.1 N.
-fn arrow(b: &mut Vec<u8>, at: &Vector3, f: &Vector3, c: Rgba, first: &mut bool) {
-    let n = f.norm();
-    if n < 0.1 {
-        return;
-    }
-    if !*first {
-        b.push(b',');
-    }
-    *first = false;
-    let r = Rotation3::rotation_between(&Vector3::x(), f)
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
-    let length = n * ARROW_M_PER_N;
-    let head = (0.3 * length).min(0.04);
-    b.extend_from_slice(br#"{"pose":"#);
-    pose(b, &Pose::from_parts((*at).into(), r));
-    b.extend_from_slice(br#","shaft_length":"#);
-    jw::num(b, length - head);
-    b.extend_from_slice(br#","shaft_diameter":0.008,"head_length":"#);
-    jw::num(b, head);
-    b.extend_from_slice(br#","head_diameter":0.02,"color":"#);
-    colour(b, c);
-    b.push(b'}');
 }
 
 impl<W: Write + Seek> SampleSink for SceneSink<W> {
@@ -766,6 +608,6 @@ impl<W: Write + Seek> SampleSink for SceneSink<W> {
             from.as_str(),
             to.as_str()
         );
-        self.log(t, 2, &text)
+        self.log(t, LogLevel::Info, text)
     }
 }

@@ -20,8 +20,8 @@ const UNMET: &str = "patients: the lowest mean force is in MEDIUM";
 /// the cohort default of 100 Hz.
 fn cohort_of(group: &SubjectGroup, seed: u64) -> Vec<ModeSummary> {
     let cfg = group.protocol(&ExerciseConfig::default());
-    let log = LogOptions::default().every(5).unwrap();
-    cohort::run(30, group, &MODES, &cfg, seed, None, log).unwrap()
+    let log = LogOptions::default().with_every(5);
+    cohort::run(30, group, &MODES, &cfg, seed, None, &log).unwrap()
 }
 
 /// The targets, for a seed: every Table 2–4 cell's simulated mean within one published
@@ -134,7 +134,7 @@ fn cohort_is_deterministic_across_threads() {
                 &ExerciseConfig::default(),
                 9,
                 None,
-                LogOptions::default(),
+                &LogOptions::default(),
             )
             .unwrap()
         })
@@ -153,7 +153,7 @@ fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
         repetitions: 2,
         ..ExerciseConfig::default()
     };
-    let log = LogOptions::default().every(5).unwrap();
+    let log = LogOptions::default().with_every(5);
     let subject = SubjectGroup::control();
     let dir = tempfile::tempdir().unwrap();
     let all = cohort::run(
@@ -163,10 +163,10 @@ fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
         &cfg,
         9,
         Some(dir.path()),
-        log,
+        &log,
     )
     .unwrap();
-    let hard_alone = cohort::run(4, &subject, &[Mode::Hard], &cfg, 9, None, log).unwrap();
+    let hard_alone = cohort::run(4, &subject, &[Mode::Hard], &cfg, 9, None, &log).unwrap();
     assert_eq!(all[2], hard_alone[0]);
     let from_logs: Vec<_> = (0..4)
         .map(|i| {

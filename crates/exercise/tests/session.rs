@@ -164,11 +164,8 @@ fn report_from_the_log_equals_the_simulation_in_memory() {
 #[test]
 fn decimated_logs_give_the_same_durations() {
     let cfg = ExerciseConfig::default();
-    let mut sink = McapSink::new(
-        Cursor::new(Vec::new()),
-        LogOptions::default().every(5).unwrap(),
-    )
-    .unwrap();
+    let mut sink =
+        McapSink::new(Cursor::new(Vec::new()), LogOptions::default().with_every(5)).unwrap();
     simulate(&cfg, &SubjectParams::control(), 2, &mut sink).unwrap();
     let bytes = sink.finish().unwrap().into_inner();
     let full = session_metrics(
@@ -259,9 +256,10 @@ fn stability_bound_matches_a_brute_force_simulation_of_the_linear_loop() {
 
 #[test]
 fn log_options_reject_a_zero_decimation() {
-    assert!(LogOptions::default().every(0).is_err());
-    assert!(LogOptions::default().zstd_level(0).is_err());
-    assert_eq!(LogOptions::default().every(3).unwrap().decimation(), 3);
+    assert!(LogOptions::default().with_every(0).validate().is_err());
+    assert!(LogOptions::default().with_zstd_level(0).validate().is_err());
+    assert!(McapSink::new(Cursor::new(Vec::new()), LogOptions::default().with_every(0)).is_err());
+    assert_eq!(LogOptions::default().with_every(3).every, 3);
 }
 
 #[test]
@@ -432,7 +430,7 @@ fn uncompressed_logs_read_back_like_compressed_ones() {
     use exercise::log::LogCompression;
     let cfg = ExerciseConfig::default();
     let write = |compression| {
-        let options = LogOptions::default().compression(compression);
+        let options = LogOptions::default().with_compression(compression);
         let mut sink = McapSink::new(Cursor::new(Vec::new()), options).unwrap();
         simulate(&cfg, &SubjectParams::control(), 6, &mut sink).unwrap();
         sink.finish().unwrap().into_inner()

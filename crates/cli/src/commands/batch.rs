@@ -496,7 +496,7 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
             Ok(row) => {
                 let line = serde_json::to_string(&row)
                     .map_err(|e| CliError::failure(format!("case {}: {e}", case.id)))?;
-                crate::finite::check(&row).map_err(|p| {
+                viewer::finite::check(&row).map_err(|p| {
                     CliError::failure(format!("case {}: a non-finite number at {p}", case.id))
                 })?;
                 append_line(&mut jsonl, &line, &folder.path("cases.jsonl"))?;

@@ -57,7 +57,7 @@ pub(crate) struct SimulateArgs {
     out: Option<PathBuf>,
     /// Chunk compression of the logs: zstd (default, small files) or none (about 2× faster
     /// to write, 2.7× larger).
-    #[arg(long, value_name = "zstd|none", value_parser = log_compression, default_value = "zstd")]
+    #[arg(long, value_name = "zstd|none", value_parser = crate::values::named::<exercise::log::LogCompression>, default_value = "zstd")]
     log_compression: exercise::log::LogCompression,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -149,18 +149,15 @@ fn config_error(args: &SimulateArgs, e: &exercise::Error) -> CliError {
     })
 }
 
-/// `--log-compression`'s value.
-fn log_compression(name: &str) -> Result<exercise::log::LogCompression, String> {
-    exercise::log::LogCompression::parse(name)
-        .ok_or_else(|| format!("unknown compression '{name}'; known: zstd, none"))
-}
-
 /// The log options of `--log-every` (default `default_every`) and `--log-compression`.
 fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions> {
-    Ok(LogOptions::default()
-        .every(args.log_every.unwrap_or(default_every))
-        .map_err(|e| CliError::input(format!("--log-every: {e}")))?
-        .compression(args.log_compression))
+    let options = LogOptions::default()
+        .with_every(args.log_every.unwrap_or(default_every))
+        .with_compression(args.log_compression);
+    options
+        .validate()
+        .map_err(|e| CliError::input(format!("--log-every: {e}")))?;
+    Ok(options)
 }
 
 /// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink on a writer
@@ -176,9 +173,10 @@ fn write_log<T>(
         let run = || -> exercise::Result<(T, u64)> {
             // Compressed and written on a thread of its own while the session runs (the
             // same bytes); the handle is a second one on the same open file.
-            let handle = file
-                .try_clone()
-                .map_err(|e| exercise::Error::Mcap(e.into()))?;
+            let handle = file.try_clone().map_err(|e| exercise::Error::Io {
+                path: path.display().to_string(),
+                source: e,
+            })?;
             let sink = McapSink::on_writer_thread(std::io::BufWriter::new(handle), options)?;
             let (value, unreached, out) = match scene {
                 Some(scene) => {
@@ -194,7 +192,10 @@ fn write_log<T>(
                 }
             };
             let mut out = out;
-            out.flush().map_err(|e| exercise::Error::Mcap(e.into()))?;
+            out.flush().map_err(|e| exercise::Error::Io {
+                path: path.display().to_string(),
+                source: e,
+            })?;
             Ok((value, unreached))
         };
         run().map_err(|e| CliError::from(e.at(path)))
@@ -239,7 +240,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
     };
     check_output_file(out)?;
     let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
-    let options = log_options(args, 1)?.start_time_ns(start_ns);
+    let options = log_options(args, 1)?.with_start_ns(start_ns);
     let scene = args.scene.scene(ToolOrientation::FlangeDown, start_ns)?;
     let (outcome, unreached) = write_log(out, options, scene, |sink| {
         exercise::session::simulate(&cfg, &subject, args.seed, sink)
@@ -383,7 +384,7 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
         ));
     }
     let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
-    let log = log_options(args, 5)?.start_time_ns(start_ns);
+    let log = log_options(args, 5)?.with_start_ns(start_ns);
     let pool = crate::threads::pool(args.threads)?;
     let staging = match &args.out {
         Some(dir) => Some(OutputDir::create(dir)?),
@@ -399,7 +400,7 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
                 cfg,
                 args.seed,
                 staging.as_ref().map(|d| d.staging()),
-                log,
+                &log,
             )
         })
         .map_err(|e| match e {
@@ -652,7 +653,7 @@ pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
     let scene = args.scene.scene(ToolOrientation::Recorded, start_ns)?;
     let (completed, unreached) = write_log(
         &args.out,
-        LogOptions::default().start_time_ns(start_ns),
+        LogOptions::default().with_start_ns(start_ns),
         scene,
         |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
     )?;

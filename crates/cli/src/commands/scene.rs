@@ -6,7 +6,6 @@ use clap::Args;
 use kinematics::geometry::Solid;
 use kinematics::{Pose, Rotation3, Vector3};
 use optimiser::collision::ObstacleFrame;
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// Options of `scene`.
@@ -132,72 +131,18 @@ pub(crate) fn scene_mcap(
     kind: manipulability::EllipsoidKind,
     start_ns: u64,
 ) -> CliResult<(Vec<u8>, usize)> {
-    let messages = optimiser::scene::station_scene(station, base, body, furniture, kind, start_ns)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let messages = optimiser::scene::station_scene(station, base, body, furniture, kind, start_ns)?;
     Ok((messages_mcap(&messages)?, messages.len()))
 }
 
-/// The vendored Foxglove schema of a message's schema name.
-fn schema_text(name: &str) -> CliResult<&'static str> {
-    match name {
-        "foxglove.FrameTransforms" => Ok(exercise::foxglove::FRAME_TRANSFORMS),
-        "foxglove.SceneUpdate" => Ok(exercise::foxglove::SCENE_UPDATE),
-        "foxglove.Grid" => Ok(exercise::foxglove::GRID),
-        other => Err(CliError::failure(format!(
-            "scene: no schema for message type {other}"
-        ))),
-    }
+/// The messages as the bytes of an MCAP file.
+pub(crate) fn messages_mcap(messages: &[viewer::Message]) -> CliResult<Vec<u8>> {
+    let out = std::io::Cursor::new(Vec::new());
+    let out = viewer::write_messages(messages, out, &optimiser::scene::write_options())
+        .map_err(|e| CliError::failure(format!("scene: {e}")))?;
+    Ok(out.into_inner())
 }
 
-/// Messages as an MCAP file in memory: one channel per topic, each with the vendored schema
-/// of its messages' type (a schema stored once).
-pub(crate) fn messages_mcap(messages: &[optimiser::scene::Message]) -> CliResult<Vec<u8>> {
-    let fail = |e: mcap::McapError| CliError::failure(format!("scene: cannot write MCAP: {e}"));
-    let mut w = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_threads(0)
-        .profile("")
-        .library(concat!("rehab-layout scene ", env!("CARGO_PKG_VERSION")))
-        .create(std::io::Cursor::new(Vec::new()))
-        .map_err(fail)?;
-    let mut schemas: BTreeMap<&str, u16> = BTreeMap::new();
-    let mut channels: BTreeMap<&str, u16> = BTreeMap::new();
-    for m in messages {
-        if channels.contains_key(m.topic.as_str()) {
-            continue;
-        }
-        let sid = match schemas.get(m.schema) {
-            Some(id) => *id,
-            None => {
-                let id = w
-                    .add_schema(m.schema, "jsonschema", schema_text(m.schema)?.as_bytes())
-                    .map_err(fail)?;
-                schemas.insert(m.schema, id);
-                id
-            }
-        };
-        let cid = w
-            .add_channel(sid, &m.topic, "json", &BTreeMap::new())
-            .map_err(fail)?;
-        channels.insert(&m.topic, cid);
-    }
-    for (seq, m) in messages.iter().enumerate() {
-        crate::finite::check(&m.body)
-            .map_err(|p| CliError::failure(format!("{}: a non-finite number at {p}", m.topic)))?;
-        let data = serde_json::to_vec(&m.body).map_err(|e| CliError::failure(e.to_string()))?;
-        let header = mcap::records::MessageHeader {
-            channel_id: channels[m.topic.as_str()],
-            sequence: u32::try_from(seq).unwrap_or(u32::MAX),
-            log_time: m.log_time_ns,
-            publish_time: m.log_time_ns,
-        };
-        w.write_to_known_channel(&header, &data).map_err(fail)?;
-    }
-    w.finish().map_err(fail)?;
-    Ok(w.into_inner().into_inner())
-}
-
-/// The SVG drawing of pose `label`.
 fn draw(
     station: &optimiser::station::Station,
     base: &Vector3,

@@ -7,6 +7,7 @@ use clap::Args;
 use exercise::scene::{PatientArm, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
 use kinematics::{Pose, Rotation3, Vector3};
 use std::path::PathBuf;
+use viewer::message::Time;
 
 /// Options of a session's 3-D scene.
 #[derive(Debug, Args)]
@@ -69,7 +70,7 @@ impl SessionSceneArgs {
         let scene = match &self.base {
             None => {
                 let chain = crate::robot::load_preset(self.robot.as_deref().unwrap_or("ur5e"))?;
-                let entities = optimiser::scene::robot_entities(&chain, start_ns);
+                let entities = viewer::draw::robot_entities(&chain, Time::from_ns(start_ns));
                 SessionScene::new(chain).entities(entities)
             }
             Some(base) => self.station_scene(&values::exactly::<3>("--base", base)?, start_ns)?,
@@ -101,9 +102,9 @@ impl SessionSceneArgs {
             .arm()
             .and_then(|a| a.chain())
             .map_err(|e| CliError::input(format!("patient: {e}")))?;
-        let mut entities = optimiser::scene::robot_entities(&robot, start_ns);
-        entities.extend(optimiser::scene::patient_and_furniture(
-            start_ns,
+        let mut entities = viewer::draw::robot_entities(&robot, Time::from_ns(start_ns));
+        entities.extend(viewer::draw::patient_and_furniture(
+            Time::from_ns(start_ns),
             &body.fixed,
             &furniture,
         ));

@@ -52,8 +52,8 @@ fn the_frame_tree_composes_to_fk_and_every_message_follows_foxglove_schemas() {
     // Schemas (vendored from foxglove/schemas).
     let schema =
         |text: &str| jsonschema::validator_for(&serde_json::from_str(text).unwrap()).unwrap();
-    let tf_schema = schema(exercise::foxglove::FRAME_TRANSFORMS);
-    let scene_schema = schema(exercise::foxglove::SCENE_UPDATE);
+    let tf_schema = schema(viewer::schema::FRAME_TRANSFORMS.text);
+    let scene_schema = schema(viewer::schema::SCENE_UPDATE.text);
     for msg in &msgs {
         let (topic, m) = (&msg.topic, &msg.body);
         let v = if topic == "/tf" {
@@ -244,7 +244,7 @@ fn the_optimisation_maps_are_grids_with_the_csv_values_and_the_optima_marked() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let msgs = messages(&dir.join("station.mcap"));
     let grid_schema = jsonschema::validator_for(
-        &serde_json::from_str::<serde_json::Value>(exercise::foxglove::GRID).unwrap(),
+        &serde_json::from_str::<serde_json::Value>(viewer::schema::GRID.text).unwrap(),
     )
     .unwrap();
     let summary: serde_json::Value =

@@ -24,9 +24,9 @@ fn validate_all(msgs: &[Msg]) {
         assert!(errors.is_empty(), "{}: {errors:?}", m.topic);
     }
     let vendored = [
-        ("/tf", exercise::foxglove::FRAME_TRANSFORMS),
-        ("/scene", exercise::foxglove::SCENE_UPDATE),
-        ("/log", exercise::foxglove::LOG),
+        ("/tf", viewer::schema::FRAME_TRANSFORMS.text),
+        ("/scene", viewer::schema::SCENE_UPDATE.text),
+        ("/log", viewer::schema::LOG.text),
     ];
     for (topic, text) in vendored {
         let m = msgs.iter().find(|m| m.topic == topic).unwrap();

@@ -1,15 +1,22 @@
 //! A check that a value about to be written holds no NaN or infinity.
 //!
 //! JSON has no non-finite numbers (serde_json writes them as `null`, indistinguishable from a
-//! missing value), and a CSV or log with NaN in it is a silently wrong answer. Every output
-//! goes through [`check`] first; the error names the first non-finite field by its path.
+//! missing value), and a CSV or log with NaN in it is a silently wrong answer. Every message
+//! of the [`crate::McapWriter`], and every JSON and CSV output of the command line, goes
+//! through [`check`] first; the error names the first non-finite field by its path.
 
 use serde::ser::{self, Serialize};
 use std::fmt;
 
 /// Checks every floating-point number in `value`; the error is the path of the first
 /// non-finite one (`planes[1].grid.force.value`).
-pub(crate) fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), String> {
+///
+/// # Examples
+/// ```
+/// assert!(viewer::finite::check(&[1.0, 2.0]).is_ok());
+/// assert_eq!(viewer::finite::check(&[1.0, f64::NAN]).unwrap_err(), "[1] is NaN");
+/// ```
+pub fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), String> {
     let mut walker = Walker { path: Vec::new() };
     match value.serialize(&mut walker) {
         Ok(()) => Ok(()),
@@ -35,8 +42,17 @@ impl ser::Error for Found {
     }
 }
 
+/// One step of the path to a value: a field, a position in a sequence, a map's key. Only
+/// the path to a non-finite number is ever written out, so walking allocates nothing but a
+/// map's keys.
+enum Step {
+    Field(&'static str),
+    Index(usize),
+    Key(String),
+}
+
 struct Walker {
-    path: Vec<String>,
+    path: Vec<Step>,
 }
 
 impl Walker {
@@ -49,12 +65,26 @@ impl Walker {
     }
 
     fn joined(&self) -> String {
+        use std::fmt::Write as _;
         let mut s = String::new();
         for p in &self.path {
-            if !p.starts_with('[') && !s.is_empty() {
-                s.push('.');
+            match p {
+                Step::Index(i) => {
+                    let _ = write!(s, "[{i}]");
+                }
+                Step::Field(name) => {
+                    if !s.is_empty() {
+                        s.push('.');
+                    }
+                    s.push_str(name);
+                }
+                Step::Key(name) => {
+                    if !s.is_empty() {
+                        s.push('.');
+                    }
+                    s.push_str(name);
+                }
             }
-            s.push_str(p);
         }
         if s.is_empty() {
             "the value".into()
@@ -63,8 +93,8 @@ impl Walker {
         }
     }
 
-    fn nested<T: Serialize + ?Sized>(&mut self, key: String, value: &T) -> Result<(), Found> {
-        self.path.push(key);
+    fn nested<T: Serialize + ?Sized>(&mut self, step: Step, value: &T) -> Result<(), Found> {
+        self.path.push(step);
         let r = value.serialize(&mut *self);
         self.path.pop();
         r
@@ -79,9 +109,9 @@ struct Seq<'a> {
 
 impl Seq<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
-        let key = format!("[{}]", self.index);
+        let step = Step::Index(self.index);
         self.index += 1;
-        self.walker.nested(key, value)
+        self.walker.nested(step, value)
     }
 }
 
@@ -141,7 +171,7 @@ impl<'a> ser::Serializer for &'a mut Walker {
         variant: &'static str,
         value: &T,
     ) -> Result<(), Found> {
-        self.nested(variant.to_string(), value)
+        self.nested(Step::Field(variant), value)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Seq<'a>, Found> {
         Ok(Seq {
@@ -218,7 +248,7 @@ macro_rules! walk_fields {
                 key: &'static str,
                 value: &T,
             ) -> Result<(), Found> {
-                self.walker.nested(key.to_string(), value)
+                self.walker.nested(Step::Field(key), value)
             }
             fn end(self) -> Result<(), Found> {
                 Ok(())
@@ -247,7 +277,7 @@ impl ser::SerializeMap for Map<'_> {
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Found> {
         let key = std::mem::take(&mut self.key);
-        self.walker.nested(key, value)
+        self.walker.nested(Step::Key(key), value)
     }
     fn end(self) -> Result<(), Found> {
         Ok(())

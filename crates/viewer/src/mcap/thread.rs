@@ -1,13 +1,13 @@
-//! Where a [`super::McapSink`] sends its records: straight to the MCAP writer, or to the
-//! writer on a thread of its own, so that the session is simulated and its messages formatted
-//! while the previous ones are compressed and written.
+//! Where a [`super::McapWriter`] sends its records: straight to the MCAP writer, or to the
+//! writer on a thread of its own, so that the caller (a session being simulated) formats the
+//! next messages while the previous ones are compressed and written.
 //!
 //! Both give the same bytes: there is one writer either way, and it receives the same calls
 //! in the same order (the thread only changes when they run). Messages cross to the thread in
 //! batches of about [`BATCH_BYTES`]; schemas and channels, which return an id, wait for it.
 
 use crate::{Error, Result};
-use mcap::records::MessageHeader;
+use ::mcap::records::MessageHeader;
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 use std::sync::mpsc::{self, Receiver, Sender, SyncSender};
@@ -22,7 +22,7 @@ const BATCHES_IN_FLIGHT: usize = 4;
 /// The MCAP writer, here or on its own thread.
 pub(super) enum Output<W: Write + Seek> {
     /// Every call runs on the caller's thread (boxed: the writer is over a kilobyte).
-    Direct(Box<mcap::Writer<W>>),
+    Direct(Box<::mcap::Writer<W>>),
     /// The writer runs on a thread of its own.
     Thread(WriterThread<W>),
 }
@@ -42,13 +42,13 @@ enum Command {
         name: String,
         encoding: String,
         data: Vec<u8>,
-        reply: Sender<mcap::McapResult<u16>>,
+        reply: Sender<::mcap::McapResult<u16>>,
     },
     Channel {
         schema_id: u16,
         topic: String,
         message_encoding: &'static str,
-        reply: Sender<mcap::McapResult<u16>>,
+        reply: Sender<::mcap::McapResult<u16>>,
     },
     Finish,
 }
@@ -60,12 +60,12 @@ pub(super) struct WriterThread<W> {
     /// Written batches coming back to be filled again (no allocation per batch).
     recycled: Receiver<Batch>,
     /// The thread; taken when it is joined.
-    handle: Option<JoinHandle<mcap::McapResult<W>>>,
+    handle: Option<JoinHandle<::mcap::McapResult<W>>>,
 }
 
 impl<W: Write + Seek> Output<W> {
     /// The writer moved to a thread of its own.
-    pub(super) fn on_thread(writer: mcap::Writer<W>) -> Result<Self>
+    pub(super) fn on_thread(writer: ::mcap::Writer<W>) -> Result<Self>
     where
         W: Send + 'static,
     {
@@ -74,7 +74,7 @@ impl<W: Write + Seek> Output<W> {
         let handle = std::thread::Builder::new()
             .name("mcap-writer".into())
             .spawn(move || run(writer, commands, &give_back))
-            .map_err(|e| Error::Mcap(mcap::McapError::Io(e)))?;
+            .map_err(|e| Error::Mcap(::mcap::McapError::Io(e)))?;
         Ok(Output::Thread(WriterThread {
             batch: Batch::default(),
             to_writer,
@@ -167,7 +167,10 @@ impl<W> WriterThread<W> {
 
     /// Sends what is gathered, then the command that `make` builds around a reply channel,
     /// and waits for the id it answers.
-    fn ask(&mut self, make: impl FnOnce(Sender<mcap::McapResult<u16>>) -> Command) -> Result<u16> {
+    fn ask(
+        &mut self,
+        make: impl FnOnce(Sender<::mcap::McapResult<u16>>) -> Command,
+    ) -> Result<u16> {
         self.send_batch()?;
         let (reply, answer) = mpsc::channel();
         self.send(make(reply))?;
@@ -199,27 +202,27 @@ fn stopped(what: &str) -> Error {
 }
 
 /// An I/O-kind MCAP error saying `what`.
-fn writer_error(what: &str) -> mcap::McapError {
-    mcap::McapError::Io(std::io::Error::other(what))
+fn writer_error(what: &str) -> ::mcap::McapError {
+    ::mcap::McapError::Io(std::io::Error::other(what))
 }
 
 /// A channel without metadata on `writer`.
 fn channel<W: Write + Seek>(
-    writer: &mut mcap::Writer<W>,
+    writer: &mut ::mcap::Writer<W>,
     schema_id: u16,
     topic: &str,
     message_encoding: &str,
-) -> mcap::McapResult<u16> {
+) -> ::mcap::McapResult<u16> {
     writer.add_channel(schema_id, topic, message_encoding, &BTreeMap::new())
 }
 
 /// Sends the id (or its error) back to the caller; a failure also stops the thread, saying
 /// what could not be added.
 fn answer(
-    id: mcap::McapResult<u16>,
-    reply: &Sender<mcap::McapResult<u16>>,
+    id: ::mcap::McapResult<u16>,
+    reply: &Sender<::mcap::McapResult<u16>>,
     what: &str,
-) -> mcap::McapResult<()> {
+) -> ::mcap::McapResult<()> {
     let failed = id.is_err();
     let _ = reply.send(id);
     if failed {
@@ -231,10 +234,10 @@ fn answer(
 /// The writer thread: carries out the commands in order until `Finish`, or until one fails
 /// (its error is the thread's result; the caller sees it at its next call).
 fn run<W: Write + Seek>(
-    mut writer: mcap::Writer<W>,
+    mut writer: ::mcap::Writer<W>,
     commands: Receiver<Command>,
     give_back: &Sender<Batch>,
-) -> mcap::McapResult<W> {
+) -> ::mcap::McapResult<W> {
     for command in commands {
         match command {
             Command::Messages(mut batch) => {
