@@ -74,11 +74,11 @@ enum Command {
     /// Check a fixed station against its quality bar (exit 0 pass, 1 fail, 2 bad input).
     Check(commands::check::CheckArgs),
     /// Join the results folders of a study's shards into one, checking every case is there once.
-    Merge(commands::batch::MergeArgs),
+    Merge(commands::merge::MergeArgs),
     /// Manipulability map of a robot's workspace for a fixed end-effector orientation.
-    Map(commands::workspace_cmd::MapArgs),
+    Map(commands::map::MapArgs),
     /// Best placement of an exercise trajectory in a slice of the workspace (m_opt).
-    Place(commands::workspace_cmd::PlaceArgs),
+    Place(commands::place::PlaceArgs),
     /// Simulate an exercise session (or a cohort) and write MCAP logs.
     Simulate(Box<commands::exercise_cmd::SimulateArgs>),
     /// Clinical metrics of MCAP session logs, per repetition and per mode.
@@ -110,11 +110,11 @@ fn main() -> ExitCode {
         Command::Index(args) => commands::index::run(args),
         Command::Optimise(args) => commands::optimise::run(args),
         Command::Batch(args) => commands::batch::run(args),
-        Command::Merge(args) => commands::batch::merge(args),
+        Command::Merge(args) => commands::merge::run(args),
         Command::Check(args) => commands::check::run(args),
         Command::Scene(args) => commands::scene::run(args),
-        Command::Map(args) => commands::workspace_cmd::map(args),
-        Command::Place(args) => commands::workspace_cmd::place(args),
+        Command::Map(args) => commands::map::run(args),
+        Command::Place(args) => commands::place::run(args),
         Command::Simulate(args) => commands::exercise_cmd::simulate(args),
         Command::Report(args) => commands::exercise_cmd::report(args),
         Command::ImportRtde(args) => commands::exercise_cmd::import_rtde(args),

@@ -94,6 +94,17 @@ pub(crate) fn to_json<T: serde::Serialize>(value: &T, what: &str) -> CliResult<S
         .map_err(|e| CliError::failure(format!("{what}: cannot serialise the result: {e}")))
 }
 
+/// `value` as one line of compact JSON (a `.jsonl` row), checked as [`to_json`].
+pub(crate) fn to_json_line<T: serde::Serialize>(value: &T, what: &str) -> CliResult<String> {
+    viewer::finite::check(value).map_err(|path| {
+        CliError::failure(format!(
+            "{what}: a row has a non-finite number ({path}); nothing written"
+        ))
+    })?;
+    serde_json::to_string(value)
+        .map_err(|e| CliError::failure(format!("{what}: cannot serialise a row: {e}")))
+}
+
 /// Prints `value` as pretty JSON on stdout (every command's `--json`), checked as [`to_json`].
 pub(crate) fn print_json<T: serde::Serialize>(value: &T) -> CliResult<()> {
     let text = to_json(value, "--json")?;

@@ -217,7 +217,7 @@ fn best_placement_is_a_continuous_path_inside_the_box() {
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
                 assert!(
-                    step <= optimiser::workspace::map::MAX_JOINT_STEP,
+                    step <= optimiser::workspace::MAX_JOINT_STEP,
                     "jump {step} at {k}"
                 );
             }

@@ -1,13 +1,16 @@
 //! One module per sub-command.
 
+pub(crate) mod arm;
 pub(crate) mod batch;
 pub(crate) mod check;
 pub(crate) mod exercise_cmd;
 pub(crate) mod fk;
 pub(crate) mod ik;
 pub(crate) mod index;
+pub(crate) mod map;
+pub(crate) mod merge;
 pub(crate) mod optimise;
+pub(crate) mod place;
 pub(crate) mod robots;
 pub(crate) mod scene;
 pub(crate) mod session_scene;
-pub(crate) mod workspace_cmd;

@@ -257,6 +257,130 @@ impl SlicePlane {
     }
 }
 
+/// Which slice a trajectory is placed in, as a user names it: `auto`, `z=0.4` (or `x=…`,
+/// `y=…`), `plane=X,Y,Z,NX,NY,NZ` (the plane through a point with a normal).
+///
+/// # Examples
+/// ```
+/// use optimiser::workspace::{placement::SliceChoice, Axis};
+/// assert_eq!("z=0.4".parse::<SliceChoice>().unwrap(), SliceChoice::Axis(Axis::Z, 0.4));
+/// assert_eq!("auto".parse::<SliceChoice>().unwrap(), SliceChoice::Auto);
+/// assert!("w=1".parse::<SliceChoice>().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SliceChoice {
+    /// The best z slice of a 5 cm map of the robot's reach, above the mounting surface when it
+    /// is checked ([`SliceChoice::resolve`]).
+    Auto,
+    /// The slice `axis = value` (m).
+    Axis(Axis, f64),
+    /// The plane through a point with a normal ([`SlicePlane::through`]).
+    Plane {
+        /// A point of the plane (m).
+        point: [f64; 3],
+        /// Its normal (any length but zero).
+        normal: [f64; 3],
+    },
+}
+
+impl std::str::FromStr for SliceChoice {
+    type Err = Error;
+
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = |reason: String| Error::InvalidInput {
+            field: "slice".into(),
+            reason,
+        };
+        let numbers = |field: &str, text: &str, n: usize| -> Result<Vec<f64>> {
+            let at = |reason: String| Error::InvalidInput {
+                field: field.into(),
+                reason,
+            };
+            let v: Vec<f64> = text
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| at(format!("'{text}' holds a value that is not a number")))?;
+            if v.len() != n {
+                return Err(at(format!(
+                    "expected {n} comma-separated values, got {}",
+                    v.len()
+                )));
+            }
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(at(format!("'{text}' holds a value that is not finite")));
+            }
+            Ok(v)
+        };
+        if s == "auto" {
+            return Ok(SliceChoice::Auto);
+        }
+        if let Some(plane) = s.strip_prefix("plane=") {
+            let v = numbers("slice plane", plane, 6)?;
+            return Ok(SliceChoice::Plane {
+                point: [v[0], v[1], v[2]],
+                normal: [v[3], v[4], v[5]],
+            });
+        }
+        let (axis, value) = s.split_once('=').ok_or_else(|| {
+            bad("expected z=VALUE, x=VALUE, y=VALUE, auto or plane=X,Y,Z,NX,NY,NZ".into())
+        })?;
+        let axis = match axis.trim() {
+            "x" => Axis::X,
+            "y" => Axis::Y,
+            "z" => Axis::Z,
+            other => return Err(bad(format!("unknown axis '{other}'"))),
+        };
+        Ok(SliceChoice::Axis(axis, numbers("slice", value, 1)?[0]))
+    }
+}
+
+impl SliceChoice {
+    /// The plane chosen. `Auto` maps the robot's reach ([`super::scan::reach_box`]) at 5 cm
+    /// with `spec`'s orientation, index and redundancy, clearing `obstacles`, and takes the z
+    /// slice of [`super::WorkspaceMap::best_slice_above`] (points at ≥ 50 % of the best, at or
+    /// above `min_z`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `slice` for a bad plane or a map with no reachable point
+    /// above `min_z`; the map's errors.
+    pub fn resolve(
+        &self,
+        chain: &kinematics::Chain,
+        spec: &super::MapSpec,
+        obstacles: Option<&crate::collision::Collisions>,
+        min_z: f64,
+    ) -> Result<SlicePlane> {
+        match *self {
+            SliceChoice::Axis(axis, value) => Ok(SlicePlane::of_axis(axis, value)),
+            SliceChoice::Plane { point, normal } => {
+                SlicePlane::through(point, normal).map_err(|e| Error::InvalidInput {
+                    field: "slice".into(),
+                    reason: e.to_string(),
+                })
+            }
+            SliceChoice::Auto => {
+                let b = super::scan::reach_box(chain);
+                let spec = super::MapSpec {
+                    x: (b[0], b[1]),
+                    y: (b[2], b[3]),
+                    z: (b[4], b[5]),
+                    step: 0.05,
+                    ..*spec
+                };
+                let map = super::build_map_with(chain, &spec, obstacles)?;
+                let (_, z, _) = map.best_slice_above(Axis::Z, 0.5, min_z).ok_or_else(|| {
+                    Error::InvalidInput {
+                        field: "slice auto".into(),
+                        reason: "no reachable point in the map".into(),
+                    }
+                })?;
+                Ok(SlicePlane::of_axis(Axis::Z, z))
+            }
+        }
+    }
+}
+
 /// A placement `(a, b, β)`: the trajectory rotated by β about the slice normal, then moved by
 /// `(a, b)` in the plane.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -299,6 +423,41 @@ pub struct PlacementSearch {
     pub beta_step: f64,
     /// Refine the best grid placement with Nelder–Mead.
     pub refine: bool,
+}
+
+impl PlacementSearch {
+    /// The default search for `chain`: `a` and `b` over ±¾ of its reach (at most 1.5 m) at
+    /// 0.05 m, β every 15°, refined.
+    pub fn around(chain: &kinematics::Chain) -> Self {
+        let r = super::scan::reach_half_width(chain);
+        Self {
+            a: (-r, r),
+            b: (-r, r),
+            step: 0.05,
+            beta_step: 15f64.to_radians(),
+            refine: true,
+        }
+    }
+
+    /// The search over `[amin, amax, bmin, bmax, step, beta_step_deg]`, refined.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `search` for steps that are not positive.
+    pub fn from_values(v: [f64; 6]) -> Result<Self> {
+        if !(v[4] > 0.0 && v[5] > 0.0) {
+            return Err(Error::InvalidInput {
+                field: "search".into(),
+                reason: "steps must be positive".into(),
+            });
+        }
+        Ok(Self {
+            a: (v[0], v[1]),
+            b: (v[2], v[3]),
+            step: v[4],
+            beta_step: v[5].to_radians(),
+            refine: true,
+        })
+    }
 }
 
 /// A scored placement.
@@ -566,4 +725,37 @@ pub fn study(
         best_path,
         search: result,
     }))
+}
+
+/// A placement's joint path as CSV: `sample,x,y,z,index,q1..qn` (m; joints in the data files'
+/// units, degrees for revolute joints).
+///
+/// # Errors
+/// [`Error::NonFinite`] naming the sample of a non-finite value.
+pub fn path_csv(
+    chain: &kinematics::Chain,
+    path: &[([f64; 3], super::PathSample)],
+) -> Result<String> {
+    let mut csv = String::from("sample,x,y,z,index");
+    for i in 1..=chain.dof() {
+        csv.push_str(&format!(",q{i}"));
+    }
+    csv.push('\n');
+    for (k, (p, (m, q))) in path.iter().enumerate() {
+        let what = format!("best-path.csv sample {k}");
+        let num = |v: f64| crate::numerics::csv::number(v, &what);
+        let mut cells = vec![k.to_string()];
+        for v in p.iter().chain([m]) {
+            cells.push(num(*v)?);
+        }
+        for (j, v) in chain.joints().iter().zip(q) {
+            cells.push(num(match j.kind {
+                kinematics::JointKind::Revolute => v.to_degrees(),
+                kinematics::JointKind::Prismatic => *v,
+            })?);
+        }
+        csv.push_str(&cells.join(","));
+        csv.push('\n');
+    }
+    Ok(csv)
 }

@@ -4,8 +4,10 @@
 //! optimisation with a stable id.
 //!
 //! The study does no I/O beyond reading its scenario files: [`Study::from_toml_str`] parses,
-//! [`Study::case_scenario`] builds a case's scenario, [`run_case`] runs it. Writing rows,
-//! shards and resuming are the front end's (`rehab-layout batch`).
+//! [`Study::case_scenario`] builds a case's scenario, [`run_case`] runs it. A batch folder's
+//! contents are data here — its record and rows ([`record`]), its CSV table ([`table`]), a
+//! shard of the cases ([`shard`]) and the merge of shards ([`merge`]) — and the front end
+//! (`rehab-layout batch`) reads and writes the files.
 //!
 //! # Examples
 //! ```
@@ -23,10 +25,18 @@ use crate::layout::{self, Scenario};
 use crate::station::{HumanIkMethod, IkPolicy};
 use crate::{Error, Result};
 use kinematics::human::Side;
-use kinematics::Vector3;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
+
+pub mod merge;
+pub mod record;
+mod run;
+pub mod shard;
+pub mod table;
+
+pub use run::{run_case, CaseEvaluation, CaseOptimum, CaseResult};
+pub use shard::Shard;
 
 /// The most cases a study may have.
 pub const MAX_CASES: usize = 100_000;
@@ -387,164 +397,6 @@ fn product(a: &Axes) -> std::result::Result<Vec<CaseParams>, (&'static str, Stri
     Ok(out)
 }
 
-/// One objective's optimum on one plane of a case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CaseOptimum {
-    /// Plane name.
-    pub plane: String,
-    /// Objective name.
-    pub objective: String,
-    /// The refined optimum's base (the grid's when not refined), m.
-    pub base: [f64; 3],
-    /// Its objective value (I_av).
-    pub value: f64,
-    /// The best grid cell's value.
-    pub grid_value: f64,
-    /// Closed poses keeping the margin at the optimum, when collisions are checked.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub feasible_poses: Option<usize>,
-    /// The smallest clearance at the optimum (m), when collisions are checked.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min_clearance_m: Option<f64>,
-}
-
-/// A case evaluated at one of the study's bases.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CaseEvaluation {
-    /// The base (m).
-    pub base: [f64; 3],
-    /// Velocity I_av.
-    pub velocity: f64,
-    /// Force I_av.
-    pub force: f64,
-    /// Poses the robot closes.
-    pub closed_poses: usize,
-    /// Closed poses keeping the margin, when collisions are checked.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub feasible_poses: Option<usize>,
-    /// The smallest clearance (m), when collisions are checked.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub min_clearance_m: Option<f64>,
-}
-
-/// A finished case: one row of `cases.jsonl`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CaseResult {
-    /// The study's hash.
-    pub study: String,
-    /// The case's id.
-    pub case_id: String,
-    /// Its index in the study.
-    pub index: usize,
-    /// Its parameters.
-    pub params: CaseParams,
-    /// Per plane and objective, in the scenario's order (empty when the study gives bases).
-    #[serde(default)]
-    pub optima: Vec<CaseOptimum>,
-    /// At each of the study's bases, when it gives them.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub evaluations: Vec<CaseEvaluation>,
-    /// Wall time of the case (s): the only field that differs between runs.
-    pub time_s: f64,
-}
-
-/// Runs case `case` of `study`: the layout optimisation of its scenario (rayon's current pool).
-///
-/// # Errors
-/// The scenario's, the station's and the optimisation's errors.
-pub fn run_case(study: &Study, case: &Case) -> Result<CaseResult> {
-    let start = std::time::Instant::now();
-    let scenario = study.case_scenario(case)?;
-    let station = scenario.station()?;
-    if let Some(bases) = &study.bases {
-        let mut evaluations = Vec::with_capacity(bases.len());
-        for b in bases {
-            let e = station.evaluate(&Vector3::from(*b))?;
-            let checked = station.collisions().is_some();
-            evaluations.push(CaseEvaluation {
-                base: *b,
-                velocity: e.scores.velocity,
-                force: e.scores.force,
-                closed_poses: e.poses.iter().filter(|p| p.closed).count(),
-                feasible_poses: checked.then(|| e.feasible_poses()),
-                min_clearance_m: e.min_clearance(),
-            });
-        }
-        return Ok(CaseResult {
-            study: study.hash.clone(),
-            case_id: case.id.clone(),
-            index: case.index,
-            params: case.params.clone(),
-            optima: Vec::new(),
-            evaluations,
-            time_s: start.elapsed().as_secs_f64(),
-        });
-    }
-    let problem = scenario.problem(&station);
-    let planes = layout::optimise(&problem)?;
-    let mut optima = Vec::new();
-    for p in &planes {
-        for o in &p.objectives {
-            let best = o.refined.as_ref().unwrap_or(&o.grid);
-            let (feasible_poses, min_clearance_m) = if station.collisions().is_some() {
-                let e = station.evaluate(&Vector3::from(best.base))?;
-                (Some(e.feasible_poses()), e.min_clearance())
-            } else {
-                (None, None)
-            };
-            optima.push(CaseOptimum {
-                plane: p.map.plane.name.clone(),
-                objective: o.name.clone(),
-                base: best.base,
-                value: best.value,
-                grid_value: o.grid.value,
-                feasible_poses,
-                min_clearance_m,
-            });
-        }
-    }
-    Ok(CaseResult {
-        study: study.hash.clone(),
-        case_id: case.id.clone(),
-        index: case.index,
-        params: case.params.clone(),
-        optima,
-        evaluations: Vec::new(),
-        time_s: start.elapsed().as_secs_f64(),
-    })
-}
-
-/// A deterministic, balanced part of a study: shard `k` of `n` (1-based: `1..=n`) holds the
-/// cases whose index `i` has `i mod n = k − 1`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    /// Which shard, 1 to `n`.
-    pub k: usize,
-    /// How many.
-    pub n: usize,
-}
-
-impl Shard {
-    /// Shard `k` of `n`.
-    ///
-    /// # Returns
-    /// [`Error::InvalidInput`] unless `1 <= k <= n`.
-    pub fn new(k: usize, n: usize) -> Result<Self> {
-        if n == 0 || k == 0 || k > n {
-            return Err(Error::InvalidInput {
-                field: "shard".into(),
-                reason: format!("{k}/{n}: K must be in 1..=N and N at least 1 (K is 1-based)"),
-            });
-        }
-        Ok(Self { k, n })
-    }
-
-    /// Whether the case with index `i` belongs to the shard.
-    pub fn holds(&self, i: usize) -> bool {
-        i % self.n == self.k - 1
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -565,21 +417,6 @@ mod tests {
         ids.sort();
         ids.dedup();
         assert_eq!(ids.len(), 6);
-    }
-
-    #[test]
-    fn shards_partition_the_cases() {
-        for n in 1..6 {
-            for i in 0..40 {
-                let owners = (1..=n)
-                    .filter(|&k| Shard::new(k, n).unwrap().holds(i))
-                    .count();
-                assert_eq!(owners, 1);
-            }
-        }
-        assert!(Shard::new(0, 3).is_err());
-        assert!(Shard::new(4, 3).is_err());
-        assert!(Shard::new(1, 0).is_err());
     }
 
     #[test]
