@@ -116,7 +116,7 @@ fn map_obstacles_refuse_a_frame_and_a_robot_without_solids() {
         "name = \"desk\"\nkind = \"box\"\nsize = [1.0, 1.0, 0.1]\nxyz = [0.5, 0, -0.2]\nframe = \"patient\"\n",
     )
     .unwrap();
-    let e = map_obstacles(&panda, &[shape.clone()], 0.0, true, "o.toml").unwrap_err();
+    let e = map_obstacles(&panda, std::slice::from_ref(&shape), 0.0, true, "o.toml").unwrap_err();
     assert!(
         e.to_string().contains("o.toml: obstacle[0] ('desk').frame"),
         "{e}"
