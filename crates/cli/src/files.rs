@@ -92,7 +92,11 @@ pub(crate) fn install_signal_cleanup() {
         // The lock is held until the process exits: a worker that fails because its folder
         // was just removed cannot report that failure, nor exit with another code, first.
         let _held = remove_pending();
-        crate::output::write_stderr(format_args!("interrupted: temporary files removed\n"));
+        // Straight to standard error (a closed one is ignored: nowhere left to report it).
+        let _ = std::io::Write::write_all(
+            &mut std::io::stderr().lock(),
+            b"interrupted: temporary files removed\n",
+        );
         std::process::exit(EXIT_INTERRUPTED);
     });
 }

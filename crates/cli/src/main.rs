@@ -20,6 +20,7 @@ macro_rules! eprintln {
     };
 }
 
+mod clock;
 mod commands;
 mod drawing;
 mod error;
@@ -28,6 +29,7 @@ mod obstacles;
 mod output;
 mod plot;
 mod robot;
+mod scenario;
 mod threads;
 mod values;
 
@@ -80,11 +82,11 @@ enum Command {
     /// Best placement of an exercise trajectory in a slice of the workspace (m_opt).
     Place(commands::place::PlaceArgs),
     /// Simulate an exercise session (or a cohort) and write MCAP logs.
-    Simulate(Box<commands::exercise_cmd::SimulateArgs>),
+    Simulate(Box<commands::simulate::SimulateArgs>),
     /// Clinical metrics of MCAP session logs, per repetition and per mode.
-    Report(commands::exercise_cmd::ReportArgs),
+    Report(commands::report::ReportArgs),
     /// Convert a recorded RTDE CSV session into the same MCAP layout.
-    ImportRtde(commands::exercise_cmd::ImportArgs),
+    ImportRtde(commands::import_rtde::ImportArgs),
 }
 
 fn main() -> ExitCode {
@@ -115,9 +117,9 @@ fn main() -> ExitCode {
         Command::Scene(args) => commands::scene::run(args),
         Command::Map(args) => commands::map::run(args),
         Command::Place(args) => commands::place::run(args),
-        Command::Simulate(args) => commands::exercise_cmd::simulate(args),
-        Command::Report(args) => commands::exercise_cmd::report(args),
-        Command::ImportRtde(args) => commands::exercise_cmd::import_rtde(args),
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Report(args) => commands::report::run(args),
+        Command::ImportRtde(args) => commands::import_rtde::run(args),
     };
     match result {
         Ok(()) => {

@@ -297,48 +297,6 @@ impl ExerciseConfig {
     pub fn setup_s(&self) -> f64 {
         self.setup_relaxed_s + self.setup_push_s
     }
-
-    /// Checks that the discrete admittance loop is stable with this subject on the handle.
-    ///
-    /// # Behavior
-    /// The plant `M·a + B·v = F` is integrated semi-implicitly at `dt = 1/rate_hz`. With the
-    /// stiffest and most damped the loop can be — the cone's `k_max` plus the subject's
-    /// impedance amplified by the assist, `k = k_max + (1 + c)·k_s` and
-    /// `b = B + (1 + c)·b_s` — the update matrix of `x'' = −(k·x + b·v)/M` has
-    /// `det = 1 − dt·b/M` and `trace = 2 − dt²·k/M − dt·b/M`; both eigenvalues lie inside the
-    /// unit circle iff `dt·b/M < 2` and `dt²·k/M + 2·dt·b/M < 4` (Jury's criterion). A 10 %
-    /// margin is required on the second: `dt²·k/M + 2·dt·b/M ≤ 3.6`.
-    ///
-    /// # Errors
-    /// [`Error::InvalidConfig`] naming `mass_kg`, `damping_n_s_per_m`, `k_max_n_per_m` and
-    /// `rate_hz`, with the value of the criterion; also when the subject can never push past
-    /// its start threshold (the session would never start).
-    pub fn check_stability(&self, subject: &crate::subject::SubjectParams) -> Result<()> {
-        let dt = 1.0 / self.rate_hz;
-        let amplify = 1.0 + self.gain.abs();
-        let k = self.k_max_n_per_m + amplify * subject.stiffness_n_per_m.max(0.0);
-        let b = self.damping_n_s_per_m + amplify * subject.damping_n_s_per_m.max(0.0);
-        let m = self.mass_kg;
-        let criterion = dt * dt * k / m + 2.0 * dt * b / m;
-        if criterion.is_nan() || criterion > STABILITY_LIMIT {
-            return Err(Error::InvalidConfig {
-                field: "mass_kg / damping_n_s_per_m / k_max_n_per_m / rate_hz".into(),
-                reason: format!(
-                    "the admittance loop would be unstable: dt²·k/M + 2·dt·b/M = {criterion:.3} exceeds {STABILITY_LIMIT} (M = {m} kg, B + subject = {b:.1} N·s/m, k_max + subject = {k:.0} N/m, dt = {dt:.2e} s); raise mass_kg or rate_hz, or lower the damping or k_max"
-                ),
-            });
-        }
-        if !(subject.strength_n > subject.threshold_n && subject.ramp_n_per_s > 0.0) {
-            return Err(Error::InvalidConfig {
-                field: "subject".into(),
-                reason: format!(
-                    "strength {} N never exceeds the start threshold {} N: the exercise would never start",
-                    subject.strength_n, subject.threshold_n
-                ),
-            });
-        }
-        Ok(())
-    }
 }
 
 /// Most repetitions in one session.

@@ -70,6 +70,24 @@ pub struct SessionMetrics {
     pub repetitions: Vec<RepetitionMetrics>,
 }
 
+/// A session's metrics with the file they were read from: what `rehab-layout report --json`
+/// prints for each log.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SessionReport {
+    /// The log's name.
+    pub file: String,
+    /// Its metrics.
+    #[serde(flatten)]
+    pub metrics: SessionMetrics,
+}
+
+impl SessionReport {
+    /// The report of `metrics`, read from `file`.
+    pub fn new(file: String, metrics: SessionMetrics) -> Self {
+        Self { file, metrics }
+    }
+}
+
 /// Computes the metrics of every repetition of a logged session.
 ///
 /// # Behavior
@@ -345,7 +363,7 @@ impl crate::session::SampleSink for Tee<'_> {
         self.0.event(t, from, to, r)?;
         self.1.event(t, from, to, r)
     }
-    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> crate::Result<()> {
+    fn recorded(&mut self, t: f64, robot: &crate::session::RecordedRobot) -> crate::Result<()> {
         self.0.recorded(t, robot)?;
         self.1.recorded(t, robot)
     }

@@ -18,7 +18,7 @@
 //! position and force (during HOLD, the holding force `−F_p`; during RETURN, not recorded: 0).
 
 use crate::law::{self, Line};
-use crate::session::{Sample, SampleSink};
+use crate::session::{RecordedRobot, Sample, SampleSink};
 use crate::subject::SubjectParams;
 use crate::{Error, ExerciseConfig, Phase, Result, Vector3};
 
@@ -86,24 +86,6 @@ pub const JOINT_TORQUE_COLUMNS: [&str; 6] = [
     "target_moment_4",
     "target_moment_5",
 ];
-
-/// What a recording says about the robot beyond the handle's pose and force: the whole tool
-/// wrench and, where recorded, the joints' positions, velocities, currents and torques.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RecordedRobot {
-    /// Force on the tool (N; tared).
-    pub force: Vector3,
-    /// Torque on the tool (N·m; tared).
-    pub torque: Vector3,
-    /// Joint positions (rad).
-    pub joints: Option<[f64; 6]>,
-    /// Joint velocities (rad/s).
-    pub joint_velocities: Option<[f64; 6]>,
-    /// Joint currents (A).
-    pub joint_currents: Option<[f64; 6]>,
-    /// Joint torques (N·m).
-    pub joint_torques: Option<[f64; 6]>,
-}
 
 /// One recorded row: time (s), tip position and orientation, and the robot's recorded state.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,5 +1,6 @@
 //! A session: phases, repetitions and the handle's admittance dynamics at the control rate.
 
+use crate::config::STABILITY_LIMIT;
 use crate::law::{self, LawOutput, Line};
 use crate::subject::{Subject, SubjectParams};
 use crate::{Error, ExerciseConfig, Mode, Phase, Result, Vector3};
@@ -31,6 +32,66 @@ pub struct Sample {
     pub joints: Option<[f64; 6]>,
 }
 
+/// Checks that the discrete admittance loop is stable with this subject on the handle.
+///
+/// # Behavior
+/// The plant `M·a + B·v = F` is integrated semi-implicitly at `dt = 1/rate_hz`. With the
+/// stiffest and most damped the loop can be — the cone's `k_max` plus the subject's
+/// impedance amplified by the assist, `k = k_max + (1 + c)·k_s` and
+/// `b = B + (1 + c)·b_s` — the update matrix of `x'' = −(k·x + b·v)/M` has
+/// `det = 1 − dt·b/M` and `trace = 2 − dt²·k/M − dt·b/M`; both eigenvalues lie inside the
+/// unit circle iff `dt·b/M < 2` and `dt²·k/M + 2·dt·b/M < 4` (Jury's criterion). A 10 %
+/// margin is required on the second: `dt²·k/M + 2·dt·b/M ≤ 3.6`.
+///
+/// # Errors
+/// [`Error::InvalidConfig`] naming `mass_kg`, `damping_n_s_per_m`, `k_max_n_per_m` and
+/// `rate_hz`, with the value of the criterion; also when the subject can never push past
+/// its start threshold (the session would never start).
+pub fn check_stability(config: &ExerciseConfig, subject: &SubjectParams) -> Result<()> {
+    let dt = 1.0 / config.rate_hz;
+    let amplify = 1.0 + config.gain.abs();
+    let k = config.k_max_n_per_m + amplify * subject.stiffness_n_per_m.max(0.0);
+    let b = config.damping_n_s_per_m + amplify * subject.damping_n_s_per_m.max(0.0);
+    let m = config.mass_kg;
+    let criterion = dt * dt * k / m + 2.0 * dt * b / m;
+    if criterion.is_nan() || criterion > STABILITY_LIMIT {
+        return Err(Error::InvalidConfig {
+            field: "mass_kg / damping_n_s_per_m / k_max_n_per_m / rate_hz".into(),
+            reason: format!(
+                "the admittance loop would be unstable: dt²·k/M + 2·dt·b/M = {criterion:.3} exceeds {STABILITY_LIMIT} (M = {m} kg, B + subject = {b:.1} N·s/m, k_max + subject = {k:.0} N/m, dt = {dt:.2e} s); raise mass_kg or rate_hz, or lower the damping or k_max"
+            ),
+        });
+    }
+    if !(subject.strength_n > subject.threshold_n && subject.ramp_n_per_s > 0.0) {
+        return Err(Error::InvalidConfig {
+            field: "subject".into(),
+            reason: format!(
+                "strength {} N never exceeds the start threshold {} N: the exercise would never start",
+                subject.strength_n, subject.threshold_n
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// What a recording says about the robot beyond the handle's pose and force: the whole tool
+/// wrench and, where recorded, the joints' positions, velocities, currents and torques.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordedRobot {
+    /// Force on the tool (N; tared).
+    pub force: Vector3,
+    /// Torque on the tool (N·m; tared).
+    pub torque: Vector3,
+    /// Joint positions (rad).
+    pub joints: Option<[f64; 6]>,
+    /// Joint velocities (rad/s).
+    pub joint_velocities: Option<[f64; 6]>,
+    /// Joint currents (A).
+    pub joint_currents: Option<[f64; 6]>,
+    /// Joint torques (N·m).
+    pub joint_torques: Option<[f64; 6]>,
+}
+
 /// Where samples go (an MCAP writer, a collector, or nothing).
 pub trait SampleSink {
     /// Called once before the first sample.
@@ -42,7 +103,7 @@ pub trait SampleSink {
     /// Called after a replayed recording's sample with what the recording says about the
     /// robot (its whole tool wrench and joint data); simulations never call it. Ignored by
     /// default.
-    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> Result<()> {
+    fn recorded(&mut self, t: f64, robot: &RecordedRobot) -> Result<()> {
         let _ = (t, robot);
         Ok(())
     }
@@ -128,7 +189,7 @@ pub fn simulate(
     sink: &mut dyn SampleSink,
 ) -> Result<SessionOutcome> {
     config.validate()?;
-    config.check_stability(subject)?;
+    check_stability(config, subject)?;
     let line = Line::new(config.start(), config.target())?;
     let dt = 1.0 / config.rate_hz;
     let mode: Mode = config.mode;

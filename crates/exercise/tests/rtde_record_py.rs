@@ -266,7 +266,7 @@ fn an_approach_that_turns_back_short_of_the_target_is_an_unfinished_repetition()
             t,
             position: p,
             rotation: Vector3::zeros(),
-            robot: rtde::RecordedRobot {
+            robot: exercise::session::RecordedRobot {
                 force: dir * f,
                 torque: Vector3::zeros(),
                 joints: None,

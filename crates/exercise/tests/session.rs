@@ -368,7 +368,7 @@ fn rtde_tare_removes_the_sensor_offset() {
             t: k as f64 * 0.008,
             position: exercise::Vector3::new(0.4, -0.15, 0.2),
             rotation: exercise::Vector3::zeros(),
-            robot: rtde::RecordedRobot {
+            robot: exercise::session::RecordedRobot {
                 force: exercise::Vector3::new(0.0, 28.0 + 0.1 * ((k as f64) * 0.7).sin(), 0.0),
                 torque: exercise::Vector3::new(0.5, 0.0, 0.0),
                 joints: None,

@@ -8,8 +8,8 @@ use kinematics::Vector3;
 use manipulability::Convention;
 use optimiser::collision::PatientBody;
 use optimiser::layout::scenario::CollisionMode;
+use optimiser::station::report::StationReport;
 use optimiser::station::{postures, HumanIkMethod, IkPolicy, Station, StationOptions};
-use serde::Serialize;
 use std::path::PathBuf;
 
 /// Options of `index`.
@@ -66,55 +66,6 @@ pub(crate) struct IndexArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-#[derive(Serialize)]
-struct PoseOut {
-    label: &'static str,
-    closed: bool,
-    gap_m: f64,
-    velocity: f64,
-    force: f64,
-    human_q_deg: Vec<f64>,
-    robot_q_deg: Vec<f64>,
-    branch: Option<String>,
-    /// A 7-joint robot's arm angle (degrees; `kinematics::redundancy::arm_angle`), when closed.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    arm_angle_deg: Option<f64>,
-    /// Whether the pose keeps the margin (true without a collision check).
-    feasible: bool,
-    /// Distance of the nearest checked pair (m), when collisions are checked and the pose closes.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    clearance_m: Option<f64>,
-    /// The nearest pair: robot solid, patient segment or obstacle.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    nearest: Option<[String; 2]>,
-    /// Overlapping non-adjacent robot solids, if any.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    self_collision: Option<[String; 2]>,
-}
-
-#[derive(Serialize)]
-struct IndexOut {
-    velocity: f64,
-    force: f64,
-    convention: &'static str,
-    ik_policy: &'static str,
-    /// `thesis`, `reach`, or `postures` (read from --human-q).
-    human_ik: &'static str,
-    base: [f64; 3],
-    /// `off` or `check`.
-    collision: &'static str,
-    /// The margin, when checked (m).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    clearance_margin_m: Option<f64>,
-    /// Closed poses keeping the margin, when checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    feasible_poses: Option<usize>,
-    /// The smallest clearance over the closed poses (m), when checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min_clearance_m: Option<f64>,
-    poses: Vec<PoseOut>,
 }
 
 /// The obstacles of an `--obstacles` file (none without one); its margin comes from
@@ -196,52 +147,9 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     } else {
         station
     };
-    let eval = station
-        .evaluate(&Vector3::new(x, y, z))
-        .map_err(|e| CliError::input(e.to_string()))?;
-    let out = IndexOut {
-        velocity: eval.scores.velocity,
-        force: eval.scores.force,
-        convention: options.convention.as_str(),
-        ik_policy: options.ik_policy.as_str(),
-        human_ik: if args.human_q.is_some() {
-            "postures"
-        } else {
-            options.human_ik.as_str()
-        },
-        base: [x, y, z],
-        collision: if checked { "check" } else { "off" },
-        clearance_margin_m: checked.then_some(args.clearance),
-        feasible_poses: checked.then(|| eval.feasible_poses()),
-        min_clearance_m: eval.min_clearance(),
-        poses: eval
-            .poses
-            .iter()
-            .zip(station.human_poses())
-            .map(|(p, h)| PoseOut {
-                label: p.label,
-                closed: p.closed,
-                gap_m: p.gap_m,
-                velocity: p.velocity,
-                force: p.force,
-                human_q_deg: h.q.iter().map(|v| v.to_degrees()).collect(),
-                robot_q_deg: p.robot_q.iter().map(|v| v.to_degrees()).collect(),
-                branch: p.branch.map(|b| b.to_string()),
-                arm_angle_deg: p.arm_angle.map(f64::to_degrees),
-                feasible: p.feasible,
-                clearance_m: p.clearance.as_ref().map(|c| c.clearance_m),
-                nearest: p
-                    .clearance
-                    .as_ref()
-                    .map(|c| [c.robot.clone(), c.other.clone()]),
-                self_collision: p
-                    .clearance
-                    .as_ref()
-                    .and_then(|c| c.self_collision.clone())
-                    .map(|(a, b)| [a, b]),
-            })
-            .collect(),
-    };
+    let base = Vector3::new(x, y, z);
+    let eval = station.evaluate(&base)?;
+    let out = StationReport::new(&station, &eval, &base, args.human_q.is_some());
     if args.json {
         return crate::output::print_json(&out);
     }

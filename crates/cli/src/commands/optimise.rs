@@ -3,7 +3,6 @@
 use crate::error::{CliError, CliResult};
 use crate::files::{check_output_dir, OutputDir};
 use crate::plot::{heat_map_svg, MapPicture};
-use crate::robot::load_preset;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::scenario::Scenario;
@@ -190,58 +189,12 @@ fn population_out(
     })
 }
 
-/// Command-line changes to a scenario.
-pub(crate) struct Overrides<'a> {
-    /// `--height` (clears measured lengths).
-    pub(crate) height: Option<f64>,
-    /// `--robot` (a preset; replaces a URDF robot).
-    pub(crate) robot: Option<&'a str>,
-    /// `--human-ik`.
-    pub(crate) human_ik: Option<optimiser::station::HumanIkMethod>,
-    /// `--ik-policy`.
-    pub(crate) ik_policy: Option<optimiser::station::IkPolicy>,
-}
-
-/// The scenario file (or the embedded thesis scenario) with the command line's changes,
-/// checked: the patient, and the robot preset when there is no URDF.
-pub(crate) fn load_scenario(
-    path: Option<&std::path::Path>,
-    o: &Overrides<'_>,
-) -> CliResult<Scenario> {
-    let mut scenario = match path {
-        Some(path) => Scenario::from_file(path),
-        None => Ok(Scenario::thesis()),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
-    if let Some(h) = o.height {
-        scenario.patient.height = h;
-        scenario.patient.arm_lengths = None;
-    }
-    if let Some(r) = o.robot {
-        scenario.robot.preset = r.to_string();
-        scenario.robot.urdf = None;
-    }
-    if let Some(m) = o.human_ik {
-        scenario.station.human_ik = m;
-    }
-    if let Some(p) = o.ik_policy {
-        scenario.station.ik_policy = p;
-    }
-    scenario
-        .arm()
-        .map_err(|e| CliError::input(format!("--height / patient: {e}")))?;
-    if scenario.robot.urdf.is_none() {
-        load_preset(&scenario.robot.preset)?;
-    }
-    Ok(scenario)
-}
-
 /// Runs `optimise`.
 pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let start = Instant::now();
-    let scenario = load_scenario(
+    let scenario = crate::scenario::load_scenario(
         args.scenario.as_deref(),
-        &Overrides {
+        &crate::scenario::Overrides {
             height: args.height,
             robot: args.robot.as_deref(),
             human_ik: args.human_ik,
@@ -451,8 +404,8 @@ fn write_outputs(
             .scenario
             .collision_spec()
             .map_err(|e| CliError::input(e.to_string()))?;
-        let (body, furniture) = crate::commands::scene::station_props(&spec, &base);
-        let start_ns = crate::commands::scene::now_ns()?;
+        let (body, furniture) = crate::commands::scene::station_props(&spec, &base)?;
+        let start_ns = crate::clock::now_ns()?;
         // The I_av maps of every plane, with their optima marked, then the station.
         let mut messages = optimiser::scene::map_grids(results, start_ns);
         messages.extend(

@@ -5,7 +5,6 @@ use crate::error::{CliError, CliResult};
 use clap::Args;
 use kinematics::geometry::Solid;
 use kinematics::{Pose, Rotation3, Vector3};
-use optimiser::collision::ObstacleFrame;
 use std::path::PathBuf;
 
 /// Options of `scene`.
@@ -53,9 +52,9 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     for path in args.out.iter().chain(&args.svg) {
         crate::files::check_output_file(path)?;
     }
-    let scenario = crate::commands::optimise::load_scenario(
+    let scenario = crate::scenario::load_scenario(
         args.scenario.as_deref(),
-        &crate::commands::optimise::Overrides {
+        &crate::scenario::Overrides {
             height: args.height,
             robot: args.robot.as_deref(),
             human_ik: None,
@@ -71,9 +70,9 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     let base = Vector3::new(x, y, z);
     let start_ns = match args.start_time {
         Some(s) => s.saturating_mul(1_000_000_000),
-        None => now_ns()?,
+        None => crate::clock::now_ns()?,
     };
-    let (body, furniture) = station_props(&spec, &base);
+    let (body, furniture) = station_props(&spec, &base)?;
     if let Some(svg) = &args.svg {
         draw(&station, &base, &body, &furniture, &args.pose, svg)?;
     }
@@ -90,36 +89,16 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// Now, in nanoseconds since the Unix epoch.
-pub(crate) fn now_ns() -> CliResult<u64> {
-    let d = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_err(|e| CliError::failure(format!("clock: {e}")))?;
-    Ok(d.as_secs() * 1_000_000_000)
-}
-
-/// The patient's body and the furniture in the world for a base.
+/// The seated patient and the furniture of a station whose robot stands at `base`.
 pub(crate) fn station_props(
     spec: &optimiser::collision::CollisionSpec,
     base: &Vector3,
-) -> (optimiser::collision::PatientBody, Vec<Solid>) {
-    let at_base = Pose::from_parts((*base).into(), Rotation3::identity());
-    let furniture = spec
-        .obstacles
-        .iter()
-        .map(|o| match o.frame {
-            ObstacleFrame::Patient => o.solid.clone(),
-            ObstacleFrame::Base => Solid {
-                pose: at_base * o.solid.pose,
-                ..o.solid.clone()
-            },
-        })
-        .collect();
+) -> CliResult<(optimiser::collision::PatientBody, Vec<Solid>)> {
     let body = spec
         .body
         .clone()
-        .expect("a scenario's collision setting has a body");
-    (body, furniture)
+        .ok_or_else(|| CliError::failure("the scenario's collision setting has no patient body"))?;
+    Ok((body, spec.furniture_at(base)))
 }
 
 /// The scene's MCAP file in memory, and its message count.

@@ -84,9 +84,9 @@ impl SessionSceneArgs {
 
     /// The robot at `base` in the scenario's station, with the patient's arm.
     fn station_scene(&self, base: &[f64; 3], start_ns: u64) -> CliResult<SessionScene> {
-        let scenario = crate::commands::optimise::load_scenario(
+        let scenario = crate::scenario::load_scenario(
             self.scenario.as_deref(),
-            &crate::commands::optimise::Overrides {
+            &crate::scenario::Overrides {
                 height: None,
                 robot: self.robot.as_deref(),
                 human_ik: None,
@@ -97,7 +97,7 @@ impl SessionSceneArgs {
         let robot = scenario.robot_chain().map_err(input)?;
         let spec = scenario.collision_spec().map_err(input)?;
         let base = Vector3::from(*base);
-        let (body, furniture) = crate::commands::scene::station_props(&spec, &base);
+        let (body, furniture) = crate::commands::scene::station_props(&spec, &base)?;
         let arm = scenario
             .arm()
             .and_then(|a| a.chain())

@@ -115,7 +115,7 @@ pub const SESSION_CHANNELS: [SessionChannel; 6] = [
     ),
 ];
 
-/// Topic of a replayed recording's robot state ([`crate::rtde::RecordedRobot`]).
+/// Topic of a replayed recording's robot state ([`crate::session::RecordedRobot`]).
 pub const TOPIC_RECORDED_ROBOT: &str = "/robot/state";
 
 /// The schema of [`TOPIC_RECORDED_ROBOT`].

@@ -261,7 +261,7 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
         self.put_json(EVENTS, t, &message)
     }
 
-    fn recorded(&mut self, t: f64, robot: &crate::rtde::RecordedRobot) -> Result<()> {
+    fn recorded(&mut self, t: f64, robot: &crate::session::RecordedRobot) -> Result<()> {
         let channel = match self.recorded {
             Some(c) => c,
             None => {

@@ -147,6 +147,26 @@ pub struct CollisionSpec {
     pub clearance_m: f64,
 }
 
+impl CollisionSpec {
+    /// The furniture where it stands for a robot base at `base` (patient frame): obstacles of
+    /// the patient frame as they are, obstacles of the base frame moved with the base — the
+    /// solids a drawing or a viewer shows.
+    pub fn furniture_at(&self, base: &kinematics::Vector3) -> Vec<kinematics::geometry::Solid> {
+        let at_base =
+            kinematics::Pose::from_parts((*base).into(), kinematics::Rotation3::identity());
+        self.obstacles
+            .iter()
+            .map(|o| match o.frame {
+                ObstacleFrame::Patient => o.solid.clone(),
+                ObstacleFrame::Base => kinematics::geometry::Solid {
+                    pose: at_base * o.solid.pose,
+                    ..o.solid.clone()
+                },
+            })
+            .collect()
+    }
+}
+
 /// The nearest checked pair at a pose.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Clearance {

@@ -69,7 +69,7 @@ pub fn solutions(
 /// ([`kinematics::ik::mid_range`]).
 pub fn default_seed(chain: &Chain) -> Vec<f64> {
     if chain.dof() == 6 {
-        return super::robot_ik::Q0_UR_DEG.map(f64::to_radians).to_vec();
+        return super::Q0_UR_DEG.map(f64::to_radians).to_vec();
     }
     kinematics::ik::mid_range(chain)
 }

@@ -1,55 +1,14 @@
 //! Robot IK at each hand pose, under an explicit branch policy (docs/models.md §5.3).
 
+use super::indices::Scored;
+use super::{redundant, HumanPose, IkPolicy, Objective, Station};
 use crate::numerics::fminunc::{self, FminuncOptions};
 use crate::numerics::toolbox_cost::PoseCost;
+use crate::Result;
+use kinematics::ik::ur::UrSolution;
 use kinematics::ik::ur::{Branch, UrSolver};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose};
-use serde::{Deserialize, Serialize};
-
-/// The thesis's robot seed `q0_ur = [0, −90°, 0, 0, −90°, 0]` (elbow straight).
-pub const Q0_UR_DEG: [f64; 6] = [0.0, -90.0, 0.0, 0.0, -90.0, 0.0];
-
-/// How the robot's configuration at a hand pose is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum IkPolicy {
-    /// The thesis's behaviour: a local quasi-Newton solve of the toolbox pose cost from
-    /// `q0_ur` at every pose ([`crate::numerics::fminunc`], imitating `ikunc`/`fminunc`), for a
-    /// 6-joint arm; for other arms the bounded numerical IK from the seed
-    /// ([`super::redundant::seeded`]).
-    #[default]
-    Seeded,
-    /// The closed-form branch nearest `q0_ur` in joint space (fast, approximate; UR-family
-    /// arms only).
-    Nearest,
-    /// The closed-form branch that maximises the pose's objective index: what the station can
-    /// achieve when the robot controller chooses its configuration. For a robot without a
-    /// closed form (a 7-joint arm): the best posture over the arm's whole self-motion, every
-    /// curve found from the seed and [`super::redundant::BEST_STARTS`] spread starts traced
-    /// ([`crate::numerics::self_motion::trace`]).
-    Best,
-    /// Like `Best`, among the branches inside the robot's joint limits only (the numerical
-    /// solutions of `Best` always are: there the two are the same).
-    Limits,
-}
-
-impl IkPolicy {
-    /// Lower-case name for output.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            IkPolicy::Seeded => "seeded",
-            IkPolicy::Nearest => "nearest",
-            IkPolicy::Best => "best",
-            IkPolicy::Limits => "limits",
-        }
-    }
-
-    /// Whether the policy needs the closed-form solver (`nearest` only: a branch is a closed-form
-    /// notion).
-    pub fn needs_closed_form(self) -> bool {
-        matches!(self, IkPolicy::Nearest)
-    }
-}
+use std::borrow::Cow;
 
 /// The seeded solve: `fminunc`-like BFGS on the toolbox cost from `seed`.
 pub fn seeded(chain: &Chain, reach: f64, target: &Pose, seed: &[f64]) -> Vec<f64> {
@@ -88,4 +47,259 @@ pub fn joint_distance2(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .map(|(x, y)| wrap_angle(x - y).powi(2))
         .sum()
+}
+
+/// The robot IK policies at a pose, run for a station: the seeded solve, the closed form's
+/// branches scored, or a redundant arm's self-motion searched; then the pick among the
+/// candidates (the best that keeps the clearance margin, when collisions are checked).
+impl Station {
+    /// Robot configuration at one (base-relative) target, its branch when the policy knows it,
+    /// and its indices when the policy computed them.
+    pub(super) fn robot_ik(
+        &self,
+        target: &Pose,
+        hp: &HumanPose,
+        geometry: PoseGeometry<'_>,
+        exact: bool,
+        jac: &mut Matrix6xX,
+    ) -> Result<RobotAnswer> {
+        let seed = &self.robot_seed;
+        let policy = self.options.ik_policy;
+        if policy == IkPolicy::Seeded {
+            let q = if self.robot.dof() == 6 {
+                seeded(&self.robot, self.robot_reach, target, seed)
+            } else {
+                redundant::seeded(&self.robot, target, seed)?
+            };
+            return Ok(RobotAnswer {
+                q,
+                branch: None,
+                indices: None,
+                clearance: None,
+            });
+        }
+        let Some(solver) = self.solver.as_ref() else {
+            // `best` and `limits` on an arm without a closed form (`nearest` was refused).
+            return self.best_numerical(target, hp, geometry, exact, jac);
+        };
+        let sols = solver.solve(target).solutions;
+        if policy == IkPolicy::Nearest {
+            return Ok(sols
+                .iter()
+                .map(|s| (joint_distance2(&s.q, seed), s))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .map_or_else(
+                    // No branch: keep the seed; the closure check scores the pose 0.
+                    || RobotAnswer::seed(seed),
+                    |(_, s)| RobotAnswer::on_branch(s, None, None),
+                ));
+        }
+        let kept = || {
+            sols.iter()
+                .filter(|s| policy != IkPolicy::Limits || self.robot.within_limits(&s.q, 1e-9))
+        };
+        // The closed form's (at most eight) solutions scored two at a time, the ellipsoids'
+        // pair form; any beyond eight one at a time below.
+        let mut scored: [Option<Scored>; 8] = [None; 8];
+        let mut waiting: Option<(usize, &UrSolution)> = None;
+        for (k, s) in kept().enumerate().take(scored.len()) {
+            match waiting.take() {
+                None => waiting = Some((k, s)),
+                Some((i, first)) => {
+                    [scored[i], scored[k]] =
+                        self.indices_at_branches(hp, [first, s], jac)?.map(Some);
+                }
+            }
+        }
+        if let Some((i, last)) = waiting {
+            scored[i] = Some(self.indices_at_branch(hp, last, jac)?);
+        }
+        let objective = self.options.objective;
+        let candidates = kept().enumerate().map(|(k, s)| {
+            let at = match scored.get(k).copied().flatten() {
+                Some(at) => at,
+                None => self.indices_at_branch(hp, s, jac)?,
+            };
+            Ok(Candidate::of_branch(s, at, objective))
+        });
+        self.pick(candidates, geometry, exact)
+    }
+
+    /// The `best` policy on an arm without a closed form: the self-motion of the arm searched
+    /// whole. For a 7-joint arm every distinct solution from the seed and the spread starts
+    /// ([`redundant::solutions`]) that lies on no curve traced yet has its self-motion curve
+    /// traced ([`crate::numerics::self_motion::trace`]), every configuration on it scored; the
+    /// best is climbed ([`crate::numerics::self_motion::climb`]) to polish it, then
+    /// [`Station::pick`] chooses (the best that keeps the clearance margin, when checked).
+    /// Arms of 6 joints score their solutions; arms of 8 or more climb from them.
+    fn best_numerical(
+        &self,
+        target: &Pose,
+        hp: &HumanPose,
+        geometry: PoseGeometry<'_>,
+        exact: bool,
+        jac: &mut Matrix6xX,
+    ) -> Result<RobotAnswer> {
+        use crate::numerics::self_motion;
+        let objective = self.options.objective;
+        let mut scored: Vec<Candidate<'_>> = Vec::new();
+        let mut tjac = Matrix6xX::zeros(self.robot.dof());
+        let mut score_into = |q: &[f64], scored: &mut Vec<Candidate<'_>>| -> Result<f64> {
+            let at = self.indices_at(hp, q, &mut tjac)?;
+            let candidate = Candidate::new(Cow::Owned(q.to_vec()), None, at, objective);
+            let m = candidate.score;
+            scored.push(candidate);
+            Ok(m)
+        };
+        for q in redundant::solutions(&self.robot, target, &self.robot_seed, &self.starts)? {
+            if self.robot.dof() != 7 {
+                score_into(&q, &mut scored)?;
+                continue;
+            }
+            let on_a_curve = scored
+                .iter()
+                .any(|c| self_motion::distance(&c.q, &q) < 2.0 * self_motion::TRACE_STEP);
+            if !on_a_curve {
+                self_motion::trace(&self.robot, target, &q, |q| score_into(q, &mut scored))?;
+            }
+        }
+        scored.sort_by(|a, b| b.score.total_cmp(&a.score));
+        if let Some(top) = scored.first_mut() {
+            let q = self_motion::climb(&self.robot, target, &top.q, |q| {
+                let (_, (v, f)) = self.indices_at(hp, q, jac)?;
+                Ok(objective.of(v, f))
+            })?;
+            let at = self.indices_at(hp, &q, jac)?;
+            *top = Candidate::new(Cow::Owned(q), None, at, objective);
+        }
+        self.pick(scored.into_iter().map(Ok), geometry, exact)
+    }
+
+    /// The best candidate (the first of equals, in the given order); with collisions checked,
+    /// the best that keeps the margin, else the best of all (which the check then scores 0);
+    /// the seed when there is none. Without a collision check one scan finds it; with one, the
+    /// candidates are checked from the best down.
+    fn pick<'c>(
+        &self,
+        candidates: impl IntoIterator<Item = Result<Candidate<'c>>>,
+        geometry: PoseGeometry<'_>,
+        exact: bool,
+    ) -> Result<RobotAnswer> {
+        let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
+            let mut top: Option<Candidate<'c>> = None;
+            for candidate in candidates {
+                let candidate = candidate?;
+                if top
+                    .as_ref()
+                    .is_none_or(|t| candidate.score.total_cmp(&t.score).is_gt())
+                {
+                    top = Some(candidate);
+                }
+            }
+            return Ok(top.map_or_else(|| RobotAnswer::seed(&self.robot_seed), |t| t.answer(None)));
+        };
+        let mut scored = candidates
+            .into_iter()
+            .map(|c| c.map(Some))
+            .collect::<Result<Vec<_>>>()?;
+        // Best first (a stable sort: the first of equals first), ordering indices rather than
+        // moving the candidates.
+        let score = |i: usize| scored[i].as_ref().map_or(f64::NEG_INFINITY, |c| c.score);
+        let mut order: Vec<usize> = (0..scored.len()).collect();
+        order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
+        let mut first = None;
+        for candidate in order.into_iter().filter_map(|i| scored[i].take()) {
+            let frames = self.robot.link_frames(&candidate.q)?;
+            let cl = c.check_at(at, &frames, arm, exact);
+            let keeps = cl.feasible(c.clearance_m());
+            let answer = candidate.answer(Some(cl));
+            if keeps {
+                return Ok(answer);
+            }
+            first.get_or_insert(answer);
+        }
+        Ok(first.unwrap_or_else(|| RobotAnswer::seed(&self.robot_seed)))
+    }
+}
+
+/// A configuration a scoring policy considers, with its indices and objective (borrowed from
+/// the closed form's solutions: only the one picked is copied).
+struct Candidate<'a> {
+    q: Cow<'a, [f64]>,
+    branch: Option<Branch>,
+    indices: Scored,
+    score: f64,
+}
+
+impl<'a> Candidate<'a> {
+    /// A closed-form solution scored under `objective` (borrowing its joint values).
+    fn of_branch(s: &'a UrSolution, indices: Scored, objective: Objective) -> Self {
+        Self::new(Cow::Borrowed(&s.q[..]), Some(s.branch), indices, objective)
+    }
+
+    /// A configuration scored under `objective`.
+    fn new(
+        q: Cow<'a, [f64]>,
+        branch: Option<Branch>,
+        indices: Scored,
+        objective: Objective,
+    ) -> Self {
+        let (_, (velocity, force)) = indices;
+        Self {
+            q,
+            branch,
+            score: objective.of(velocity, force),
+            indices,
+        }
+    }
+
+    fn answer(self, clearance: Option<crate::collision::Clearance>) -> RobotAnswer {
+        RobotAnswer {
+            q: self.q.into_owned(),
+            branch: self.branch,
+            indices: Some(self.indices),
+            clearance,
+        }
+    }
+}
+
+impl RobotAnswer {
+    /// A closed-form branch's configuration.
+    fn on_branch(
+        s: &UrSolution,
+        indices: Option<Scored>,
+        clearance: Option<crate::collision::Clearance>,
+    ) -> Self {
+        Self {
+            q: s.q.to_vec(),
+            branch: Some(s.branch),
+            indices,
+            clearance,
+        }
+    }
+
+    /// No branch: the seed, which the closure check scores 0.
+    fn seed(seed: &[f64]) -> Self {
+        Self {
+            q: seed.to_vec(),
+            branch: None,
+            indices: None,
+            clearance: None,
+        }
+    }
+}
+
+/// A pose's collision context: the base's share and the patient's arm placed.
+pub(super) type PoseGeometry<'a> =
+    Option<(&'a crate::collision::AtBase, &'a [crate::collision::Placed])>;
+
+/// What the robot's IK policy answered at one pose.
+pub(super) struct RobotAnswer {
+    pub(super) q: Vec<f64>,
+    pub(super) branch: Option<Branch>,
+    /// The collision check of `q`, when the policy made it (with the requested exactness).
+    pub(super) clearance: Option<crate::collision::Clearance>,
+    /// The tool position and the velocity and force indices, when the policy already computed
+    /// them.
+    pub(super) indices: Option<Scored>,
 }

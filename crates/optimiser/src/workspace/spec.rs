@@ -112,7 +112,7 @@ impl MapIndex {
 #[serde(rename_all = "lowercase")]
 pub enum Redundancy {
     /// The first solution the search meets — what CAD&A 2023 mapped: in a map, the first start
-    /// of the point's fixed list that converges ([`PointSolver::solve_point`]); along a path,
+    /// of the point's fixed list that converges ([`PointSolver::solve_point`](crate::workspace::PointSolver::solve_point)); along a path,
     /// the solution continued from the previous sample.
     #[default]
     Seed,

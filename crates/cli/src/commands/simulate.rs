@@ -1,19 +1,20 @@
-//! `rehab-layout simulate`, `report` and `import-rtde`: exercise sessions (Sensors 2023, docs/models.md §9).
+//! `rehab-layout simulate`: one exercise session with a simulated subject, or a cohort of
+//! them with the published group's protocol (Sensors 2023, docs/models.md §9).
 
-use crate::commands::session_scene::{self, SessionSceneArgs};
+use crate::commands::report::{print_cohort, print_repetitions};
+use crate::commands::session_log::{print_unreached, write_log};
+use crate::commands::session_scene::SessionSceneArgs;
 use crate::error::{CliError, CliResult};
-use crate::files::{check_output_file, write_atomic_with, OutputDir};
+use crate::files::{check_output_file, OutputDir};
 use crate::values;
 use clap::Args;
-use exercise::log::{read_session, LogOptions, McapSink};
+use exercise::log::{read_session, LogOptions};
 use exercise::published::{cells, example_repetition_times, setup_force, statements};
-use exercise::report::{mode_summary, session_metrics, ModeSummary, SessionMetrics};
-use exercise::scene::{SceneSink, SessionScene, ToolOrientation};
-use exercise::session::SampleSink;
+use exercise::report::{session_metrics, ModeSummary, SessionReport};
+use exercise::scene::ToolOrientation;
 use exercise::subject::SubjectGroup;
-use exercise::{cohort, rtde, ExerciseConfig, Mode};
+use exercise::{cohort, ExerciseConfig, Mode};
 use serde::Serialize;
-use std::io::Write;
 use std::path::PathBuf;
 
 /// Options of `simulate`.
@@ -160,72 +161,11 @@ fn log_options(args: &SimulateArgs, default_every: u32) -> CliResult<LogOptions>
     Ok(options)
 }
 
-/// Writes one MCAP log at `path` atomically, filled by `fill` through an MCAP sink on a writer
-/// thread, with the 3-D channels of `scene` when given. Returns `fill`'s value and the scene
-/// steps at which the robot could not reach the handle.
-fn write_log<T>(
-    path: &std::path::Path,
-    options: LogOptions,
-    scene: Option<SessionScene>,
-    fill: impl FnOnce(&mut dyn SampleSink) -> exercise::Result<T>,
-) -> CliResult<(T, u64)> {
-    write_atomic_with(path, |file| {
-        let run = || -> exercise::Result<(T, u64)> {
-            // Compressed and written on a thread of its own while the session runs (the
-            // same bytes); the handle is a second one on the same open file.
-            let handle = file.try_clone().map_err(|e| exercise::Error::Io {
-                path: path.display().to_string(),
-                source: e,
-            })?;
-            let sink = McapSink::on_writer_thread(std::io::BufWriter::new(handle), options)?;
-            let (value, unreached, out) = match scene {
-                Some(scene) => {
-                    let mut sink = SceneSink::new(sink, scene)?;
-                    let value = fill(&mut sink)?;
-                    let unreached = sink.unreached_steps();
-                    (value, unreached, sink.finish()?)
-                }
-                None => {
-                    let mut sink = sink;
-                    let value = fill(&mut sink)?;
-                    (value, 0, sink.finish()?)
-                }
-            };
-            let mut out = out;
-            out.flush().map_err(|e| exercise::Error::Io {
-                path: path.display().to_string(),
-                source: e,
-            })?;
-            Ok((value, unreached))
-        };
-        run().map_err(|e| CliError::from(e.at(path)))
-    })
-}
-
-/// A line on the robot's reach in the scene, when it missed the handle.
-/// `recorded`: the rows carried the robot's joints.
-fn print_unreached(unreached: u64, recorded: bool) {
-    if unreached == 0 {
-        return;
-    }
-    if recorded {
-        println!(
-            "3-D scene: at {unreached} scene step(s) the recorded joints put the robot's tool more than {} m from the recorded TCP (/robot/joints says reached: false): give the --robot that made the recording",
-            exercise::scene::RECORDED_TCP_TOLERANCE_M
-        );
-    } else {
-        println!(
-            "3-D scene: the robot could not reach the handle pose at {unreached} scene step(s) (joints held; /robot/joints says reached: false; place it with --base or pick another --robot)"
-        );
-    }
-}
-
 /// Runs `simulate`.
-pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
+pub(crate) fn run(args: &SimulateArgs) -> CliResult<()> {
     let (cfg, keys) = config_of(args)?;
     let subject = args.subject.typical.clone();
-    cfg.check_stability(&subject)
-        .map_err(|e| config_error(args, &e))?;
+    exercise::session::check_stability(&cfg, &subject).map_err(|e| config_error(args, &e))?;
     if let Some(n) = args.cohort {
         let cfg = cohort_config(args, &cfg, &keys)?;
         return simulate_cohort(args, &cfg, n.unwrap_or(args.subject.subjects));
@@ -239,7 +179,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         ));
     };
     check_output_file(out)?;
-    let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
+    let start_ns = args.scene.start_ns(crate::clock::now_ns)?;
     let options = log_options(args, 1)?.with_start_ns(start_ns);
     let scene = args.scene.scene(ToolOrientation::FlangeDown, start_ns)?;
     let (outcome, unreached) = write_log(out, options, scene, |sink| {
@@ -251,7 +191,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         .map_err(|e| CliError::failure(e.to_string()))?;
     let m = session_metrics(&log);
     if args.json {
-        return crate::output::print_json(&session_json(&out.display().to_string(), &m));
+        return crate::output::print_json(&SessionReport::new(out.display().to_string(), m));
     }
     println!(
         "session: {} subject, {} mode, {} repetitions, seed {}, P_i {:?} → P_f {:?} m; {} steps at {} Hz",
@@ -273,83 +213,6 @@ pub(crate) fn simulate(args: &SimulateArgs) -> CliResult<()> {
         log.messages
     );
     Ok(())
-}
-
-#[derive(Serialize)]
-struct RepOut {
-    /// `completed`, `timeout` or `aborted`.
-    end: &'static str,
-    duration_s: f64,
-    mean_error_m: f64,
-    max_error_m: f64,
-    force_parallel_mean_n: f64,
-    force_parallel_min_n: f64,
-    force_parallel_max_n: f64,
-    force_parallel_abs_mean_n: f64,
-    robot_force_mean_n: f64,
-    robot_force_max_n: f64,
-    saturated_s: f64,
-}
-
-#[derive(Serialize)]
-struct SessionOut {
-    file: String,
-    mode: &'static str,
-    /// The setup phase's largest force (N), when the log has a setup phase.
-    setup_max_force_n: Option<f64>,
-    repetitions: Vec<RepOut>,
-}
-
-fn session_json(file: &str, m: &SessionMetrics) -> SessionOut {
-    SessionOut {
-        file: file.to_string(),
-        mode: m.mode.as_str(),
-        setup_max_force_n: m.setup_max_force_n,
-        repetitions: m
-            .repetitions
-            .iter()
-            .map(|r| RepOut {
-                end: r.end.as_str(),
-                duration_s: r.duration_s,
-                mean_error_m: r.mean_error_m,
-                max_error_m: r.max_error_m,
-                force_parallel_mean_n: r.force_parallel_mean_n,
-                force_parallel_min_n: r.force_parallel_min_n,
-                force_parallel_max_n: r.force_parallel_max_n,
-                force_parallel_abs_mean_n: r.force_parallel_abs_mean_n,
-                robot_force_mean_n: r.robot_force_mean_n,
-                robot_force_max_n: r.robot_force_max_n,
-                saturated_s: r.saturated_s,
-            })
-            .collect(),
-    }
-}
-
-fn print_repetitions(m: &SessionMetrics) {
-    if let Some(f) = m.setup_max_force_n {
-        println!("setup phase: maximum force {f:.2} N");
-    }
-    if m.repetitions.is_empty() {
-        println!("no repetition in this log: the guided phase never started");
-        return;
-    }
-    println!("rep  end        duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
-    for r in &m.repetitions {
-        println!(
-            "{:>3}  {:<9}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
-            r.repetition,
-            r.end.as_str(),
-            r.duration_s,
-            r.mean_error_m * 1e3,
-            r.max_error_m * 1e3,
-            r.force_parallel_mean_n,
-            r.force_parallel_min_n,
-            r.force_parallel_max_n,
-            r.robot_force_mean_n,
-            r.robot_force_max_n,
-            r.saturated_s
-        );
-    }
 }
 
 #[derive(Serialize)]
@@ -383,7 +246,7 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
             "--robot/--base/--scenario/--scene-every: a cohort's logs carry the session channels only; draw one subject's session in 3-D without --cohort",
         ));
     }
-    let start_ns = args.scene.start_ns(crate::commands::scene::now_ns)?;
+    let start_ns = args.scene.start_ns(crate::clock::now_ns)?;
     let log = log_options(args, 5)?.with_start_ns(start_ns);
     let pool = crate::threads::pool(args.threads)?;
     let staging = match &args.out {
@@ -441,34 +304,6 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
         println!("wrote {} MCAP logs to {}", n * modes.len(), dir.display());
     }
     Ok(())
-}
-
-fn print_cohort(summary: &[ModeSummary]) {
-    println!("mode    trajectory error (m)   F∥ mean (N)      F∥ min (N)       F∥ max (N)       |F∥| mean (N)    rep. duration (s)");
-    let pm = |(m, sd): (f64, f64), d: usize| format!("{m:.d$} ± {sd:.d$}");
-    for s in summary {
-        println!(
-            "{:<7} {:<22} {:<16} {:<16} {:<16} {:<16} {}",
-            s.mode.as_str(),
-            pm(s.error_m, 4),
-            pm(s.force_mean_n, 2),
-            pm(s.force_min_n, 2),
-            pm(s.force_max_n, 2),
-            pm(s.force_abs_mean_n, 2),
-            pm(s.duration_s, 2)
-        );
-    }
-    for s in summary {
-        let reps: Vec<String> = s.repetition_duration_s.iter().map(|&d| pm(d, 2)).collect();
-        let setup = s.setup_force_n.map_or("no setup phase".to_string(), |f| {
-            format!("setup-phase maximum force {} N", pm(f, 2))
-        });
-        println!(
-            "{:<7} repetition durations (s): {}; {setup}",
-            s.mode.as_str(),
-            reps.join(", ")
-        );
-    }
 }
 
 /// Every Table 2–4 cell of the cohort's group beside the published value, the setup force, the
@@ -535,154 +370,4 @@ fn print_published(cohort: &CohortOut<'_>) {
             st.text
         );
     }
-}
-
-/// Options of `report`.
-#[derive(Debug, Args)]
-pub(crate) struct ReportArgs {
-    /// MCAP session logs.
-    #[arg(required = true)]
-    files: Vec<PathBuf>,
-    /// Print JSON instead of tables.
-    #[arg(long)]
-    json: bool,
-}
-
-#[derive(Serialize)]
-struct ReportOut {
-    sessions: Vec<SessionOut>,
-}
-
-/// Runs `report`.
-pub(crate) fn report(args: &ReportArgs) -> CliResult<()> {
-    let mut all = Vec::new();
-    for f in &args.files {
-        let bytes = crate::files::read_bytes(f)?;
-        let log = read_session(&bytes, &f.display().to_string())
-            .map_err(|e| CliError::input(e.to_string()))?;
-        all.push((f.display().to_string(), session_metrics(&log)));
-    }
-    if args.json {
-        let out = ReportOut {
-            sessions: all.iter().map(|(f, m)| session_json(f, m)).collect(),
-        };
-        return crate::output::print_json(&out);
-    }
-    for (f, m) in &all {
-        println!("{f}: {} mode", m.mode.as_str());
-        print_repetitions(m);
-    }
-    println!("per mode (each file with at least one repetition counts as one subject):");
-    let mut summaries = Vec::new();
-    for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
-        let of: Vec<&SessionMetrics> = all
-            .iter()
-            .map(|(_, m)| m)
-            .filter(|m| m.mode == mode && !m.repetitions.is_empty())
-            .collect();
-        if !of.is_empty() {
-            summaries.push(mode_summary(mode, &of));
-        }
-    }
-    print_cohort(&summaries);
-    Ok(())
-}
-
-/// Options of `import-rtde`.
-#[derive(Debug, Args)]
-pub(crate) struct ImportArgs {
-    /// The RTDE CSV log (columns timestamp, actual_TCP_pose_0..5, actual_TCP_force_0..5).
-    file: PathBuf,
-    /// Start point P_i X,Y,Z (m).
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    start: String,
-    /// Target point P_f X,Y,Z (m).
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
-    target: String,
-    /// Mode the session was run in.
-    #[arg(long, value_parser = values::named::<Mode>, default_value = "easy")]
-    mode: Mode,
-    /// How the force sensor's offset is removed: auto (the mean reading over the first 0.05 s,
-    /// which must be still), START,END (the mean over that stretch, s from the first row), or
-    /// none.
-    #[arg(long, value_name = "auto|START,END|none", default_value = "auto")]
-    tare: String,
-    /// Start threshold F_t (N).
-    #[arg(long, default_value_t = 5.0)]
-    threshold: f64,
-    /// The MCAP file to write.
-    #[arg(long, value_name = "FILE.mcap")]
-    out: PathBuf,
-    #[command(flatten)]
-    scene: SessionSceneArgs,
-}
-
-/// Runs `import-rtde`.
-pub(crate) fn import_rtde(args: &ImportArgs) -> CliResult<()> {
-    let cfg = ExerciseConfig {
-        start: values::exactly::<3>("--start", &args.start)?,
-        target: values::exactly::<3>("--target", &args.target)?,
-        mode: args.mode,
-        ..ExerciseConfig::default()
-    };
-    cfg.validate()
-        .map_err(|e| CliError::input(format!("--start/--target: {e}")))?;
-    if !(args.threshold.is_finite() && args.threshold > 0.0) {
-        return Err(CliError::input("--threshold: must be a positive number"));
-    }
-    check_output_file(&args.out)?;
-    let tare = match args.tare.as_str() {
-        "auto" => rtde::Tare::Auto,
-        "none" => rtde::Tare::None,
-        window => {
-            let [a, b] = values::exactly::<2>("--tare", window)?;
-            rtde::Tare::Window(a, b)
-        }
-    };
-    // Checked before the file is read.
-    tare.window().map_err(|e| CliError::input(e.to_string()))?;
-    let text = crate::files::read_text(&args.file)?;
-    let rows = rtde::parse_csv(&text, &args.file.display().to_string())
-        .map_err(|e| CliError::input(e.to_string()))?;
-    let (rows, offset) = rtde::remove_offset(&rows, tare)
-        .map_err(|e| CliError::input(format!("{}: {e}", args.file.display())))?;
-    let duration = rows[rows.len() - 1].t;
-    let start_ns = args
-        .scene
-        .start_ns(|| session_scene::recording_start_ns(&args.file, duration))?;
-    let scene = args.scene.scene(ToolOrientation::Recorded, start_ns)?;
-    let (completed, unreached) = write_log(
-        &args.out,
-        LogOptions::default().with_start_ns(start_ns),
-        scene,
-        |sink| rtde::replay(&rows, &cfg, args.threshold, sink),
-    )?;
-    print_unreached(unreached, rows.iter().any(|r| r.robot.joints.is_some()));
-    let kept: Vec<&str> = [
-        ("joint positions", rows[0].robot.joints.is_some()),
-        ("joint velocities", rows[0].robot.joint_velocities.is_some()),
-        ("joint currents", rows[0].robot.joint_currents.is_some()),
-        ("joint torques", rows[0].robot.joint_torques.is_some()),
-    ]
-    .iter()
-    .filter(|(_, has)| *has)
-    .map(|(name, _)| *name)
-    .collect();
-    let (f, m) = (offset.force, offset.torque);
-    println!(
-        "imported {} rows ({:.1} s) from {} (sensor offset removed: force {:.2}, {:.2}, {:.2} N, torque {:.3}, {:.3}, {:.3} N·m): {completed} completed repetition(s); /robot/state keeps the tool wrench{}{}; wrote {}",
-        rows.len(),
-        rows[rows.len() - 1].t,
-        args.file.display(),
-        f.x,
-        f.y,
-        f.z,
-        m.x,
-        m.y,
-        m.z,
-        if kept.is_empty() { "" } else { " and " },
-        kept.join(", "),
-        args.out.display()
-    );
-    Ok(())
 }

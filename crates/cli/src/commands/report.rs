@@ -1,0 +1,121 @@
+//! `rehab-layout report`: per repetition and per mode, the clinical metrics of session logs
+//! read back (`exercise::report`).
+
+use crate::error::{CliError, CliResult};
+use clap::Args;
+use exercise::log::read_session;
+use exercise::report::{mode_summary, session_metrics, ModeSummary, SessionMetrics, SessionReport};
+use exercise::Mode;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Options of `report`.
+#[derive(Debug, Args)]
+pub(crate) struct ReportArgs {
+    /// MCAP session logs.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Print JSON instead of tables.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Serialize)]
+struct ReportOut {
+    sessions: Vec<SessionReport>,
+}
+
+/// Runs `report`.
+pub(crate) fn run(args: &ReportArgs) -> CliResult<()> {
+    let mut all = Vec::new();
+    for f in &args.files {
+        let bytes = crate::files::read_bytes(f)?;
+        let log = read_session(&bytes, &f.display().to_string())
+            .map_err(|e| CliError::input(e.to_string()))?;
+        all.push((f.display().to_string(), session_metrics(&log)));
+    }
+    if args.json {
+        let out = ReportOut {
+            sessions: all
+                .iter()
+                .map(|(f, m)| SessionReport::new(f.clone(), m.clone()))
+                .collect(),
+        };
+        return crate::output::print_json(&out);
+    }
+    for (f, m) in &all {
+        println!("{f}: {} mode", m.mode.as_str());
+        print_repetitions(m);
+    }
+    println!("per mode (each file with at least one repetition counts as one subject):");
+    let mut summaries = Vec::new();
+    for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
+        let of: Vec<&SessionMetrics> = all
+            .iter()
+            .map(|(_, m)| m)
+            .filter(|m| m.mode == mode && !m.repetitions.is_empty())
+            .collect();
+        if !of.is_empty() {
+            summaries.push(mode_summary(mode, &of));
+        }
+    }
+    print_cohort(&summaries);
+    Ok(())
+}
+
+/// The repetitions of one session as a table.
+pub(crate) fn print_repetitions(m: &SessionMetrics) {
+    if let Some(f) = m.setup_max_force_n {
+        println!("setup phase: maximum force {f:.2} N");
+    }
+    if m.repetitions.is_empty() {
+        println!("no repetition in this log: the guided phase never started");
+        return;
+    }
+    println!("rep  end        duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
+    for r in &m.repetitions {
+        println!(
+            "{:>3}  {:<9}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
+            r.repetition,
+            r.end.as_str(),
+            r.duration_s,
+            r.mean_error_m * 1e3,
+            r.max_error_m * 1e3,
+            r.force_parallel_mean_n,
+            r.force_parallel_min_n,
+            r.force_parallel_max_n,
+            r.robot_force_mean_n,
+            r.robot_force_max_n,
+            r.saturated_s
+        );
+    }
+}
+
+/// The per-mode aggregates as a table.
+pub(crate) fn print_cohort(summary: &[ModeSummary]) {
+    println!("mode    trajectory error (m)   F∥ mean (N)      F∥ min (N)       F∥ max (N)       |F∥| mean (N)    rep. duration (s)");
+    let pm = |(m, sd): (f64, f64), d: usize| format!("{m:.d$} ± {sd:.d$}");
+    for s in summary {
+        println!(
+            "{:<7} {:<22} {:<16} {:<16} {:<16} {:<16} {}",
+            s.mode.as_str(),
+            pm(s.error_m, 4),
+            pm(s.force_mean_n, 2),
+            pm(s.force_min_n, 2),
+            pm(s.force_max_n, 2),
+            pm(s.force_abs_mean_n, 2),
+            pm(s.duration_s, 2)
+        );
+    }
+    for s in summary {
+        let reps: Vec<String> = s.repetition_duration_s.iter().map(|&d| pm(d, 2)).collect();
+        let setup = s.setup_force_n.map_or("no setup phase".to_string(), |f| {
+            format!("setup-phase maximum force {} N", pm(f, 2))
+        });
+        println!(
+            "{:<7} repetition durations (s): {}; {setup}",
+            s.mode.as_str(),
+            reps.join(", ")
+        );
+    }
+}
