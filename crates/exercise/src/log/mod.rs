@@ -62,15 +62,21 @@ pub const TOPIC_EVENTS: &str = "/exercise/events";
 /// Topic of the configuration.
 pub const TOPIC_CONFIG: &str = "/exercise/config";
 
-const EVENT_SCHEMA: &str = concat!(
-    r#"{"title":"rehab.ExerciseEvent","description":"A phase transition","type":"object","properties":{"timestamp":"#,
-    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","from":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase left"},"to":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase entered"},"repetition":{"type":"integer","minimum":1,"description":"the repetition the new phase belongs to"}},"required":["timestamp","from","to","repetition"]}"#
+const EVENT_SCHEMA: Schema = Schema::json(
+    "rehab.ExerciseEvent",
+    concat!(
+        r#"{"title":"rehab.ExerciseEvent","description":"A phase transition","type":"object","properties":{"timestamp":"#,
+        r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
+        r#","from":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase left"},"to":{"type":"string","enum":["setup","hold","guided","return","done"],"description":"the phase entered"},"repetition":{"type":"integer","minimum":1,"description":"the repetition the new phase belongs to"}},"required":["timestamp","from","to","repetition"]}"#
+    ),
 );
-const CONFIG_SCHEMA: &str = concat!(
-    r#"{"title":"rehab.ExerciseConfig","description":"The exercise configuration, the subject and the seed, once at the start","type":"object","properties":{"timestamp":"#,
-    r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
-    r#","config":{"type":"object","description":"the exercise configuration (data/exercise/README.md: every field, SI units)"},"subject":{"type":"object","description":"the simulated subject's parameters, or the recording's threshold"},"seed":{"type":"integer","minimum":0,"description":"the simulation's random seed (0 for a recording)"}},"required":["timestamp","config","subject","seed"]}"#
+const CONFIG_SCHEMA: Schema = Schema::json(
+    "rehab.ExerciseConfig",
+    concat!(
+        r#"{"title":"rehab.ExerciseConfig","description":"The exercise configuration, the subject and the seed, once at the start","type":"object","properties":{"timestamp":"#,
+        r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
+        r#","config":{"type":"object","description":"the exercise configuration (data/exercise/README.md: every field, SI units)"},"subject":{"type":"object","description":"the simulated subject's parameters, or the recording's threshold"},"seed":{"type":"integer","minimum":0,"description":"the simulation's random seed (0 for a recording)"}},"required":["timestamp","config","subject","seed"]}"#
+    ),
 );
 
 /// A session channel: its topic and the schema its messages follow.
@@ -82,37 +88,33 @@ pub struct SessionChannel {
     pub schema: Schema,
 }
 
-const fn channel(topic: &'static str, schema: Schema) -> SessionChannel {
-    SessionChannel { topic, schema }
-}
-
 /// The session channels, in the order the sink adds them: the four written at every control
 /// step in ROS 2's CDR ([`ros2`]), the events and the configuration in JSON.
 pub const SESSION_CHANNELS: [SessionChannel; 6] = [
-    channel(
-        TOPIC_POSE,
-        Schema::ros2("geometry_msgs/msg/PoseStamped", ros2::POSE_STAMPED),
-    ),
-    channel(
-        TOPIC_PATIENT_FORCE,
-        Schema::ros2("geometry_msgs/msg/Vector3Stamped", ros2::VECTOR3_STAMPED),
-    ),
-    channel(
-        TOPIC_ROBOT_FORCE,
-        Schema::ros2("geometry_msgs/msg/Vector3Stamped", ros2::VECTOR3_STAMPED),
-    ),
-    channel(
-        TOPIC_STATE,
-        Schema::ros2("rehab_msgs/msg/ExerciseState", ros2::EXERCISE_STATE),
-    ),
-    channel(
-        TOPIC_EVENTS,
-        Schema::json("rehab.ExerciseEvent", EVENT_SCHEMA),
-    ),
-    channel(
-        TOPIC_CONFIG,
-        Schema::json("rehab.ExerciseConfig", CONFIG_SCHEMA),
-    ),
+    SessionChannel {
+        topic: TOPIC_POSE,
+        schema: ros2::POSE_STAMPED,
+    },
+    SessionChannel {
+        topic: TOPIC_PATIENT_FORCE,
+        schema: ros2::VECTOR3_STAMPED,
+    },
+    SessionChannel {
+        topic: TOPIC_ROBOT_FORCE,
+        schema: ros2::VECTOR3_STAMPED,
+    },
+    SessionChannel {
+        topic: TOPIC_STATE,
+        schema: ros2::EXERCISE_STATE,
+    },
+    SessionChannel {
+        topic: TOPIC_EVENTS,
+        schema: EVENT_SCHEMA,
+    },
+    SessionChannel {
+        topic: TOPIC_CONFIG,
+        schema: CONFIG_SCHEMA,
+    },
 ];
 
 /// Topic of a replayed recording's robot state ([`crate::session::RecordedRobot`]).

@@ -16,11 +16,10 @@
 use crate::{Error, Phase, Result};
 use serde::de::{self, Deserializer, Visitor};
 use serde::{Deserialize, Serialize};
+use viewer::Schema;
 
 /// The MCAP message encoding of the state channels.
 pub const MESSAGE_ENCODING: &str = "cdr";
-/// The MCAP schema encoding of their schemas.
-pub const SCHEMA_ENCODING: &str = "ros2msg";
 
 /// Encapsulation header of little-endian plain CDR (`CDR_LE`), what the writer uses.
 const CDR_LE: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
@@ -49,65 +48,74 @@ macro_rules! header_and_time {
 }
 
 /// `geometry_msgs/msg/PoseStamped` (`/handle/pose`).
-pub const POSE_STAMPED: &str = concat!(
-    "std_msgs/Header header\n",
-    "geometry_msgs/Pose pose\n",
-    header_and_time!(),
-    separator!(),
-    "MSG: geometry_msgs/Pose\n",
-    "geometry_msgs/Point position\n",
-    "geometry_msgs/Quaternion orientation\n",
-    separator!(),
-    "MSG: geometry_msgs/Point\n",
-    "float64 x\n",
-    "float64 y\n",
-    "float64 z\n",
-    separator!(),
-    "MSG: geometry_msgs/Quaternion\n",
-    "float64 x 0\n",
-    "float64 y 0\n",
-    "float64 z 0\n",
-    "float64 w 1\n",
+pub const POSE_STAMPED: Schema = Schema::ros2(
+    "geometry_msgs/msg/PoseStamped",
+    concat!(
+        "std_msgs/Header header\n",
+        "geometry_msgs/Pose pose\n",
+        header_and_time!(),
+        separator!(),
+        "MSG: geometry_msgs/Pose\n",
+        "geometry_msgs/Point position\n",
+        "geometry_msgs/Quaternion orientation\n",
+        separator!(),
+        "MSG: geometry_msgs/Point\n",
+        "float64 x\n",
+        "float64 y\n",
+        "float64 z\n",
+        separator!(),
+        "MSG: geometry_msgs/Quaternion\n",
+        "float64 x 0\n",
+        "float64 y 0\n",
+        "float64 z 0\n",
+        "float64 w 1\n",
+    ),
 );
 
 /// `geometry_msgs/msg/Vector3Stamped` (`/patient/force`, `/robot/force`).
-pub const VECTOR3_STAMPED: &str = concat!(
-    "std_msgs/Header header\n",
-    "geometry_msgs/Vector3 vector\n",
-    header_and_time!(),
-    separator!(),
-    "MSG: geometry_msgs/Vector3\n",
-    "float64 x\n",
-    "float64 y\n",
-    "float64 z\n",
+pub const VECTOR3_STAMPED: Schema = Schema::ros2(
+    "geometry_msgs/msg/Vector3Stamped",
+    concat!(
+        "std_msgs/Header header\n",
+        "geometry_msgs/Vector3 vector\n",
+        header_and_time!(),
+        separator!(),
+        "MSG: geometry_msgs/Vector3\n",
+        "float64 x\n",
+        "float64 y\n",
+        "float64 z\n",
+    ),
 );
 
 /// `rehab_msgs/msg/ExerciseState` (`/exercise/state`): the exercise's state at one control step.
-pub const EXERCISE_STATE: &str = concat!(
-    "# The exercise's state at one control step.\n",
-    "builtin_interfaces/Time stamp\n",
-    "# setup, hold, guided, return or done\n",
-    "string phase\n",
-    "# 1-based\n",
-    "uint32 repetition\n",
-    "# easy (the robot helps along r), medium (free along r) or hard (it resists)\n",
-    "string mode\n",
-    "# distance of the handle from the line r (m), in every phase\n",
-    "float64 dist_m\n",
-    "# distance from P_f to the handle's projection on r (m), in every phase\n",
-    "float64 d_m\n",
-    "# the cone's stiffness (N/m); 0 outside the guided phase\n",
-    "float64 k_n_per_m\n",
-    "# robot force along r after saturation (N, + towards P_f); 0 outside the guided phase\n",
-    "float64 f_parallel_n\n",
-    "# magnitude of the robot force towards r (N); 0 outside the guided phase\n",
-    "float64 f_perp_n\n",
-    "# whether the robot's total force was capped at the saturation\n",
-    "bool saturated\n",
-    separator!(),
-    "MSG: builtin_interfaces/Time\n",
-    "int32 sec\n",
-    "uint32 nanosec\n",
+pub const EXERCISE_STATE: Schema = Schema::ros2(
+    "rehab_msgs/msg/ExerciseState",
+    concat!(
+        "# The exercise's state at one control step.\n",
+        "builtin_interfaces/Time stamp\n",
+        "# setup, hold, guided, return or done\n",
+        "string phase\n",
+        "# 1-based\n",
+        "uint32 repetition\n",
+        "# easy (the robot helps along r), medium (free along r) or hard (it resists)\n",
+        "string mode\n",
+        "# distance of the handle from the line r (m), in every phase\n",
+        "float64 dist_m\n",
+        "# distance from P_f to the handle's projection on r (m), in every phase\n",
+        "float64 d_m\n",
+        "# the cone's stiffness (N/m); 0 outside the guided phase\n",
+        "float64 k_n_per_m\n",
+        "# robot force along r after saturation (N, + towards P_f); 0 outside the guided phase\n",
+        "float64 f_parallel_n\n",
+        "# magnitude of the robot force towards r (N); 0 outside the guided phase\n",
+        "float64 f_perp_n\n",
+        "# whether the robot's total force was capped at the saturation\n",
+        "bool saturated\n",
+        separator!(),
+        "MSG: builtin_interfaces/Time\n",
+        "int32 sec\n",
+        "uint32 nanosec\n",
+    ),
 );
 
 /// `builtin_interfaces/Time`.

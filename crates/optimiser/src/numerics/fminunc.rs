@@ -220,37 +220,23 @@ fn line_search<F: FnMut(&[f64], &mut [f64]) -> f64>(
             a = 0.5 * (a_prev + a);
             continue;
         }
-        if fa > f0 + C1 * a * slope0 || (i > 0 && fa >= f_prev) {
-            return zoom(
-                &mut eval,
-                (a_prev, f_prev, s_prev),
-                (a, fa, sa),
-                f0,
-                slope0,
-                x_new,
-                g_new,
-                evals,
-                budget,
-            );
-        }
-        if sa.abs() <= -C2 * slope0 {
+        // Nocedal & Wright, Algorithm 3.5: a bracket to zoom into (its low end first), an
+        // accepted step, or a longer step.
+        let (previous, current) = ((a_prev, f_prev, s_prev), (a, fa, sa));
+        let bracket = if fa > f0 + C1 * a * slope0 || (i > 0 && fa >= f_prev) {
+            Some((previous, current))
+        } else if sa.abs() <= -C2 * slope0 {
             return LineSearch {
                 step: Some((a, fa)),
                 evaluations: evals,
             };
-        }
-        if sa >= 0.0 {
-            return zoom(
-                &mut eval,
-                (a, fa, sa),
-                (a_prev, f_prev, s_prev),
-                f0,
-                slope0,
-                x_new,
-                g_new,
-                evals,
-                budget,
-            );
+        } else if sa >= 0.0 {
+            Some((current, previous))
+        } else {
+            None
+        };
+        if let Some((lo, hi)) = bracket {
+            return zoom(&mut eval, lo, hi, f0, slope0, x_new, g_new, evals, budget);
         }
         a_prev = a;
         f_prev = fa;

@@ -83,41 +83,27 @@ pub fn product(field: &str, lengths: &[usize], max_points: usize) -> Result<usiz
 }
 
 /// The multiples of `step` within `[lo, hi]`, `k·step` for `k = ⌈lo/step⌉ … ⌊hi/step⌋` (a
-/// 10⁻⁹ step's slack at both ends): a round-number grid whose points do not depend on the
-/// range they are listed for — the point 0.35 of a 5 cm lattice is the same number in
-/// `[0, 1]` and in `[0.3, 0.4]`.
+/// 10⁻⁹ step's slack at both ends): the first `k` (as a float) and how many there are. Their
+/// values ([`lattice_value`]) make a round-number grid whose points do not depend on the range
+/// they are listed for — the point 0.35 of a 5 cm lattice is the same number in `[0, 1]` and
+/// in `[0.3, 0.4]`.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] as for [`count`], and when the range holds no multiple of the step.
 ///
 /// # Examples
 /// ```
-/// use optimiser::numerics::steps::lattice;
-/// let wide = lattice(("x", "step"), -0.93, 0.93, 0.05, 100).unwrap();
+/// use optimiser::numerics::steps::{lattice_span, lattice_value};
+/// let values = |lo: f64, hi: f64| -> Vec<f64> {
+///     let (first, n) = lattice_span(("x", "step"), lo, hi, 0.05, 100).unwrap();
+///     (0..n).map(|i| lattice_value(first + i as f64, 0.05)).collect()
+/// };
+/// let wide = values(-0.93, 0.93);
 /// assert_eq!((wide.len(), wide[0], wide[36]), (37, -0.9, 0.9));
 /// assert_eq!(wide[35], 0.85); // not 0.8500000000000001
-/// let narrow = lattice(("x", "step"), 0.31, 0.36, 0.05, 100).unwrap();
-/// assert_eq!(narrow, vec![wide[25]]);
-/// assert!(lattice(("x", "step"), 0.31, 0.34, 0.05, 100).is_err());
+/// assert_eq!(values(0.31, 0.36), vec![wide[25]]);
+/// assert!(lattice_span(("x", "step"), 0.31, 0.34, 0.05, 100).is_err());
 /// ```
-pub fn lattice(
-    fields: (&str, &str),
-    lo: f64,
-    hi: f64,
-    step: f64,
-    max_points: usize,
-) -> Result<Vec<f64>> {
-    let (first, n) = lattice_span(fields, lo, hi, step, max_points)?;
-    Ok((0..n)
-        .map(|i| lattice_value(first + i as f64, step))
-        .collect())
-}
-
-/// The first multiple `k` (as a float) of [`lattice`]'s range and how many there are, with the
-/// same checks.
-///
-/// # Errors
-/// As [`lattice`].
 pub fn lattice_span(
     fields: (&str, &str),
     lo: f64,

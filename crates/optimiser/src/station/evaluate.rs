@@ -1,7 +1,7 @@
 //! A station's evaluation at a base: every hand pose's robot IK under the policy, the
 //! closure, the collision check, both alignment indices, `I_av`.
 
-use super::robot_ik::{self, PoseGeometry, RobotAnswer};
+use super::robot_ik::{self, PoseGeometry, PoseQuery, RobotAnswer};
 use super::{CellClearance, Evaluation, HumanPose, IkPolicy, PoseScore, Scores, Station};
 use crate::{Error, Result};
 use kinematics::{Matrix6xX, Translation3, Vector3};
@@ -144,7 +144,15 @@ impl Station {
             branch,
             indices,
             clearance: checked,
-        } = self.robot_ik(&target, hp, geometry, exact, jac)?;
+        } = self.robot_ik(
+            &PoseQuery {
+                target: &target,
+                hp,
+                geometry,
+                exact,
+            },
+            jac,
+        )?;
         // The branch policies have scored their pick already; the seeded solve has not.
         let (tool_position, (v, f)) = match indices {
             Some(scored) => scored,

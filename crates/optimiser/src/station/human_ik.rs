@@ -95,8 +95,7 @@ pub fn solve_thesis(
     target: &Pose,
     seed: &[f64],
 ) -> kinematics::Result<HumanIkSolution> {
-    chain.check_q(seed)?;
-    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach());
+    let cost = ikcon_cost(chain, target, seed)?;
     let (lower, upper): (Vec<f64>, Vec<f64>) = chain
         .joints()
         .iter()
@@ -112,6 +111,19 @@ pub fn solve_thesis(
     finish(chain, target, r.x, r.iterations)
 }
 
+/// The `ikcon` cost of `target` for `chain`, after checking the seed's length.
+fn ikcon_cost(
+    chain: &Chain,
+    target: &Pose,
+    seed: &[f64],
+) -> kinematics::Result<crate::numerics::toolbox_cost::PoseCost> {
+    chain.check_q(seed)?;
+    Ok(crate::numerics::toolbox_cost::PoseCost::new(
+        *target,
+        chain.toolbox_reach(),
+    ))
+}
+
 /// A posture counts as reaching its target within this (m and rad).
 pub const REACHED: f64 = 1e-6;
 
@@ -123,8 +135,7 @@ pub fn solve_quasi_newton(
     target: &Pose,
     seed: &[f64],
 ) -> kinematics::Result<HumanIkSolution> {
-    chain.check_q(seed)?;
-    let cost = crate::numerics::toolbox_cost::PoseCost::new(*target, chain.toolbox_reach());
+    let cost = ikcon_cost(chain, target, seed)?;
     let n = chain.dof();
     let mut jac = Matrix6xX::zeros(n);
     let mut failed = None;

@@ -55,14 +55,8 @@ pub fn joint_distance2(a: &[f64], b: &[f64]) -> f64 {
 impl Station {
     /// Robot configuration at one (base-relative) target, its branch when the policy knows it,
     /// and its indices when the policy computed them.
-    pub(super) fn robot_ik(
-        &self,
-        target: &Pose,
-        hp: &HumanPose,
-        geometry: PoseGeometry<'_>,
-        exact: bool,
-        jac: &mut Matrix6xX,
-    ) -> Result<RobotAnswer> {
+    pub(super) fn robot_ik(&self, at: &PoseQuery<'_>, jac: &mut Matrix6xX) -> Result<RobotAnswer> {
+        let (target, hp) = (at.target, at.hp);
         let seed = &self.robot_seed;
         let policy = self.options.ik_policy;
         if policy == IkPolicy::Seeded {
@@ -80,7 +74,7 @@ impl Station {
         }
         let Some(solver) = self.solver.as_ref() else {
             // `best` and `limits` on an arm without a closed form (`nearest` was refused).
-            return self.best_numerical(target, hp, geometry, exact, jac);
+            return self.best_numerical(at, jac);
         };
         let sols = solver.solve(target).solutions;
         if policy == IkPolicy::Nearest {
@@ -122,7 +116,7 @@ impl Station {
             };
             Ok(Candidate::of_branch(s, at, objective))
         });
-        self.pick(candidates, geometry, exact)
+        self.pick(candidates, at)
     }
 
     /// The `best` policy on an arm without a closed form: the self-motion of the arm searched
@@ -132,14 +126,8 @@ impl Station {
     /// best is climbed ([`crate::numerics::self_motion::climb`]) to polish it, then
     /// [`Station::pick`] chooses (the best that keeps the clearance margin, when checked).
     /// Arms of 6 joints score their solutions; arms of 8 or more climb from them.
-    fn best_numerical(
-        &self,
-        target: &Pose,
-        hp: &HumanPose,
-        geometry: PoseGeometry<'_>,
-        exact: bool,
-        jac: &mut Matrix6xX,
-    ) -> Result<RobotAnswer> {
+    fn best_numerical(&self, at: &PoseQuery<'_>, jac: &mut Matrix6xX) -> Result<RobotAnswer> {
+        let (target, hp) = (at.target, at.hp);
         use crate::numerics::self_motion;
         let objective = self.options.objective;
         let mut scored: Vec<Candidate<'_>> = Vec::new();
@@ -172,7 +160,7 @@ impl Station {
             let at = self.indices_at(hp, &q, jac)?;
             *top = Candidate::new(Cow::Owned(q), None, at, objective);
         }
-        self.pick(scored.into_iter().map(Ok), geometry, exact)
+        self.pick(scored.into_iter().map(Ok), at)
     }
 
     /// The best candidate (the first of equals, in the given order); with collisions checked,
@@ -182,10 +170,10 @@ impl Station {
     fn pick<'c>(
         &self,
         candidates: impl IntoIterator<Item = Result<Candidate<'c>>>,
-        geometry: PoseGeometry<'_>,
-        exact: bool,
+        pose: &PoseQuery<'_>,
     ) -> Result<RobotAnswer> {
-        let (Some(c), Some((at, arm))) = (&self.collisions, geometry) else {
+        let exact = pose.exact;
+        let (Some(c), Some((at, arm))) = (&self.collisions, pose.geometry) else {
             let mut top: Option<Candidate<'c>> = None;
             for candidate in candidates {
                 let candidate = candidate?;
@@ -287,6 +275,15 @@ impl RobotAnswer {
             clearance: None,
         }
     }
+}
+
+/// What the IK policies are asked at one hand pose: the robot's (base-relative) target, the
+/// patient there, the pose's collision context, and whether clearances are measured exactly.
+pub(super) struct PoseQuery<'a> {
+    pub(super) target: &'a Pose,
+    pub(super) hp: &'a HumanPose,
+    pub(super) geometry: PoseGeometry<'a>,
+    pub(super) exact: bool,
 }
 
 /// A pose's collision context: the base's share and the patient's arm placed.

@@ -32,7 +32,7 @@ const NEIGHBOURS: [(isize, isize, isize); 6] = [
 ///
 /// # Behavior
 /// The points lie on the lattice of multiples of the step inside the box
-/// ([`crate::numerics::steps::lattice`]), so the same point has the same coordinates in any
+/// ([`crate::numerics::steps::lattice_span`]), so the same point has the same coordinates in any
 /// box. 1. Every point is searched on its own ([`PointSolver::solve_point`]), in parallel;
 /// its answer depends on the point alone. 2. Every point still unreached (inside the reach
 /// spheres) with a reached neighbour among its 6 (one step along ±x, ±y, ±z) is tried from each reached neighbour's
