@@ -26,8 +26,7 @@ pub(crate) fn load_scenario(
     let mut scenario = match path {
         Some(path) => Scenario::from_file(path),
         None => Ok(Scenario::thesis()),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
+    }?;
     if let Some(h) = o.height {
         scenario.patient.height = h;
         scenario.patient.arm_lengths = None;

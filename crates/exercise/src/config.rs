@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 /// How the robot acts along the line `r` (Sensors 2023 §2.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Mode {
     /// `F_∥ = c·F_p,∥`: the robot helps.
     #[default]
@@ -19,11 +21,7 @@ pub enum Mode {
 impl Mode {
     /// Lower-case name.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Mode::Easy => "easy",
-            Mode::Medium => "medium",
-            Mode::Hard => "hard",
-        }
+        self.into()
     }
 
     /// 0, 1, 2 for EASY, MEDIUM, HARD: the order of difficulty, and the order the published
@@ -44,21 +42,13 @@ impl Mode {
             Mode::Hard => -1.0,
         }
     }
-
-    /// Parses `easy|medium|hard`.
-    pub fn parse(s: &str) -> Option<Mode> {
-        match s {
-            "easy" => Some(Mode::Easy),
-            "medium" => Some(Mode::Medium),
-            "hard" => Some(Mode::Hard),
-            _ => None,
-        }
-    }
 }
 
 /// Exercise phase (Sensors 2023 §2.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Phase {
     /// Setup (Sensors 2023 §3): the robot holds the handle at `P_i` while the subject rests
     /// the arm on it, then pushes as hard as possible (the maximum voluntary force).
@@ -76,25 +66,7 @@ pub enum Phase {
 impl Phase {
     /// Lower-case name (as logged on `/exercise/state`).
     pub fn as_str(self) -> &'static str {
-        match self {
-            Phase::Setup => "setup",
-            Phase::Hold => "hold",
-            Phase::Guided => "guided",
-            Phase::Return => "return",
-            Phase::Done => "done",
-        }
-    }
-
-    /// Parses the logged name.
-    pub fn parse(s: &str) -> Option<Phase> {
-        match s {
-            "setup" => Some(Phase::Setup),
-            "hold" => Some(Phase::Hold),
-            "guided" => Some(Phase::Guided),
-            "return" => Some(Phase::Return),
-            "done" => Some(Phase::Done),
-            _ => None,
-        }
+        self.into()
     }
 }
 

@@ -80,8 +80,10 @@ pub fn example_repetition_times(group: &str) -> Option<[f64; 3]> {
 pub const EASY_ABSOLUTE_FORCE_N: f64 = 6.0;
 
 /// A quantity of Tables 2–4.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "snake_case")]
 pub enum Quantity {
     /// Mean distance of the tip from the line (m), Table 2.
     TrajectoryError,
@@ -96,12 +98,7 @@ pub enum Quantity {
 impl Quantity {
     /// Name for output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Quantity::TrajectoryError => "trajectory error (m)",
-            Quantity::ForceMean => "F∥ mean (N)",
-            Quantity::ForceMin => "F∥ min (N)",
-            Quantity::ForceMax => "F∥ max (N)",
-        }
+        self.into()
     }
 }
 

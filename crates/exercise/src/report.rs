@@ -6,8 +6,10 @@ use crate::{Mode, Phase};
 use serde::Serialize;
 
 /// How a repetition's guided phase ended, as the log shows it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum RepetitionEnd {
     /// The tip reached `P_f` (within the logged arrival tolerance).
     Completed,
@@ -20,11 +22,7 @@ pub enum RepetitionEnd {
 impl RepetitionEnd {
     /// Lower-case name for output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            RepetitionEnd::Completed => "completed",
-            RepetitionEnd::Timeout => "timeout",
-            RepetitionEnd::Aborted => "aborted",
-        }
+        self.into()
     }
 }
 

@@ -171,19 +171,22 @@ impl SessionScene {
         self
     }
 
-    /// Writes the 3-D channels every `n`-th control step (`n ≥ 1`).
-    pub fn every(mut self, n: u32) -> Result<Self> {
-        if n == 0 {
+    /// Writes the 3-D channels every `n`-th control step (`n ≥ 1`, checked by
+    /// [`SceneSink::new`]).
+    pub fn every(mut self, n: u32) -> Self {
+        self.every = n;
+        self
+    }
+
+    /// Checks the scene: a rate of at least every control step, initial joints and an arm
+    /// seed that fit their chains, drawn frames that exist ([`SceneSink::new`] does first).
+    pub fn validate(&self) -> Result<()> {
+        if self.every == 0 {
             return Err(Error::InvalidConfig {
                 field: "scene every".into(),
                 reason: "must be at least 1 (every control step)".into(),
             });
         }
-        self.every = n;
-        Ok(self)
-    }
-
-    fn validate(&self) -> Result<()> {
         let bad = |field: &str, e: kinematics::Error| Error::InvalidConfig {
             field: field.into(),
             reason: e.to_string(),

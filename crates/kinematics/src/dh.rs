@@ -18,6 +18,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum DhConvention {
     /// Standard (distal) DH: `Rz(θ) Tz(d) Tx(a) Rx(α)`.
     Standard,
@@ -28,10 +30,7 @@ pub enum DhConvention {
 impl DhConvention {
     /// Lower-case name used in presets and command-line output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            DhConvention::Standard => "standard",
-            DhConvention::Modified => "modified",
-        }
+        self.into()
     }
 }
 

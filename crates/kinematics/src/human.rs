@@ -59,6 +59,8 @@ pub const JOINT_NAMES: [&str; 7] = [
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Side {
     /// The right arm, as modelled in the thesis.
     #[default]
@@ -70,10 +72,7 @@ pub enum Side {
 impl Side {
     /// The side's name as files and reports write it: `right` or `left`.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Side::Right => "right",
-            Side::Left => "left",
-        }
+        self.into()
     }
 }
 

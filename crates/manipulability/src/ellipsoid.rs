@@ -17,6 +17,8 @@ pub const SINGULAR_RTOL: f64 = 1e-12;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum EllipsoidKind {
     /// The "velocity" ellipsoid (under the chosen [`Convention`]).
     Velocity,
@@ -38,6 +40,8 @@ pub enum EllipsoidKind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Convention {
     /// The thesis's naming (reproduces its tables).
     #[default]
@@ -49,10 +53,7 @@ pub enum Convention {
 impl Convention {
     /// Lower-case name for output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Convention::Thesis => "thesis",
-            Convention::Textbook => "textbook",
-        }
+        self.into()
     }
 }
 

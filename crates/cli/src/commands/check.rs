@@ -55,8 +55,7 @@ struct CheckOut {
 /// Runs `check`.
 pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
     let start = std::time::Instant::now();
-    let scenario =
-        Scenario::from_file(&args.station).map_err(|e| CliError::input(e.to_string()))?;
+    let scenario = Scenario::from_file(&args.station)?;
     let name = args.station.display().to_string();
     let spec = scenario.check.clone().ok_or_else(|| {
         CliError::input(format!(

@@ -64,10 +64,9 @@ pub(crate) fn run(args: &ImportArgs) -> CliResult<()> {
         }
     };
     // Checked before the file is read.
-    tare.window().map_err(|e| CliError::input(e.to_string()))?;
+    tare.window()?;
     let text = crate::files::read_text(&args.file)?;
-    let rows = rtde::parse_csv(&text, &args.file.display().to_string())
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let rows = rtde::parse_csv(&text, &args.file.display().to_string())?;
     let (rows, offset) = rtde::remove_offset(&rows, tare)
         .map_err(|e| CliError::input(format!("{}: {e}", args.file.display())))?;
     let duration = rows[rows.len() - 1].t;

@@ -123,13 +123,11 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     };
     let station = match &args.human_q {
         Some(path) => {
-            let q = postures::read_csv(path, &arm.chain()?)
-                .map_err(|e| CliError::input(e.to_string()))?;
+            let q = postures::read_csv(path, &arm.chain()?)?;
             Station::with_postures(&arm, &q, robot, options.clone())
         }
         None => Station::new(&arm, robot, options.clone()),
-    }
-    .map_err(|e| CliError::input(e.to_string()))?;
+    }?;
     let checked = args.collision == CollisionMode::Check;
     let station = if checked {
         let spec = optimiser::collision::CollisionSpec {

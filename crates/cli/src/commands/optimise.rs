@@ -206,16 +206,12 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
             "--height: the scenario has a [population]; its patients are the heights",
         ));
     }
-    let population = scenario
-        .population()
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let population = scenario.population()?;
     let own_station;
     let station = match &population {
         Some(p) => &p.members[0].station,
         None => {
-            own_station = scenario
-                .station()
-                .map_err(|e| CliError::input(e.to_string()))?;
+            own_station = scenario.station()?;
             &own_station
         }
     };
@@ -237,9 +233,7 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     } else {
         ProgressBar::hidden()
     };
-    let results = pool
-        .install(|| layout::optimise_with_progress(&problem, &|| bar.inc(1)))
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let results = pool.install(|| layout::optimise_with_progress(&problem, &|| bar.inc(1)))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
     let planes: Vec<PlaneOut> = results
@@ -400,25 +394,19 @@ fn write_outputs(
     if let Some(o) = results.first().and_then(|p| p.objectives.first()) {
         let best = o.refined.as_ref().unwrap_or(&o.grid);
         let base = kinematics::Vector3::from(best.base);
-        let spec = summary
-            .scenario
-            .collision_spec()
-            .map_err(|e| CliError::input(e.to_string()))?;
+        let spec = summary.scenario.collision_spec()?;
         let (body, furniture) = crate::commands::scene::station_props(&spec, &base)?;
         let start_ns = crate::clock::now_ns()?;
         // The I_av maps of every plane, with their optima marked, then the station.
         let mut messages = optimiser::scene::map_grids(results, start_ns);
-        messages.extend(
-            optimiser::scene::station_scene(
-                problem.station,
-                &base,
-                &body,
-                &furniture,
-                manipulability::EllipsoidKind::Velocity,
-                start_ns,
-            )
-            .map_err(|e| CliError::input(e.to_string()))?,
-        );
+        messages.extend(optimiser::scene::station_scene(
+            problem.station,
+            &base,
+            &body,
+            &furniture,
+            manipulability::EllipsoidKind::Velocity,
+            start_ns,
+        )?);
         let bytes = crate::commands::scene::messages_mcap(&messages)?;
         out.write("station.mcap", &bytes)?;
     }

@@ -1,7 +1,7 @@
 //! `rehab-layout report`: per repetition and per mode, the clinical metrics of session logs
 //! read back (`exercise::report`).
 
-use crate::error::{CliError, CliResult};
+use crate::error::CliResult;
 use clap::Args;
 use exercise::log::read_session;
 use exercise::report::{mode_summary, session_metrics, ModeSummary, SessionMetrics, SessionReport};
@@ -30,8 +30,7 @@ pub(crate) fn run(args: &ReportArgs) -> CliResult<()> {
     let mut all = Vec::new();
     for f in &args.files {
         let bytes = crate::files::read_bytes(f)?;
-        let log = read_session(&bytes, &f.display().to_string())
-            .map_err(|e| CliError::input(e.to_string()))?;
+        let log = read_session(&bytes, &f.display().to_string())?;
         all.push((f.display().to_string(), session_metrics(&log)));
     }
     if args.json {

@@ -61,12 +61,8 @@ pub(crate) fn run(args: &SceneArgs) -> CliResult<()> {
             ik_policy: args.ik_policy,
         },
     )?;
-    let spec = scenario
-        .collision_spec()
-        .map_err(|e| CliError::input(e.to_string()))?;
-    let station = scenario
-        .station()
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let spec = scenario.collision_spec()?;
+    let station = scenario.station()?;
     let base = Vector3::new(x, y, z);
     let start_ns = match args.start_time {
         Some(s) => s.saturating_mul(1_000_000_000),
@@ -138,9 +134,7 @@ fn draw(
             poses.iter().map(|p| p.label).collect::<Vec<_>>().join(", ")
         ))
     })?;
-    let eval = station
-        .evaluate(base)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    let eval = station.evaluate(base)?;
     let p = &eval.poses[k];
     let hp = &poses[k];
     let robot = station.robot();

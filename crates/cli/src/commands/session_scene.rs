@@ -75,9 +75,9 @@ impl SessionSceneArgs {
             }
             Some(base) => self.station_scene(&values::exactly::<3>("--base", base)?, start_ns)?,
         };
-        let scene = scene
-            .tool(tool)
-            .every(every)
+        let scene = scene.tool(tool).every(every);
+        scene
+            .validate()
             .map_err(|e| CliError::input(format!("--scene-every: {e}")))?;
         Ok(Some(scene))
     }

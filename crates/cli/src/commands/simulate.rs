@@ -101,8 +101,7 @@ fn config_of(args: &SimulateArgs) -> CliResult<(ExerciseConfig, Vec<String>)> {
     let (mut cfg, keys) = match &args.config {
         Some(path) => {
             let text = crate::files::read_text(path)?;
-            let cfg = ExerciseConfig::from_toml_str(&text, &path.display().to_string())
-                .map_err(|e| CliError::input(e.to_string()))?;
+            let cfg = ExerciseConfig::from_toml_str(&text, &path.display().to_string())?;
             // The text parsed as a configuration, so it is a TOML table.
             let keys = text
                 .parse::<toml::Table>()

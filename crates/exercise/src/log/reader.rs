@@ -190,7 +190,10 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                     (m.phase.0, m.repetition, m.saturated)
                 } else {
                     let m: StateMsg<'_> = json(data).map_err(at)?;
-                    let phase = Phase::parse(m.phase)
+                    let phase = m
+                        .phase
+                        .parse::<Phase>()
+                        .ok()
                         .ok_or_else(|| bad(format!("unknown phase '{}'", m.phase)))?;
                     (phase, m.repetition, m.saturated)
                 };

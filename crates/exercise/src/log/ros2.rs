@@ -251,7 +251,8 @@ impl<'de> Deserialize<'de> for PhaseName {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         d.deserialize_str(StrVisitor {
             read: |s: &str| {
-                Phase::parse(s)
+                s.parse::<Phase>()
+                    .ok()
                     .map(PhaseName)
                     .ok_or_else(|| format!("unknown phase '{s}'"))
             },

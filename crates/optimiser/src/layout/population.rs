@@ -54,8 +54,8 @@ impl Aggregate {
     }
 
     /// Checks a percentile's `p`.
-    pub fn validate(self) -> Result<Self> {
-        if let Aggregate::Percentile(p) = self {
+    pub fn validate(&self) -> Result<()> {
+        if let Aggregate::Percentile(p) = *self {
             if !(p.is_finite() && p > 0.0 && p <= 100.0) {
                 return Err(Error::InvalidInput {
                     field: "population.percentile".into(),
@@ -63,7 +63,7 @@ impl Aggregate {
                 });
             }
         }
-        Ok(self)
+        Ok(())
     }
 }
 

@@ -12,6 +12,8 @@ pub const Q0_UR_DEG: [f64; 6] = [0.0, -90.0, 0.0, 0.0, -90.0, 0.0];
 /// How the robot's configuration at a hand pose is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum IkPolicy {
     /// The thesis's behaviour: a local quasi-Newton solve of the toolbox pose cost from
     /// `q0_ur` at every pose ([`crate::numerics::fminunc`], imitating `ikunc`/`fminunc`), for a
@@ -36,12 +38,7 @@ pub enum IkPolicy {
 impl IkPolicy {
     /// Lower-case name for output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            IkPolicy::Seeded => "seeded",
-            IkPolicy::Nearest => "nearest",
-            IkPolicy::Best => "best",
-            IkPolicy::Limits => "limits",
-        }
+        self.into()
     }
 
     /// Whether the policy needs the closed-form solver (`nearest` only: a branch is a closed-form
@@ -103,6 +100,8 @@ pub struct StationOptions {
 /// "Patient IK methods").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum HumanIkMethod {
     /// The thesis's solver: `fmincon`'s active-set SQP on the `ikcon` cost from q0, each pose
     /// on its own ([`human_ik::solve_thesis`](crate::station::human_ik::solve_thesis)); the thesis's postures at 16 of the 18 poses
@@ -118,10 +117,7 @@ pub enum HumanIkMethod {
 impl HumanIkMethod {
     /// Lower-case name for output.
     pub fn as_str(self) -> &'static str {
-        match self {
-            HumanIkMethod::Thesis => "thesis",
-            HumanIkMethod::Reach => "reach",
-        }
+        self.into()
     }
 }
 

@@ -166,6 +166,8 @@ pub struct WorkspaceMap {
 /// An axis of the map.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Axis {
     /// Slices at constant x.
     X,
@@ -178,11 +180,7 @@ pub enum Axis {
 impl Axis {
     /// The axis's name: `x`, `y` or `z`.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Axis::X => "x",
-            Axis::Y => "y",
-            Axis::Z => "z",
-        }
+        self.into()
     }
 }
 

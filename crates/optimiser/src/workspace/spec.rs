@@ -110,6 +110,8 @@ impl MapIndex {
 /// How a redundant arm's configuration is chosen at a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Redundancy {
     /// The first solution the search meets — what CAD&A 2023 mapped: in a map, the first start
     /// of the point's fixed list that converges ([`PointSolver::solve_point`](crate::workspace::PointSolver::solve_point)); along a path,
@@ -124,10 +126,7 @@ pub enum Redundancy {
 impl Redundancy {
     /// The name in files and on the command line.
     pub fn as_str(self) -> &'static str {
-        match self {
-            Redundancy::Seed => "seed",
-            Redundancy::Maximise => "maximise",
-        }
+        self.into()
     }
 }
 

@@ -20,6 +20,8 @@ use thread::Output;
 /// named `zstd` and `none` in files and on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum Compression {
     /// zstd at [`WriteOptions::zstd_level`] (the default: the smaller files).
     #[default]

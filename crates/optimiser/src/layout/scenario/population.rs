@@ -22,7 +22,11 @@ impl Scenario {
         let aggregate = match (p.aggregate.as_str(), p.percentile) {
             ("mean", None) => Aggregate::Mean,
             ("min", None) => Aggregate::Min,
-            ("percentile", Some(q)) => Aggregate::Percentile(q).validate()?,
+            ("percentile", Some(q)) => {
+                let a = Aggregate::Percentile(q);
+                a.validate()?;
+                a
+            }
             ("percentile", None) => {
                 return Err(bad(
                     "percentile",

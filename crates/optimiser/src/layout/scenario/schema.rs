@@ -132,6 +132,8 @@ pub struct StationSpec {
 /// Whether a scenario checks collisions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
+#[strum(serialize_all = "lowercase")]
 pub enum CollisionMode {
     /// Geometry is not checked (the thesis: only the exclusion rectangle).
     #[default]
