@@ -148,9 +148,8 @@ impl EllipsoidPair {
     /// # Performance
     /// An eigen-decomposition is a chain of dependent square roots, divisions, an `acos` and a
     /// `sincos`; the two chains interleaved, the processor works on one while the other waits:
-    /// about two thirds of the time of two calls (scoring the closed form's eight branches in
-    /// pairs took a station evaluation from 29.5 to 25.0–26.5 µs, `cargo bench -p optimiser
-    /// --bench station`).
+    /// less time than two calls (docs/performance.md has the figures, from `cargo bench -p
+    /// optimiser --bench station`).
     ///
     /// # Examples
     /// ```
@@ -215,7 +214,7 @@ impl EllipsoidPair {
 /// Eigenvalues (descending) and unit eigenvectors of a symmetric 3 × 3 matrix.
 ///
 /// Closed form (the trigonometric solution of the characteristic cubic, eigenvectors from
-/// cross products of the rows of `M − λI`), about 5× faster than the iterative solver; when
+/// cross products of the rows of `M − λI`), faster than the iterative solver; when
 /// two eigenvalues are closer than 1e-6 of the spectrum's scale (eigenvectors then poorly
 /// determined by cross products) it falls back to nalgebra's `SymmetricEigen`.
 fn sorted_eigen(m: &Matrix3) -> ([f64; 3], [Vector3; 3]) {

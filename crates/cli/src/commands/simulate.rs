@@ -56,8 +56,8 @@ pub(crate) struct SimulateArgs {
     /// The MCAP file to write (a folder with --cohort).
     #[arg(long, value_name = "PATH")]
     out: Option<PathBuf>,
-    /// Chunk compression of the logs: zstd (default, small files) or none (about 2× faster
-    /// to write, 2.7× larger).
+    /// Chunk compression of the logs: zstd (default, small files) or none (faster to
+    /// write, larger files).
     #[arg(long, value_name = "zstd|none", value_parser = crate::values::named::<exercise::log::LogCompression>, default_value = "zstd")]
     log_compression: exercise::log::LogCompression,
     /// Print JSON instead of a table.

@@ -47,9 +47,7 @@ pub(super) fn steps_of(joints: &[Joint]) -> Vec<(OriginStep, Motion)> {
 /// load `c` and `s` as one pair of lanes in any branch. As an enum with the numbers inside its
 /// variants, a quarter turn's pair took in the tag of its `Shift` and padding, which reads as a
 /// denormal number; multiplied in the unused lane, each such product cost a microcode assist
-/// of ≈ 150 cycles (FK at 220 ns instead of 75 in builds that did it, the Jacobian walk of a
-/// station evaluation 4 % slower; none with the processor set to flush denormals, which showed
-/// the cause).
+/// (docs/performance.md, "What the gate cannot see", has what it cost and how it was found).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[repr(C)]
 pub(super) struct OriginStep {

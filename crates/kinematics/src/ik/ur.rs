@@ -207,7 +207,7 @@ impl UrSolver {
     ///
     /// # Performance
     /// About 25 inverse-trigonometric calls (`atan2`, `asin`, `acos`, one per angle found; the
-    /// `libm` crate's, 9 % faster here than the platform's: 535 → 486 ns all branches);
+    /// `libm` crate's, faster than the platform's: docs/performance.md);
     /// every sine and cosine follows from those by identities (`sin(acos c) = √((1−c)(1+c))`,
     /// angle sums; a `sin_cos` only for a singular wrist's offset). One allocation (the
     /// solution list).

@@ -10,8 +10,8 @@ impl Station {
     /// `I_av` of both kinds for a base position.
     ///
     /// # Performance
-    /// Measured with `cargo bench -p optimiser` (see the README): 18 robot IK solves, 18
-    /// Jacobians and 18 eigen-decompositions.
+    /// 18 robot IK solves, 18 Jacobians and 18 eigen-decompositions (`cargo bench -p
+    /// optimiser --bench station`; docs/performance.md).
     pub fn scores(&self, base: &Vector3) -> Result<Scores> {
         Ok(self.evaluate_inner(base, false, false)?.scores)
     }
@@ -71,7 +71,7 @@ impl Station {
             .collisions
             .as_ref()
             .map(|c| c.at_base(&Translation3::from(*base), self.robot.base()));
-        // The 18 poses are independent. The seeded solves (about 8 µs each) run in parallel,
+        // The 18 poses are independent. The seeded solves (microseconds each) run in parallel,
         // which keeps both cores busy when a single Nelder–Mead run is left; the closed-form
         // policies are too quick for that to pay. Collected in cloud order and summed in that
         // order either way, so the result is the same for any number of threads.
