@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Prints docs/collisions.md's table: for every IK policy, the clinic scenario's optimum per
 plane and objective with and without the collision check, and the share of the grid whose
-cells lose a pose to the check (target/release/rehab-layout, built first).
+cells lose a pose to the check ($REHAB_LAYOUT, or target/release/rehab-layout built first).
 
 usage: scripts/collision-table.py [SCENARIO.toml]   (default: the clinic scenario)
 """
 import csv, io, json, os, subprocess, sys, tempfile
 
 scenario = sys.argv[1] if len(sys.argv) > 1 else "crates/optimiser/data/scenarios/clinic-h170.toml"
-binary = "target/release/rehab-layout"
+binary = os.environ.get("REHAB_LAYOUT", "target/release/rehab-layout")
 text = open(scenario).read()
 
 def run(policy, mode):
