@@ -52,14 +52,16 @@ fn without_times(text: &str) -> String {
     let chars: Vec<char> = text.chars().collect();
     let mut i = 0;
     while i < chars.len() {
-        let starts_number = chars[i].is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric());
+        let starts_number =
+            chars[i].is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric());
         if starts_number {
             let mut j = i;
             while j < chars.len() && (chars[j].is_ascii_digit() || chars[j] == '.') {
                 j += 1;
             }
             let unit: String = chars[j..chars.len().min(j + 3)].iter().collect();
-            let is_time = unit.starts_with(" s") && !unit[2..].starts_with(|c: char| c.is_alphanumeric());
+            let is_time =
+                unit.starts_with(" s") && !unit[2..].starts_with(|c: char| c.is_alphanumeric());
             if is_time && chars[i..j].contains(&'.') {
                 out.push_str("<t>");
                 i = j;
@@ -138,13 +140,17 @@ fn check_scripts(text: &str, root: &Path, name: &str, update: bool) -> (String, 
         let end = from.find("-->").expect("a marker ends with -->");
         let spec = from[SCRIPT.len()..end].trim().to_string();
         let body_start = end + 3 + from[end + 3..].find('\n').map_or(0, |i| i + 1);
-        let close = from.find(END).expect("a command: section ends with <!-- end -->");
+        let close = from
+            .find(END)
+            .expect("a command: section ends with <!-- end -->");
         let old = &from[body_start..close];
         out.push_str(&from[..body_start]);
         match script_output(&spec, root) {
             Ok(new) => {
                 if without_times(&new) != without_times(old) {
-                    problems.push(format!("{name}: `{spec}` prints\n{new}but the page says\n{old}"));
+                    problems.push(format!(
+                        "{name}: `{spec}` prints\n{new}but the page says\n{old}"
+                    ));
                 }
                 out.push_str(if update { &new } else { old });
             }
@@ -172,9 +178,14 @@ fn check_page(text: &str, root: &Path, name: &str, update: bool) -> (String, Vec
         let spec = from[MARKER.len()..end].trim().to_string();
         let after_marker = &from[end + 3..];
         // The fenced block right after the marker.
-        let open = after_marker.find("```").expect("a fenced block after the marker");
+        let open = after_marker
+            .find("```")
+            .expect("a fenced block after the marker");
         let body_start = open + after_marker[open..].find('\n').expect("a fence line") + 1;
-        let close = body_start + after_marker[body_start..].find("```").expect("a closing fence");
+        let close = body_start
+            + after_marker[body_start..]
+                .find("```")
+                .expect("a closing fence");
         let old = &after_marker[body_start..close];
         out.push_str(&from[..end + 3]);
         out.push_str(&after_marker[..body_start]);
@@ -212,7 +223,11 @@ fn every_figure_a_page_quotes_from_the_tool_is_what_the_tool_prints() {
     for page in &pages {
         let text = std::fs::read_to_string(page).unwrap();
         blocks += text.matches(MARKER).count() + text.matches(SCRIPT).count();
-        let name = page.strip_prefix(&root).unwrap_or(page).display().to_string();
+        let name = page
+            .strip_prefix(&root)
+            .unwrap_or(page)
+            .display()
+            .to_string();
         let (new, mut found) = check_page(&text, &root, &name, update);
         let (new, mut from_scripts) = check_scripts(&new, &root, &name, update);
         found.append(&mut from_scripts);
@@ -230,6 +245,62 @@ fn every_figure_a_page_quotes_from_the_tool_is_what_the_tool_prints() {
             problems.join("\n")
         );
     }
+}
+
+/// The README's pictures: the command that draws each (`{dir}` a fresh folder), the file it
+/// writes there, and where the picture is kept.
+const PICTURES: [(&str, &str, &str); 2] = [
+    (
+        "optimise data/scenarios/clinic-h170.toml --out {dir}/o",
+        "o/plane-I-force.svg",
+        "docs/images/clinic-plane-I-force.svg",
+    ),
+    (
+        "scene data/scenarios/clinic-h170.toml --base -0.1418,1.1403,0.0032 --pose A --svg {dir}/station.svg",
+        "station.svg",
+        "docs/images/clinic-station.svg",
+    ),
+];
+
+#[test]
+fn the_readmes_pictures_are_what_the_tool_draws_today() {
+    let root = root();
+    if !root.join("docs").exists() {
+        eprintln!("no docs/ here (a packaged crate): nothing to check");
+        return;
+    }
+    let update = std::env::var_os("REHAB_LAYOUT_UPDATE_DOCS").is_some();
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let mut stale = Vec::new();
+    for (command, made, kept) in PICTURES {
+        assert!(readme.contains(kept), "README.md shows {kept}");
+        let tmp = crate::harness::temp_dir();
+        let d = tmp.path().display().to_string();
+        let args: Vec<String> = command
+            .split_whitespace()
+            .map(|a| a.replace("{dir}", &d))
+            .collect();
+        let out = bin().current_dir(&root).args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{command}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let new = std::fs::read(tmp.path().join(made)).unwrap();
+        let path = root.join(kept);
+        if std::fs::read(&path).ok().as_deref() != Some(&new[..]) {
+            if update {
+                std::fs::write(&path, &new).unwrap();
+            } else {
+                stale.push(format!("{kept} (from `rehab-layout {command}`)"));
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "pictures no longer what the tool draws (scripts/update-docs.sh redraws them): {}",
+        stale.join(", ")
+    );
 }
 
 #[test]
