@@ -152,8 +152,10 @@ fn kind_of(t: &fs::FileType) -> &'static str {
         "a folder"
     } else if t.is_symlink() {
         "a symbolic link"
+    } else if t.is_file() {
+        "a file"
     } else {
-        "not a file"
+        "not a regular file"
     }
 }
 

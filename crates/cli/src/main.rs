@@ -25,6 +25,7 @@ mod commands;
 mod drawing;
 mod error;
 mod files;
+mod folder_lock;
 mod obstacles;
 mod output;
 mod plot;

@@ -316,7 +316,7 @@ impl crate::session::SampleSink for MetricsSink {
         Ok(())
     }
     fn sample(&mut self, s: &crate::Sample) -> crate::Result<()> {
-        let keep = self.step % self.every == 0 || s.phase == Phase::Done;
+        let keep = self.step.is_multiple_of(self.every) || s.phase == Phase::Done;
         self.step += 1;
         if !keep {
             return Ok(());

@@ -593,10 +593,10 @@ impl<W: Write + Seek> SampleSink for SceneSink<W> {
 
     fn sample(&mut self, s: &Sample) -> Result<()> {
         self.inner.sample(s)?;
-        let due = self.step % u64::from(self.scene.every) == 0 || s.phase == Phase::Done;
+        let due = self.step.is_multiple_of(u64::from(self.scene.every)) || s.phase == Phase::Done;
         // The world's fixed transforms once per 50 scene steps (a replay that starts late
         // still finds them soon).
-        let world_static = self.step % (50 * u64::from(self.scene.every)) == 0;
+        let world_static = self.step.is_multiple_of(50 * u64::from(self.scene.every));
         self.step += 1;
         if due {
             self.scene_step(s, world_static)?;

@@ -8,11 +8,12 @@
 //! interrupted), rebuilds `cases.csv` from it and runs the cases not yet there.
 
 use crate::error::{as_flag, CliError, CliResult};
+use crate::folder_lock::Hold;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::study::record::{self, CaseError, StudyRecord};
 use optimiser::study::table::Columns;
-use optimiser::study::{run_case, CaseResult, Study};
+use optimiser::study::{run_case, CaseResult, Shard, Study};
 use serde::Serialize;
 use std::collections::BTreeSet;
 use std::fs::{self, File, OpenOptions};
@@ -112,6 +113,95 @@ pub(crate) fn read_rows(path: &Path, record: &StudyRecord) -> CliResult<(Vec<Cas
     )?)
 }
 
+/// A shard in words: `shard 3 of 16`, or `the whole study`.
+fn describe(shard: Option<Shard>) -> String {
+    shard.map_or_else(
+        || "the whole study".to_string(),
+        |s| format!("shard {}/{}", s.k, s.n),
+    )
+}
+
+/// Continues the batch in `folder` (it holds `study.json`): the same study, the folder's shard
+/// (`--shard auto` takes it from the folder; an explicit one must agree), its rows checked, a
+/// torn last row dropped and the CSV rebuilt; returns the shard and the cases done.
+fn continue_batch(
+    args: &BatchArgs,
+    folder: &Folder,
+    study: &Study,
+    requested: Option<Shard>,
+    keys: &Columns,
+) -> CliResult<(Option<Shard>, BTreeSet<String>)> {
+    let dir = &folder.dir;
+    let study_json = folder.path("study.json");
+    let text = crate::files::read_text(&study_json)?;
+    let old: StudyRecord = serde_json::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "{}: not a batch record ({e})",
+            study_json.display()
+        ))
+    })?;
+    if !args.resume {
+        return Err(CliError::input(format!(
+            "--out {}: holds a batch (study {}, {}); --resume continues it, or choose another folder",
+            dir.display(),
+            old.study,
+            describe(old.shard)
+        )));
+    }
+    if old.study != study.hash || old.case_ids.len() != study.cases.len() {
+        return Err(CliError::input(format!(
+            "--resume: {} is study {}, this run is study {}",
+            dir.display(),
+            old.study,
+            study.hash
+        )));
+    }
+    let auto = args.shard.as_deref() == Some("auto");
+    if auto && old.shard != requested {
+        eprintln!(
+            "note: {} holds {}: continuing as it (the environment says {})",
+            dir.display(),
+            describe(old.shard),
+            describe(requested)
+        );
+    } else if old.shard != requested {
+        return Err(CliError::input(format!(
+            "--shard: {} holds {} of study {}, this run asks for {}; give --shard {} (or --shard auto) to continue it",
+            dir.display(),
+            describe(old.shard),
+            old.study,
+            describe(requested),
+            old.shard.map_or_else(|| "none".to_string(), |s| format!("{}/{}", s.k, s.n))
+        )));
+    }
+    let record = StudyRecord::of(study, old.shard);
+    let cases = folder.path("cases.jsonl");
+    let (rows, whole) = read_rows(&cases, &record)?;
+    let mut seen = BTreeSet::new();
+    if let Some(twice) = rows.iter().find(|r| !seen.insert(r.case_id.as_str())) {
+        return Err(CliError::input(format!(
+            "--resume: {} holds case {} (index {}) twice: two runs wrote this folder at once; keep one of each case (or start a new folder)",
+            cases.display(),
+            twice.case_id,
+            twice.index
+        )));
+    }
+    // Drop a torn last row, rebuild the CSV from the rows: both files agree again.
+    let len = fs::metadata(&cases).map(|m| m.len()).unwrap_or(0);
+    if len as usize > whole {
+        OpenOptions::new()
+            .write(true)
+            .open(&cases)
+            .and_then(|f| f.set_len(whole as u64))
+            .map_err(|e| CliError::failure(format!("{}: {e}", cases.display())))?;
+    }
+    let keys = keys.widened(&rows);
+    crate::files::write_atomic(&folder.path("cases.csv"), keys.text(&rows).as_bytes())?;
+    // Failed cases are run again: their old errors go.
+    crate::files::write_atomic(&folder.path("errors.jsonl"), b"")?;
+    Ok((old.shard, rows.into_iter().map(|r| r.case_id).collect()))
+}
+
 /// Runs `batch`.
 pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
     let start = std::time::Instant::now();
@@ -122,7 +212,7 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
             args.study.display()
         )));
     }
-    let shard =
+    let requested =
         optimiser::study::shard::requested(args.shard.as_deref(), args.shard_count, |name| {
             std::env::var(name).ok()
         })
@@ -132,11 +222,9 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("{}.batch", study.name)));
-    let record = StudyRecord::of(&study, shard);
     let folder = Folder { dir: dir.clone() };
     let keys = Columns::of_study(&study)?;
     let study_json = folder.path("study.json");
-    let mut done: BTreeSet<String> = BTreeSet::new();
     match fs::symlink_metadata(&dir) {
         Ok(m) if !m.is_dir() => {
             return Err(CliError::input(format!(
@@ -144,76 +232,46 @@ pub(crate) fn run(args: &BatchArgs) -> CliResult<()> {
                 dir.display()
             )))
         }
-        Ok(_) if study_json.exists() => {
-            let text = crate::files::read_text(&study_json)?;
-            let old: StudyRecord = serde_json::from_str(&text).map_err(|e| {
-                CliError::input(format!(
-                    "{}: not a batch record ({e})",
-                    study_json.display()
-                ))
-            })?;
-            if !args.resume {
-                return Err(CliError::input(format!(
-                    "--out {}: holds a batch (study {}); --resume continues it, or choose another folder",
-                    dir.display(),
-                    old.study
-                )));
-            }
-            if old != record {
-                return Err(CliError::input(format!(
-                    "--resume: {} is study {} shard {:?}, this run is study {} shard {:?}",
-                    dir.display(),
-                    old.study,
-                    old.shard,
-                    record.study,
-                    record.shard
-                )));
-            }
-            let cases = folder.path("cases.jsonl");
-            let (rows, whole) = read_rows(&cases, &record)?;
-            // Drop a torn last row, rebuild the CSV from the rows: both files agree again.
-            let len = fs::metadata(&cases).map(|m| m.len()).unwrap_or(0);
-            if len as usize > whole {
-                OpenOptions::new()
-                    .write(true)
-                    .open(&cases)
-                    .and_then(|f| f.set_len(whole as u64))
-                    .map_err(|e| CliError::failure(format!("{}: {e}", cases.display())))?;
-            }
-            let keys = keys.widened(&rows);
-            crate::files::write_atomic(&folder.path("cases.csv"), keys.text(&rows).as_bytes())?;
-            // Failed cases are run again: their old errors go.
-            crate::files::write_atomic(&folder.path("errors.jsonl"), b"")?;
-            done = rows.into_iter().map(|r| r.case_id).collect();
-        }
-        Ok(_)
-            if fs::read_dir(&dir)
-                .map(|mut d| d.next().is_some())
-                .unwrap_or(true) =>
-        {
+        Ok(_) => {}
+        Err(_) if args.resume => {
             return Err(CliError::input(format!(
-                "--out {}: a folder with other files; a batch needs an empty or new folder",
+                "--resume: {} holds no batch to continue",
                 dir.display()
             )))
         }
-        _ => {
-            if args.resume {
-                return Err(CliError::input(format!(
-                    "--resume: {} holds no batch to continue",
-                    dir.display()
-                )));
-            }
-            fs::create_dir_all(&dir)
-                .map_err(|e| CliError::failure(format!("--out {}: {e}", dir.display())))?;
-            let json = crate::output::to_json(&record, "study.json")?;
-            crate::files::write_atomic(&study_json, json.as_bytes())?;
-            crate::files::write_atomic(
-                &folder.path("cases.csv"),
-                format!("{}\n", keys.header()).as_bytes(),
-            )?;
-            crate::files::write_atomic(&folder.path("errors.jsonl"), b"")?;
-        }
+        Err(_) => fs::create_dir_all(&dir)
+            .map_err(|e| CliError::failure(format!("--out {}: {e}", dir.display())))?,
     }
+    // Held until the run ends: a second batch on this folder is refused at once.
+    let _held = crate::folder_lock::lock(&dir, Hold::Exclusive, "--out")?;
+    let (shard, done) = if study_json.exists() {
+        continue_batch(args, &folder, &study, requested, &keys)?
+    } else {
+        if args.resume {
+            return Err(CliError::input(format!(
+                "--resume: {} holds no batch to continue",
+                dir.display()
+            )));
+        }
+        let empty = fs::read_dir(&dir)
+            .map(|mut d| d.next().is_none())
+            .unwrap_or(false);
+        if !empty {
+            return Err(CliError::input(format!(
+                "--out {}: a folder with other files; a batch needs an empty or new folder",
+                dir.display()
+            )));
+        }
+        let record = StudyRecord::of(&study, requested);
+        let json = crate::output::to_json(&record, "study.json")?;
+        crate::files::write_atomic(&study_json, json.as_bytes())?;
+        crate::files::write_atomic(
+            &folder.path("cases.csv"),
+            format!("{}\n", keys.header()).as_bytes(),
+        )?;
+        crate::files::write_atomic(&folder.path("errors.jsonl"), b"")?;
+        (requested, BTreeSet::new())
+    };
     let todo: Vec<&optimiser::study::Case> = study
         .cases
         .iter()

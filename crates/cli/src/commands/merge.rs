@@ -3,6 +3,7 @@
 
 use crate::commands::batch::read_rows;
 use crate::error::{CliError, CliResult};
+use crate::folder_lock::Hold;
 use clap::Args;
 use optimiser::study::merge::ShardContents;
 use optimiser::study::record::{self, StudyRecord};
@@ -23,7 +24,12 @@ pub(crate) struct MergeArgs {
 pub(crate) fn run(args: &MergeArgs) -> CliResult<()> {
     crate::files::check_output_dir(&args.out)?;
     let mut shards = Vec::new();
+    // Each folder held (shared) while it is read: a batch still writing one refuses the merge.
+    let mut held = Vec::new();
     for dir in &args.dirs {
+        if dir.is_dir() {
+            held.push(crate::folder_lock::lock(dir, Hold::Shared, "merge")?);
+        }
         let path = dir.join("study.json");
         let text = crate::files::read_text(&path)?;
         let record: StudyRecord = serde_json::from_str(&text).map_err(|e| {

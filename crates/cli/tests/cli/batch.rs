@@ -304,3 +304,166 @@ fn a_study_of_given_bases_evaluates_them_as_index_does() {
         "only shards of one study merge",
     );
 }
+
+/// A study slow enough to be caught running (the `seeded` policy, 24 cases).
+const SLOW_STUDY: &str = "name = \"slow\"\n[axes]\nheight = [1.5, 1.55, 1.6, 1.65, 1.7, 1.75, 1.8, 1.85]\nside = [\"right\", \"left\"]\nik_policy = [\"seeded\", \"best\", \"nearest\"]\n";
+
+/// Starts `args` in `dir` and waits until `file` appears (the run is under way).
+fn started(dir: &Path, args: &[&str], file: &str) -> std::process::Child {
+    let child = bin()
+        .current_dir(dir)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    while !dir.join(file).exists() {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "{file} did not appear"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child
+}
+
+#[test]
+fn a_second_run_on_a_folder_in_use_is_refused_at_once_and_a_killed_ones_lock_is_gone() {
+    let d = temp_dir();
+    let dir = d.path();
+    std::fs::write(dir.join("s.toml"), SLOW_STUDY).unwrap();
+    let mut first = started(dir, &["batch", "s.toml", "--out", "f"], "f/study.json");
+    // While it runs: a second batch, a resume and a merge of the folder are refused, naming
+    // the holder.
+    let holder = format!("process {}", first.id());
+    let e = fails_in(
+        dir,
+        &["batch", "s.toml", "--out", "f", "--resume"],
+        2,
+        &holder,
+    );
+    assert!(e.contains("is using this folder"), "{e}");
+    fails_in(dir, &["merge", "f", "--out", "m"], 2, &holder);
+    let status = first.wait().unwrap();
+    assert!(status.success());
+    assert_eq!(
+        rows(&dir.join("f/cases.jsonl")).len(),
+        48,
+        "every case once"
+    );
+    // A run killed mid-way leaves no lock behind: the resume runs at once.
+    let mut killed = started(dir, &["batch", "s.toml", "--out", "k"], "k/cases.jsonl");
+    killed.kill().unwrap();
+    killed.wait().unwrap();
+    ok_in(dir, &["batch", "s.toml", "--out", "k", "--resume"]);
+    assert_eq!(
+        rows(&dir.join("k/cases.jsonl")),
+        rows(&dir.join("f/cases.jsonl"))
+    );
+}
+
+#[test]
+fn a_resume_refuses_a_folder_whose_rows_repeat_a_case() {
+    let d = temp_dir();
+    let dir = d.path();
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    ok_in(dir, &["batch", "s.toml", "--out", "b"]);
+    let text = std::fs::read_to_string(dir.join("b/cases.jsonl")).unwrap();
+    let first = text.lines().next().unwrap().to_string();
+    // As two runs at once leave it: one case written twice.
+    std::fs::write(dir.join("b/cases.jsonl"), format!("{text}{first}\n")).unwrap();
+    let e = fails_in(
+        dir,
+        &["batch", "s.toml", "--out", "b", "--resume"],
+        2,
+        "twice",
+    );
+    assert!(e.contains("two runs wrote this folder"), "{e}");
+}
+
+#[test]
+fn a_folder_keeps_its_shard_and_a_task_resubmitted_alone_continues_as_it() {
+    let d = temp_dir();
+    let dir = d.path();
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    let auto = |envs: &[(&str, &str)], out: &str, resume: bool| {
+        let mut c = bin();
+        c.current_dir(dir)
+            .args(["batch", "s.toml", "--out", out, "--shard", "auto"])
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env_remove("SLURM_ARRAY_TASK_COUNT")
+            .env_remove("JOB_COMPLETION_INDEX");
+        if resume {
+            c.arg("--resume");
+        }
+        for (k, v) in envs {
+            c.env(k, v);
+        }
+        c.output().unwrap()
+    };
+    // Task 3 of an array 1-4 starts, and is cut short.
+    let array = [
+        ("SLURM_ARRAY_TASK_ID", "3"),
+        ("SLURM_ARRAY_TASK_MIN", "1"),
+        ("SLURM_ARRAY_TASK_MAX", "4"),
+    ];
+    assert!(auto(&array, "shard-3", false).status.success());
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("shard-3/study.json")).unwrap())
+            .unwrap();
+    assert_eq!(record["shard"], serde_json::json!({"k": 3, "n": 4}));
+    let all = rows(&dir.join("shard-3/cases.jsonl"));
+    std::fs::write(dir.join("shard-3/cases.jsonl"), "").unwrap();
+    // `sbatch --array=3`: the array is 3-3, which alone would read as shard 1 of 1; the folder
+    // says 3 of 4, and the run continues as that.
+    let alone = [
+        ("SLURM_ARRAY_TASK_ID", "3"),
+        ("SLURM_ARRAY_TASK_MIN", "3"),
+        ("SLURM_ARRAY_TASK_MAX", "3"),
+    ];
+    let out = auto(&alone, "shard-3", true);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("continuing as it"));
+    assert_eq!(rows(&dir.join("shard-3/cases.jsonl")), all);
+    let indices: Vec<u64> = all.iter().map(|r| r["index"].as_u64().unwrap()).collect();
+    assert_eq!(indices, [2, 6]);
+    // An explicit shard that disagrees with the folder's is refused in plain words.
+    let e = fails_in(
+        dir,
+        &[
+            "batch", "s.toml", "--out", "shard-3", "--shard", "2/4", "--resume",
+        ],
+        2,
+        "holds shard 3/4",
+    );
+    assert!(e.contains("asks for shard 2/4"), "{e}");
+    // Shards of splits into different numbers do not merge.
+    ok_in(dir, &["batch", "s.toml", "--out", "half", "--shard", "1/2"]);
+    fails_in(
+        dir,
+        &["merge", "half", "shard-3", "--out", "m"],
+        2,
+        "split into",
+    );
+}
+
+#[test]
+fn merge_onto_a_file_says_it_is_a_file() {
+    let d = temp_dir();
+    let dir = d.path();
+    std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    ok_in(dir, &["batch", "s.toml", "--out", "b"]);
+    std::fs::write(dir.join("f.txt"), "mine").unwrap();
+    fails_in(
+        dir,
+        &["merge", "b", "--out", "f.txt"],
+        2,
+        "is not a folder (a file)",
+    );
+    assert_eq!(std::fs::read_to_string(dir.join("f.txt")).unwrap(), "mine");
+}

@@ -200,7 +200,7 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
                 what: "a sample (position, force or the law's output)".into(),
             });
         }
-        let log = self.step % u64::from(self.options.every) == 0 || s.phase == Phase::Done;
+        let log = self.step.is_multiple_of(u64::from(self.options.every)) || s.phase == Phase::Done;
         self.step += 1;
         if !log {
             return Ok(());

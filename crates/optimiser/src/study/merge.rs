@@ -36,8 +36,9 @@ pub struct Merged {
 /// Joins `shards` of one study.
 ///
 /// # Errors
-/// [`Error::InvalidInput`] for no shard, shards of different studies, or a case that no shard
-/// holds or that two hold (every one listed; nothing is to be written then).
+/// [`Error::InvalidInput`] for no shard, shards of different studies or of splits into
+/// different numbers of shards, or a case that no shard holds or that two hold (every one
+/// listed; nothing is to be written then).
 pub fn merge(shards: Vec<ShardContents>) -> Result<Merged> {
     let bad = |reason: String| Error::InvalidInput {
         field: "merge".into(),
@@ -50,6 +51,7 @@ pub fn merge(shards: Vec<ShardContents>) -> Result<Merged> {
     let mut rows: BTreeMap<String, (CaseResult, String)> = BTreeMap::new();
     let mut failures: BTreeMap<String, CaseError> = BTreeMap::new();
     let mut duplicates = Vec::new();
+    let shard_count = |r: &StudyRecord| r.shard.map_or(1, |s| s.n);
     for s in shards {
         if s.record.study != record.study || s.record.case_ids != record.case_ids {
             return Err(Error::InvalidInput {
@@ -57,6 +59,24 @@ pub fn merge(shards: Vec<ShardContents>) -> Result<Merged> {
                 reason: format!(
                     "study {} differs from {first_origin}'s study {}; only shards of one study merge",
                     s.record.study, record.study
+                ),
+            });
+        }
+        if shard_count(&s.record) != shard_count(&record) {
+            let of = |r: &StudyRecord| {
+                r.shard.map_or_else(
+                    || "the whole study".to_string(),
+                    |s| format!("shard {}/{}", s.k, s.n),
+                )
+            };
+            return Err(Error::InvalidInput {
+                field: format!("{}/study.json", s.origin),
+                reason: format!(
+                    "{} of a split into {}, but {first_origin} is {} of a split into {}; only shards of one split merge",
+                    of(&s.record),
+                    shard_count(&s.record),
+                    of(&record),
+                    shard_count(&record)
                 ),
             });
         }

@@ -183,6 +183,11 @@ fn check(c: &Case) -> Option<String> {
             c.name, c.needle
         ));
     }
+    // Messages are for people: no Rust debug output (`Some(…)`, `Shard { k: 2, n: 4 }`,
+    // `Aggregate::Min`).
+    if let Some(tell) = ["Some(", "{ ", "::"].iter().find(|t| err.contains(*t)) {
+        return Some(format!("{}: debug formatting ({tell}) in: {err}", c.name));
+    }
     let after = snapshot(dir);
     if after != before {
         let changed: Vec<String> = before
