@@ -4,6 +4,7 @@
 mod bad_input;
 mod batch;
 mod check;
+mod cluster;
 mod docs;
 mod exercise_commands;
 mod golden;
