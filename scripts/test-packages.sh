@@ -6,6 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
+target=$(cargo metadata --no-deps --format-version 1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
 cargo package --workspace --no-verify --allow-dirty --exclude workspace-tests >/dev/null
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
@@ -23,8 +24,8 @@ version=$(cargo metadata --no-deps --format-version 1 | python3 -c 'import json,
   echo "codegen-units = 1"
 } >"$scratch/Cargo.toml"
 for c in "${crates[@]}"; do
-  tar -xzf "target/package/$c-$version.crate" -C "$scratch"
+  tar -xzf "$target/package/$c-$version.crate" -C "$scratch"
 done
 cp "$root/Cargo.lock" "$scratch/Cargo.lock"
 cd "$scratch"
-CARGO_TARGET_DIR="$root/target/packaged" cargo test --workspace --release
+CARGO_TARGET_DIR="$target/packaged" cargo test --workspace --release
