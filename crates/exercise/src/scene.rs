@@ -4,7 +4,7 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/tf` | `foxglove.FrameTransforms` | `world` → `robot_base` → `robot_link_1` … `robot_link_n` → `robot_tool` from the robot's joints; with a patient arm, `world` → `arm_base` → `arm_link_1` … `arm_link_7` → `arm_hand` |
+//! | `/tf` | `foxglove.FrameTransforms` | `world` → `exercise` (the session log's) → `robot_base` → `robot_link_1` … `robot_link_n` → `robot_tool` from the robot's joints; with a patient arm, `world` → `arm_base` → `arm_link_1` … `arm_link_7` → `arm_hand` |
 //! | `/scene` | `foxglove.SceneUpdate` | once: the caller's entities (robot solids, patient, furniture), the exercise line `P_i → P_f` and the stiffness cone; then at every scene step the patient's force (red) and the robot's (blue) as arrows at the handle (0.01 m per N) and the patient's arm |
 //! | `/log` | `foxglove.Log` | each phase change (INFO), and where the robot cannot follow the handle (WARNING) |
 //! | `/robot/joints` | `rehab.JointPositions` | joint names and values (rad), whether the robot reaches the handle, the residual (m) |
@@ -52,8 +52,7 @@ use viewer::message::{
 };
 use viewer::{schema, ChannelId, FrameId, Schema};
 
-/// Topic of the frame tree.
-pub const TOPIC_TF: &str = "/tf";
+pub use crate::log::TOPIC_TF;
 /// Topic of the drawn scene.
 pub const TOPIC_SCENE: &str = "/scene";
 /// Topic of the phase changes and warnings.
@@ -269,8 +268,9 @@ impl<W: Write + Seek> SceneSink<W> {
     /// A scene whose initial joints or arm seed do not fit its chains, or an MCAP error.
     pub fn new(mut inner: McapSink<W>, scene: SessionScene) -> Result<Self> {
         scene.validate()?;
+        inner.place_exercise(scene.world_from_robot);
         let channels = Channels {
-            tf: inner.add_channel(TOPIC_TF, &schema::FRAME_TRANSFORMS)?,
+            tf: inner.tf_channel(),
             scene: inner.add_channel(TOPIC_SCENE, &schema::SCENE_UPDATE)?,
             log: inner.add_channel(TOPIC_LOG, &schema::LOG)?,
             joints: inner.add_channel(TOPIC_JOINTS, &JOINTS_SCHEMA)?,

@@ -165,7 +165,11 @@ fn the_slurm_recipe_runs_as_written_and_its_merge_equals_the_unsharded_run() {
         .lines()
         .map(str::to_string)
         .collect();
-    assert_eq!(ids.len(), 1, "the merge job's id (the array's is kept in $array): {ids:?}");
+    assert_eq!(
+        ids.len(),
+        1,
+        "the merge job's id (the array's is kept in $array): {ids:?}"
+    );
     // Wait for the merge job to leave the queue.
     let deadline = Instant::now() + Duration::from_secs(300);
     loop {

@@ -58,7 +58,17 @@ fn a_log_with_json_state_channels_reads_back_like_its_cdr_twin() {
     assert!(cdr.samples.len() > 100, "{} samples", cdr.samples.len());
     assert_eq!(cdr.samples, json.samples);
     assert_eq!(cdr.config, json.config);
-    assert_eq!((cdr.start_ns, cdr.messages), (json.start_ns, json.messages));
+    // The same messages but the `/tf` placements of the exercise frame, which the earlier
+    // version did not write.
+    let tf = crate::harness::mcap::messages_of(GOLDEN_LOG)
+        .iter()
+        .filter(|m| m.topic == "/tf" && m.body["transforms"].as_array().unwrap().len() == 1)
+        .count();
+    assert!(tf > 0);
+    assert_eq!(
+        (cdr.start_ns, cdr.messages - tf),
+        (json.start_ns, json.messages)
+    );
     let encodings = |bytes: &[u8]| {
         let summary = mcap::Summary::read(bytes).unwrap().unwrap();
         summary

@@ -64,6 +64,42 @@ fn validate_all(msgs: &[Msg]) {
     }
 }
 
+/// Every frame a message names — a CDR message's `header.frame_id`, a scene entity's
+/// `frame_id`, both ends of every transform — is one the log's `/tf` connects to `world`, as
+/// Foxglove's 3-D panel needs to place it; returns how many frames were named.
+fn every_named_frame_is_in_the_tree(msgs: &[Msg]) -> usize {
+    let mut tree = Tree::default();
+    for m in msgs.iter().filter(|m| m.topic == "/tf") {
+        tree.add(&m.body);
+    }
+    let mut named = std::collections::BTreeSet::new();
+    for m in msgs {
+        if let Some(f) = m.body["header"]["frame_id"].as_str() {
+            named.insert(f.to_string());
+        }
+        for e in m.body["entities"].as_array().into_iter().flatten() {
+            named.insert(e["frame_id"].as_str().unwrap().to_string());
+        }
+        for t in m.body["transforms"].as_array().into_iter().flatten() {
+            named.insert(t["parent_frame_id"].as_str().unwrap().to_string());
+            named.insert(t["child_frame_id"].as_str().unwrap().to_string());
+        }
+    }
+    for f in &named {
+        assert!(
+            tree.try_world(f).is_some(),
+            "frame {f} is not connected to world"
+        );
+    }
+    named.len()
+}
+
+/// A CDR message's position in `world`, through the tree (its `header.frame_id`).
+fn in_world(tree: &Tree, m: &Msg, position: Vector3<f64>) -> Vector3<f64> {
+    let frame = m.body["header"]["frame_id"].as_str().unwrap();
+    (tree.world(frame) * kinematics::nalgebra::Point3::from(position)).coords
+}
+
 /// The ids of a SceneUpdate's entities.
 fn entity_ids(m: &Msg) -> Vec<&str> {
     m.body["entities"]
@@ -95,6 +131,7 @@ fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows
     let d = temp_dir();
     let (msgs, _) = simulate(d.path(), "s.mcap", &[]);
     validate_all(&msgs);
+    assert!(every_named_frame_is_in_the_tree(&msgs) > 8);
     // The log starts at the given clock time.
     let t0 = 1_765_000_000_000_000_000u64;
     assert_eq!(msgs.iter().map(|m| m.log_time).min(), Some(t0));
@@ -207,12 +244,13 @@ fn a_simulated_session_moves_the_robot_onto_the_handle_and_every_message_follows
         }
     }
     assert!(arrows > 100);
-    // Without the scene, none of its channels.
+    // Without the scene, none of its channels; `/tf` still places the exercise frame.
     let (plain, _) = simulate(d.path(), "plain.mcap", &["--no-scene"]);
     assert!(plain
         .iter()
-        .all(|m| !["/tf", "/scene", "/log", "/robot/joints"].contains(&m.topic.as_str())));
-    // The same seed and start give the same file.
+        .all(|m| !["/scene", "/log", "/robot/joints"].contains(&m.topic.as_str())));
+    assert_eq!(every_named_frame_is_in_the_tree(&plain), 2); // world, exercise
+                                                             // The same seed and start give the same file.
     let (again, _) = simulate(d.path(), "again.mcap", &[]);
     assert_eq!(
         std::fs::read(d.path().join("s.mcap")).unwrap(),
@@ -238,11 +276,30 @@ fn in_a_station_the_patients_hand_follows_the_handle() {
         ],
     );
     validate_all(&msgs);
-    let base = Vector3::new(-0.2, 1.1, 0.0);
+    every_named_frame_is_in_the_tree(&msgs);
+    // The handle where its own frame says it is: the tree places `exercise` at the base, so a
+    // viewer sees the handle in the robot's tool (the thesis's robot is mounted turned: its
+    // base frame is not the exercise's).
+    let mut tree = Tree::default();
+    for m in msgs.iter().filter(|m| m.topic == "/tf") {
+        tree.add(&m.body);
+    }
+    let base = tree.world("exercise").translation.vector;
+    assert!((base - Vector3::new(-0.2, 1.1, 0.0)).norm() < 1e-12);
+    let robot_base = tree.world("robot_base");
+    assert!(
+        (robot_base.rotation.angle()) > 0.1,
+        "the thesis's UR5e is mounted turned"
+    );
     let handle: BTreeMap<u64, Vector3<f64>> = msgs
         .iter()
         .filter(|m| m.topic == "/handle/pose")
-        .map(|m| (m.log_time, vec3(&m.body["pose"]["position"]) + base))
+        .map(|m| {
+            (
+                m.log_time,
+                in_world(&tree, m, vec3(&m.body["pose"]["position"])),
+            )
+        })
         .collect();
     let mut tree = Tree::default();
     let mut worst: f64 = 0.0;
@@ -319,6 +376,7 @@ fn a_recordings_own_joints_drive_the_robot() {
     ]);
     let msgs = messages(&out);
     validate_all(&msgs);
+    every_named_frame_is_in_the_tree(&msgs);
     let mut tree = Tree::default();
     let poses: BTreeMap<u64, (Vector3<f64>, UnitQuaternion<f64>)> = msgs
         .iter()
@@ -403,6 +461,7 @@ fn an_import_without_joints_solves_them_and_its_clock_starts_before_the_file_was
     ]);
     let msgs = messages(&out);
     validate_all(&msgs);
+    every_named_frame_is_in_the_tree(&msgs);
     let modified = std::fs::metadata(&file)
         .unwrap()
         .modified()

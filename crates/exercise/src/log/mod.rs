@@ -3,9 +3,10 @@
 //!
 //! | topic | schema | content |
 //! |---|---|---|
-//! | `/handle/pose` | `geometry_msgs/msg/PoseStamped` (CDR) | tip position and orientation (identity in simulations, the recorded TCP's in RTDE replays), frame `robot` |
-//! | `/patient/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | patient force on the handle (N), frame `robot` |
-//! | `/robot/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | robot force on the handle (N), frame `robot` |
+//! | `/tf` | `foxglove.FrameTransforms` (JSON) | `world → exercise` at the start and every second (a scene adds the robot and the patient's arm) |
+//! | `/handle/pose` | `geometry_msgs/msg/PoseStamped` (CDR) | tip position and orientation (identity in simulations, the recorded TCP's in RTDE replays), frame `exercise` |
+//! | `/patient/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | patient force on the handle (N), frame `exercise` |
+//! | `/robot/force` | `geometry_msgs/msg/Vector3Stamped` (CDR) | robot force on the handle (N), frame `exercise` |
 //! | `/exercise/state` | `rehab_msgs/msg/ExerciseState` (CDR) | `phase`, `repetition`, `mode`, `dist_m`, `d_m`, `k_n_per_m`, `f_parallel_n`, `f_perp_n`, `saturated` |
 //! | `/exercise/events` | `rehab.ExerciseEvent` (JSON) | phase transitions |
 //! | `/exercise/config` | `rehab.ExerciseConfig` (JSON) | the configuration, subject and seed, once at the start |
@@ -49,6 +50,9 @@ pub use viewer::mcap::MAX_ZSTD_LEVEL;
 pub use viewer::Compression as LogCompression;
 use viewer::Schema;
 
+/// Topic of the frame tree: `world → exercise` (the frame the state channels name), and a
+/// scene's robot and arm.
+pub const TOPIC_TF: &str = "/tf";
 /// Topic of the handle pose.
 pub const TOPIC_POSE: &str = "/handle/pose";
 /// Topic of the patient force.

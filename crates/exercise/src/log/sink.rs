@@ -1,14 +1,19 @@
 //! The session log writer: a [`SampleSink`] that writes a session's channels through the
 //! project's MCAP writer ([`viewer::McapWriter`]).
 
-use super::{ros2, LogOptions, RECORDED_ROBOT_SCHEMA, SESSION_CHANNELS, TOPIC_RECORDED_ROBOT};
+use super::{
+    ros2, LogOptions, RECORDED_ROBOT_SCHEMA, SESSION_CHANNELS, TOPIC_RECORDED_ROBOT, TOPIC_TF,
+};
 use crate::session::{Sample, SampleSink};
 use crate::subject::SubjectParams;
 use crate::{Error, ExerciseConfig, Phase, Result};
 use serde::Serialize;
 use std::io::{Seek, Write};
-use viewer::message::{Time, Vector3};
-use viewer::{ChannelId, McapWriter, Schema};
+use viewer::message::{FrameTransform, FrameTransforms, Time, Vector3};
+use viewer::{ChannelId, FrameId, McapWriter, Schema};
+
+/// The frame the state messages name (`FrameId::Exercise`).
+const EXERCISE_FRAME: &str = "exercise";
 
 /// A [`SampleSink`] writing MCAP to any `Write + Seek`.
 ///
@@ -31,6 +36,12 @@ pub struct McapSink<W: Write + Seek> {
     buf: Vec<u8>,
     /// The `/robot/state` channel, added at a replay's first recorded row.
     recorded: Option<ChannelId>,
+    /// `/tf`, where the exercise frame is placed in `world`.
+    tf: ChannelId,
+    /// Where the exercise frame stands in `world`.
+    world_from_exercise: kinematics::Pose,
+    /// Control steps between two placements of the exercise frame (one second).
+    steps_per_placement: u64,
 }
 
 /// `/exercise/config`: the configuration, subject and seed.
@@ -106,6 +117,7 @@ impl<W: Write + Seek> McapSink<W> {
             *slot = Some(writer.add_channel(c.topic, &c.schema)?);
         }
         let channels = channels.map(|c| c.expect("every session channel was added"));
+        let tf = writer.add_channel(TOPIC_TF, &viewer::schema::FRAME_TRANSFORMS)?;
         Ok(Self {
             writer,
             channels,
@@ -114,7 +126,36 @@ impl<W: Write + Seek> McapSink<W> {
             mode: "easy",
             buf: Vec::with_capacity(512),
             recorded: None,
+            tf,
+            world_from_exercise: kinematics::Pose::identity(),
+            steps_per_placement: 500,
         })
+    }
+
+    /// Places the exercise frame (the frame of `P_i`, `P_f` and the samples, [`FrameId::Exercise`])
+    /// in `world` (default: where `world` is); the log's `/tf` says so at its start and every
+    /// second after, so that a viewer starting anywhere in the log places the session's poses
+    /// and forces.
+    pub fn place_exercise(&mut self, world_from_exercise: kinematics::Pose) {
+        self.world_from_exercise = world_from_exercise;
+    }
+
+    /// The `/tf` channel (a scene adds its frames there).
+    pub fn tf_channel(&self) -> ChannelId {
+        self.tf
+    }
+
+    /// Writes `world → exercise` on `/tf` at session time `t`.
+    fn place_exercise_frame(&mut self, t: f64) -> Result<()> {
+        let tf = FrameTransforms {
+            transforms: vec![FrameTransform::new(
+                self.stamp(t),
+                FrameId::World,
+                FrameId::Exercise,
+                &self.world_from_exercise,
+            )],
+        };
+        self.write_json(self.tf, TOPIC_TF, t, &tf)
     }
 
     /// Adds a channel on `topic` whose messages follow `schema`.
@@ -184,13 +225,15 @@ const CONFIG: usize = 5;
 impl<W: Write + Seek> SampleSink for McapSink<W> {
     fn begin(&mut self, config: &ExerciseConfig, subject: &SubjectParams, seed: u64) -> Result<()> {
         self.mode = config.mode.as_str();
+        self.steps_per_placement = config.rate_hz.round().max(1.0) as u64;
         let message = ConfigMessage {
             timestamp: self.stamp(0.0),
             config,
             subject,
             seed,
         };
-        self.put_json(CONFIG, 0.0, &message)
+        self.put_json(CONFIG, 0.0, &message)?;
+        self.place_exercise_frame(0.0)
     }
 
     fn sample(&mut self, s: &Sample) -> Result<()> {
@@ -201,15 +244,18 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
             });
         }
         let log = self.step.is_multiple_of(u64::from(self.options.every)) || s.phase == Phase::Done;
+        if self.step > 0 && self.step.is_multiple_of(self.steps_per_placement) {
+            self.place_exercise_frame(s.t)?;
+        }
         self.step += 1;
         if !log {
             return Ok(());
         }
         let stamp = ros2::Time::from_ns(self.stamp_ns(s.t))?;
-        // Every state message is in the exercise's frame.
+        // Every state message is in the exercise's frame, which `/tf` places in `world`.
         let header = ros2::Header {
             stamp,
-            frame_id: "robot",
+            frame_id: EXERCISE_FRAME,
         };
         let (p, o) = (s.position, s.orientation.quaternion());
         let pose = ros2::PoseStamped {
@@ -292,6 +338,11 @@ impl<W: Write + Seek> SampleSink for McapSink<W> {
 #[cfg(test)]
 mod tests {
     use super::{CONFIG, EVENTS, SESSION_CHANNELS};
+
+    #[test]
+    fn the_state_messages_name_the_exercise_frame_of_the_tree() {
+        assert_eq!(super::EXERCISE_FRAME, viewer::FrameId::Exercise.to_string());
+    }
 
     #[test]
     fn the_json_channels_are_where_the_sink_writes_them() {
