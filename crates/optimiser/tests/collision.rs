@@ -84,7 +84,7 @@ fn the_pruned_search_finds_the_brute_force_minimum_at_every_closed_pose() {
             assert_eq!(c.self_collision.is_some(), self_hit);
             assert_eq!(
                 p.feasible,
-                brute >= DEFAULT_CLEARANCE_M && !self_hit,
+                Some(brute >= DEFAULT_CLEARANCE_M && !self_hit),
                 "pose {}",
                 p.label
             );

@@ -189,7 +189,11 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             };
             line.push_str(&format!(
                 "  {:<8}  {:>14}  {pair}",
-                if p.feasible { "yes" } else { "no" },
+                match p.feasible {
+                    Some(true) => "yes",
+                    Some(false) => "no",
+                    None => "-",
+                },
                 p.clearance_m
                     .map_or("-".into(), |c| format!("{:.1}", c * 1000.0)),
             ));

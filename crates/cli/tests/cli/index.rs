@@ -80,11 +80,37 @@ fn index_json_states_each_poses_clearance_when_collisions_are_checked() {
         let robot = &p["nearest"][0];
         (robot == "upper_arm" || robot == "elbow_housing") && p["nearest"][1] == "desk"
     }));
-    // Without the check no clearance is claimed.
+    // Without the check no clearance and no verdict is claimed: `feasible` is null, and the
+    // table says `-`.
     let off = json(&["index", "--base", "-0.2,1.1,0", "--json"]);
     assert_eq!(off["collision"], "off");
-    assert!(off["poses"][0].get("clearance_m").is_none());
-    assert_eq!(off["poses"][0]["feasible"], true);
+    for p in off["poses"].as_array().unwrap() {
+        assert!(p.get("clearance_m").is_none());
+        assert!(p["feasible"].is_null(), "{p}");
+    }
+    // With it, a pose the robot cannot reach was not checked either.
+    let far = json(&[
+        "index",
+        "--base",
+        "0.3,1.6,0",
+        "--robot",
+        "ur5e",
+        "--handle",
+        "0.12",
+        "--collision",
+        "check",
+        "--json",
+    ]);
+    let open: Vec<&serde_json::Value> = far["poses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["closed"] == false)
+        .collect();
+    assert!(!open.is_empty());
+    assert!(open.iter().all(|p| p["feasible"].is_null()), "{open:?}");
+    let table = crate::harness::ok(&["index", "--base", "-0.2,1.1,0", "--collision", "check"]);
+    assert!(table.lines().any(|l| l.starts_with("A ")));
 }
 
 #[test]

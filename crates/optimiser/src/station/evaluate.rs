@@ -135,7 +135,7 @@ impl Station {
                 robot_q: self.robot_seed.clone(),
                 branch: None,
                 arm_angle: None,
-                feasible: true,
+                feasible: None,
                 clearance: None,
             });
         }
@@ -168,11 +168,13 @@ impl Station {
             }
             _ => None,
         };
+        // Only what was checked has a verdict: a pose that does not close, or a station
+        // without the check, has none.
         let feasible = match (&clearance, &self.collisions) {
-            (Some(cl), Some(c)) => cl.feasible(c.clearance_m()),
-            _ => true,
+            (Some(cl), Some(c)) => Some(cl.feasible(c.clearance_m())),
+            _ => None,
         };
-        let (velocity, force) = if closed && feasible {
+        let (velocity, force) = if closed && feasible != Some(false) {
             (v, f)
         } else {
             (0.0, 0.0)

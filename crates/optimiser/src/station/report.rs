@@ -27,8 +27,9 @@ pub struct PoseReport {
     /// A 7-joint robot's arm angle (degrees; `kinematics::redundancy::arm_angle`), when closed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arm_angle_deg: Option<f64>,
-    /// Whether the pose keeps the margin (true without a collision check).
-    pub feasible: bool,
+    /// Whether the pose keeps the margin, where that was checked (collisions checked and the
+    /// pose closed); `null` otherwise.
+    pub feasible: Option<bool>,
     /// Distance of the nearest checked pair (m), when collisions are checked and the pose
     /// closes.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -53,9 +53,10 @@ pub struct PoseScore {
     /// closes; `None` otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arm_angle: Option<f64>,
-    /// Whether the pose keeps the clearance margin (always true without a collision check;
-    /// false also scores the pose 0).
-    pub feasible: bool,
+    /// Whether the pose keeps the clearance margin, where that was checked (a closed pose of a
+    /// station with the collision check); `None` where nothing was checked. `Some(false)` also
+    /// scores the pose 0.
+    pub feasible: Option<bool>,
     /// The nearest robot–patient or robot–furniture pair, when collisions are checked and the
     /// chain closes. From [`Station::scores`](crate::station::Station::scores) (the grid search) it may be the first pair found
     /// inside the margin rather than the nearest; [`Station::evaluate`](crate::station::Station::evaluate) gives the nearest.
@@ -96,14 +97,17 @@ pub struct Evaluation {
 impl Evaluation {
     /// Closed poses that keep the clearance margin.
     pub fn feasible_poses(&self) -> usize {
-        self.poses.iter().filter(|p| p.closed && p.feasible).count()
+        self.poses
+            .iter()
+            .filter(|p| p.closed && p.feasible == Some(true))
+            .count()
     }
 
     /// Closed poses that do not keep the margin (scored 0).
     pub fn infeasible_poses(&self) -> usize {
         self.poses
             .iter()
-            .filter(|p| p.closed && !p.feasible)
+            .filter(|p| p.closed && p.feasible == Some(false))
             .count()
     }
 
