@@ -194,10 +194,7 @@ impl RobotArgs {
             found
         } else if human {
             let arm = self.patient.arm()?;
-            (
-                arm.chain()?,
-                format!("human ({:?} arm)", arm.side).to_lowercase(),
-            )
+            (arm.chain()?, format!("human ({} arm)", arm.side.as_str()))
         } else {
             (load_preset(name)?, name.to_string())
         };

@@ -123,3 +123,48 @@ fn bad_populations_name_their_field() {
     assert_eq!(a.len(), 5);
     assert!(a.iter().all(|p| (1.0..=2.3).contains(&p.height)));
 }
+
+/// The exclusion zone is a keep-out around each patient, so it holds in each patient's own
+/// frame: at the base a reference-frame-only check chose for three heights (beside the
+/// shoulder, on the zone's edge x = 0.4 for the 1.55 m patient), the 1.85 m patient's frame
+/// puts it 4 cm inside the zone — the population must refuse it, and its optimum must lie
+/// outside every patient's zone.
+#[test]
+fn an_exclusion_zone_that_binds_for_one_patient_only_is_held_for_that_patient() {
+    let text = "name = \"z\"\n[station]\nik_policy = \"best\"\n[population]\nheights = [1.55, 1.70, 1.85]\naggregate = \"min\"\n";
+    let s = Scenario::from_toml_str(text, "z.toml").unwrap();
+    let station = s.station().unwrap();
+    let population = s.population().unwrap().unwrap();
+    let problem = layout::LayoutProblem {
+        population: Some(&population),
+        ..s.problem(&station)
+    };
+    let zones = &problem.exclusions;
+    let inside = |b: &Vector3| zones.iter().any(|e| e.contains(b));
+    let old = Vector3::new(0.4010, -0.0199, 0.0070);
+    assert!(!inside(&old), "outside the first patient's zone");
+    let tall = &population.members[2];
+    assert!(inside(&(old - tall.offset)), "inside the 1.85 m patient's");
+    let target = problem.target();
+    assert!(target.excluded(&old, zones));
+    assert!(!layout::grid::Target::Station(&station).excluded(&old, zones));
+    let (scores, excluded) = layout::grid::scores_at(target, &old, zones).unwrap();
+    assert!(excluded && scores.velocity == 0.0 && scores.force == 0.0);
+    // The optimum, grid cell and refined, is clear of every patient's zone.
+    let planes = layout::optimise(&problem).unwrap();
+    for p in &planes {
+        for o in &p.objectives {
+            for best in [Some(&o.grid), o.refined.as_ref()].into_iter().flatten() {
+                let b = Vector3::from(best.base);
+                for m in &population.members {
+                    assert!(
+                        !inside(&(b - m.offset)),
+                        "{} {}: {b:?}",
+                        p.map.plane.name,
+                        o.name
+                    );
+                }
+            }
+        }
+    }
+}

@@ -360,7 +360,7 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
     }
     if let Some(p) = &s.population {
         println!(
-            "population of {} patients, aggregate {:?}; the base in the first patient's frame. Each patient at the population's optimum (their own optimum by the same search; loss = own - here, negative where the population's base beats the patient's own local optimum):",
+            "population of {} patients, aggregate {}; the base in the first patient's frame, each patient's exclusion zones held in their own. Each patient at the population's optimum (their own optimum by the same search; loss = own - here, negative only where the population's base beats the patient's own local optimum):",
             p.patients.len(),
             p.aggregate
         );

@@ -198,6 +198,17 @@ pub enum Target<'a> {
 }
 
 impl Target<'_> {
+    /// Whether `base` (the reference patient's frame) lies in an exclusion zone of any patient:
+    /// the zones are keep-outs around each patient, so each holds in that patient's own frame
+    /// (a population's patient `i` sees the base at `base − offset_i`).
+    pub fn excluded(&self, base: &Vector3, exclusions: &[ExclusionBox]) -> bool {
+        let inside = |b: &Vector3| exclusions.iter().any(|e| e.contains(b));
+        match self {
+            Target::Station(_) => inside(base),
+            Target::Population(p) => p.members.iter().any(|m| inside(&(base - m.offset))),
+        }
+    }
+
     /// `I_av` at `base`.
     pub fn scores(&self, base: &Vector3) -> Result<Scores> {
         match self {
@@ -219,13 +230,13 @@ impl Target<'_> {
     }
 }
 
-/// I_av at `base`, 0 inside any exclusion zone.
+/// I_av at `base`, 0 inside any exclusion zone (of any patient, [`Target::excluded`]).
 pub fn scores_at(
     station: Target<'_>,
     base: &Vector3,
     exclusions: &[ExclusionBox],
 ) -> Result<(Scores, bool)> {
-    if exclusions.iter().any(|e| e.contains(base)) {
+    if station.excluded(base, exclusions) {
         return Ok((
             Scores {
                 velocity: 0.0,
@@ -246,7 +257,7 @@ pub fn cell_at(
     exact_clearance: bool,
 ) -> Result<Cell> {
     let b = [base.x, base.y, base.z];
-    if exclusions.iter().any(|e| e.contains(base)) {
+    if station.excluded(base, exclusions) {
         return Ok(Cell {
             base: b,
             scores: Scores {

@@ -29,6 +29,17 @@ pub enum Aggregate {
     Percentile(f64),
 }
 
+impl std::fmt::Display for Aggregate {
+    /// `mean`, `min`, or `percentile 90` (the names of the scenario file's `aggregate`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Aggregate::Mean => f.write_str("mean"),
+            Aggregate::Min => f.write_str("min"),
+            Aggregate::Percentile(p) => write!(f, "percentile {p}"),
+        }
+    }
+}
+
 impl Aggregate {
     /// The aggregate of `values` (not empty).
     ///
