@@ -43,6 +43,29 @@ pub fn log_name(index: usize, mode: Mode) -> String {
     format!("subject-{:04}-{}.mcap", index + 1, mode.as_str())
 }
 
+/// A drawn subject who cannot start the exercise: the between-subject spread drew a strength
+/// that never exceeds the start threshold `F_t`, so the hold phase would never end. The cohort
+/// runs the others and reports this one.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct UnableToStart {
+    /// The subject's index (0-based; its logs would be `subject-(index+1)-…`).
+    pub subject: usize,
+    /// The drawn strength (N).
+    pub strength_n: f64,
+    /// The start threshold (N).
+    pub threshold_n: f64,
+}
+
+/// A cohort's results: per mode the summary over the subjects who could start, and the
+/// subjects who could not.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cohort {
+    /// One summary per requested mode, in order.
+    pub modes: Vec<ModeSummary>,
+    /// The drawn subjects who could not start (no sessions, no logs).
+    pub unable_to_start: Vec<UnableToStart>,
+}
+
 /// Simulates the cohort; with `out`, writes [`log_name`] logs into that folder.
 ///
 /// The logs are created new (`create_new`): an existing file of the same name is an error and
@@ -50,8 +73,10 @@ pub fn log_name(index: usize, mode: Mode) -> String {
 /// when this returns (the `rehab-layout` CLI does).
 ///
 /// # Errors
-/// [`Error::InvalidConfig`] for `n` = 0 or above [`MAX_SUBJECTS`], no mode, or a cohort whose
-/// worst case exceeds [`MAX_COHORT_STEPS`]; any session's error.
+/// [`Error::InvalidConfig`] for `n` = 0 or above [`MAX_SUBJECTS`], no mode, a cohort whose
+/// worst case exceeds [`MAX_COHORT_STEPS`], or one whose every subject is unable to start;
+/// any session's error. A subject drawn too weak to start ([`UnableToStart`]) is no error: the
+/// others run.
 ///
 /// # Behavior
 /// Subject `i` gets parameters [`SubjectGroup::individual`] drawn with
@@ -68,7 +93,7 @@ pub fn run(
     seed: u64,
     out: Option<&Path>,
     log: &LogOptions,
-) -> Result<Vec<ModeSummary>> {
+) -> Result<Cohort> {
     let bad = |field: &str, reason: String| {
         Err(Error::InvalidConfig {
             field: field.into(),
@@ -94,12 +119,19 @@ pub fn run(
             ),
         );
     }
-    let sessions: Vec<Vec<SessionMetrics>> = (0..n)
+    let sessions: Vec<std::result::Result<Vec<SessionMetrics>, UnableToStart>> = (0..n)
         .into_par_iter()
         .map(|i| {
             let s = subject_seed(seed, i);
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(s);
             let individual = group.individual(&mut rng);
+            if !individual.can_start() {
+                return Ok(Err(UnableToStart {
+                    subject: i,
+                    strength_n: individual.strength_n,
+                    threshold_n: individual.threshold_n,
+                }));
+            }
             modes
                 .iter()
                 .map(|&mode| {
@@ -147,14 +179,33 @@ pub fn run(
                     Ok(metrics.metrics())
                 })
                 .collect::<Result<Vec<_>>>()
+                .map(Ok)
         })
         .collect::<Result<Vec<_>>>()?;
-    Ok(modes
+    let unable_to_start: Vec<UnableToStart> = sessions
+        .iter()
+        .filter_map(|s| s.as_ref().err().copied())
+        .collect();
+    let started: Vec<&Vec<SessionMetrics>> =
+        sessions.iter().filter_map(|s| s.as_ref().ok()).collect();
+    if started.is_empty() {
+        return bad(
+            "cohort",
+            format!(
+                "none of the {n} subjects drawn can push past the start threshold: the exercise never starts"
+            ),
+        );
+    }
+    let modes = modes
         .iter()
         .enumerate()
         .map(|(k, &mode)| {
-            let of_mode: Vec<&SessionMetrics> = sessions.iter().map(|s| &s[k]).collect();
+            let of_mode: Vec<&SessionMetrics> = started.iter().map(|s| &s[k]).collect();
             mode_summary(mode, &of_mode)
         })
-        .collect())
+        .collect();
+    Ok(Cohort {
+        modes,
+        unable_to_start,
+    })
 }

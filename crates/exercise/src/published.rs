@@ -9,7 +9,9 @@
 //! let group = SubjectGroup::control();
 //! let cfg = group.protocol(&ExerciseConfig::default());
 //! let modes = [Mode::Easy, Mode::Medium, Mode::Hard];
-//! let summary = cohort::run(4, &group, &modes, &cfg, 1, None, &LogOptions::default()).unwrap();
+//! let summary = cohort::run(4, &group, &modes, &cfg, 1, None, &LogOptions::default())
+//!     .unwrap()
+//!     .modes;
 //! for cell in cells("control", &summary) {
 //!     println!("Table {} {} {}: {:?} vs {:?}", cell.table, cell.mode.as_str(),
 //!         cell.quantity.as_str(), cell.simulated, cell.published);

@@ -62,7 +62,7 @@ pub fn check_stability(config: &ExerciseConfig, subject: &SubjectParams) -> Resu
             ),
         });
     }
-    if !(subject.strength_n > subject.threshold_n && subject.ramp_n_per_s > 0.0) {
+    if !subject.can_start() {
         return Err(Error::InvalidConfig {
             field: "subject".into(),
             reason: format!(
@@ -173,7 +173,9 @@ pub struct SessionOutcome {
 /// * SETUP (when `setup_relaxed_s + setup_push_s > 0`): the robot holds the handle at `P_i`
 ///   for that long while the subject rests, then pushes as hard as it can; then HOLD;
 /// * HOLD: the handle stays at `P_i` (the robot holds it: its force is `−F_p`); when
-///   `|F_p| > F_t` the exercise starts;
+///   `|F_p| > F_t` the exercise starts; a subject who does not push past `F_t` within
+///   `max_guided_s` (a tired subject: fatigue lowers the strength from repetition to
+///   repetition) ends the session there, HOLD → DONE, with the repetitions done so far;
 /// * GUIDED: the admittance `M·a + B·v = F_p + F_robot` with the force law's `F_robot`,
 ///   integrated semi-implicitly (`v ← v + a·dt`, then `x ← x + v·dt`: stable for the damped
 ///   plant at 500 Hz); the repetition ends when the tip is within the arrival tolerance of `P_f`
@@ -251,13 +253,10 @@ pub fn simulate(
             }
             Phase::Hold => {
                 if t_next - phase_start > config.max_guided_s {
-                    return Err(Error::InvalidConfig {
-                        field: "max_guided_s".into(),
-                        reason: format!(
-                            "the subject did not push past the start threshold within {} s (repetition {rep})",
-                            config.max_guided_s
-                        ),
-                    });
+                    // The subject can no longer start a repetition: the session ends here.
+                    sink.event(t_next, Phase::Hold, Phase::Done, rep)?;
+                    phase = Phase::Done;
+                    continue;
                 }
                 if fp.norm() > subject.threshold_n {
                     sink.event(t_next, Phase::Hold, Phase::Guided, rep)?;

@@ -124,6 +124,12 @@ impl SubjectParams {
         SubjectGroup::patient().typical
     }
 
+    /// Whether the subject can start the exercise: its strength exceeds the start threshold and
+    /// it pushes at all (else the hold phase never ends).
+    pub fn can_start(&self) -> bool {
+        self.strength_n > self.threshold_n && self.ramp_n_per_s > 0.0
+    }
+
     /// The typical subject of the preset group called `name`.
     pub fn preset(name: &str) -> Option<Self> {
         SubjectGroup::preset(name).map(|g| g.typical)

@@ -21,7 +21,9 @@ const UNMET: &str = "patients: the lowest mean force is in MEDIUM";
 fn cohort_of(group: &SubjectGroup, seed: u64) -> Vec<ModeSummary> {
     let cfg = group.protocol(&ExerciseConfig::default());
     let log = LogOptions::default().with_every(5);
-    cohort::run(30, group, &MODES, &cfg, seed, None, &log).unwrap()
+    cohort::run(30, group, &MODES, &cfg, seed, None, &log)
+        .unwrap()
+        .modes
 }
 
 /// The targets, for a seed: every Table 2–4 cell's simulated mean within one published
@@ -137,6 +139,7 @@ fn cohort_is_deterministic_across_threads() {
                 &LogOptions::default(),
             )
             .unwrap()
+            .modes
         })
     };
     assert_eq!(run(1), run(2));
@@ -165,8 +168,11 @@ fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
         Some(dir.path()),
         &log,
     )
-    .unwrap();
-    let hard_alone = cohort::run(4, &subject, &[Mode::Hard], &cfg, 9, None, &log).unwrap();
+    .unwrap()
+    .modes;
+    let hard_alone = cohort::run(4, &subject, &[Mode::Hard], &cfg, 9, None, &log)
+        .unwrap()
+        .modes;
     assert_eq!(all[2], hard_alone[0]);
     let from_logs: Vec<_> = (0..4)
         .map(|i| {
@@ -189,4 +195,68 @@ fn cohort_figures_are_mode_independent_and_equal_the_logs_report() {
         }
     }
     assert_eq!(a.subjects, b.subjects);
+}
+
+/// A cohort never aborts on a draw: over 200 seeds of the default cohorts of both groups (30
+/// subjects, the published protocol), every cohort runs; a subject drawn too weak to start is
+/// reported (its strength at or below the threshold, which the model cannot simulate: the hold
+/// phase would never end) and left out of the statistics, every other subject is in them. The
+/// two seeds that aborted before (control, 6 and 30) each hold such a subject.
+#[test]
+fn cohorts_never_abort_on_a_draw_and_report_who_cannot_start() {
+    let mut reported = 0;
+    for group in [SubjectGroup::control(), SubjectGroup::patient()] {
+        let cfg = ExerciseConfig {
+            repetitions: 1,
+            setup_relaxed_s: 0.0,
+            setup_push_s: 0.0,
+            ..group.protocol(&ExerciseConfig::default())
+        };
+        let log = LogOptions::default().with_every(50);
+        for seed in 0..200 {
+            let c = cohort::run(30, &group, &[Mode::Medium], &cfg, seed, None, &log)
+                .unwrap_or_else(|e| panic!("{} seed {seed}: {e}", group.typical.name));
+            for u in &c.unable_to_start {
+                assert!(u.strength_n <= u.threshold_n, "{u:?}");
+            }
+            reported += c.unable_to_start.len();
+            assert_eq!(c.modes[0].subjects + c.unable_to_start.len(), 30);
+        }
+    }
+    assert!(
+        reported > 0,
+        "the spread does draw subjects who cannot start"
+    );
+    // The two cohorts that aborted (exit 2) with the full protocol now run: seed 6 draws a
+    // subject of 4.35 N against the 5 N threshold; in seed 30 a subject tires below the
+    // threshold before its last repetition, and its session ends there.
+    let group = SubjectGroup::control();
+    let cfg = group.protocol(&ExerciseConfig::default());
+    let log = LogOptions::default().with_every(50);
+    let six = cohort::run(30, &group, &MODES, &cfg, 6, None, &log).unwrap();
+    assert_eq!(six.unable_to_start.len(), 1);
+    assert!((six.unable_to_start[0].strength_n - 4.350907773859803).abs() < 1e-9);
+    cohort::run(30, &group, &MODES, &cfg, 30, None, &log).unwrap();
+}
+
+/// A subject who tires below the start threshold ends the session after the repetitions it
+/// could do, rather than failing it.
+#[test]
+fn a_session_ends_where_the_subject_can_no_longer_start() {
+    let subject = exercise::subject::SubjectParams {
+        strength_n: 5.6,
+        fatigue_per_repetition: 0.05,
+        ..exercise::subject::SubjectParams::control()
+    };
+    let cfg = ExerciseConfig {
+        repetitions: 6,
+        setup_relaxed_s: 0.0,
+        setup_push_s: 0.0,
+        max_guided_s: 5.0,
+        ..ExerciseConfig::default()
+    };
+    let mut sink = exercise::report::MetricsSink::decimated(1);
+    let outcome = exercise::session::simulate(&cfg, &subject, 1, &mut sink).unwrap();
+    let done = outcome.repetitions.len();
+    assert!((1..6).contains(&done), "{done} repetitions");
 }

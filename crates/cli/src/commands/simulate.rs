@@ -218,6 +218,8 @@ pub(crate) fn run(args: &SimulateArgs) -> CliResult<()> {
 struct CohortOut<'a> {
     subject: &'a str,
     subjects: usize,
+    /// Drawn subjects too weak to start the exercise (left out of every figure).
+    unable_to_start: &'a [cohort::UnableToStart],
     seed: u64,
     repetitions: u32,
     modes: &'a [ModeSummary],
@@ -253,7 +255,7 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
         None => None,
     };
     let start = std::time::Instant::now();
-    let summary = pool
+    let cohort = pool
         .install(|| {
             cohort::run(
                 n,
@@ -271,14 +273,16 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
             }
             other => other.into(),
         })?;
+    let summary = &cohort.modes;
     let cohort_json = CohortOut {
         subject: name,
         subjects: n,
+        unable_to_start: &cohort.unable_to_start,
         seed: args.seed,
         repetitions: cfg.repetitions,
-        modes: &summary,
-        published: cells(name, &summary),
-        statements: statements(name, &summary),
+        modes: summary,
+        published: cells(name, summary),
+        statements: statements(name, summary),
     };
     // Refused before anything is published: a NaN in the summary is a wrong answer.
     let json = crate::output::to_json(&cohort_json, "cohort summary")?;
@@ -297,10 +301,22 @@ fn simulate_cohort(args: &SimulateArgs, cfg: &ExerciseConfig, n: usize) -> CliRe
         args.seed,
         start.elapsed().as_secs_f64()
     );
-    print_cohort(&summary);
+    for u in &cohort.unable_to_start {
+        println!(
+            "subject {}: drawn with a strength of {:.2} N, at or below the start threshold {:.2} N: it cannot start the exercise and is left out",
+            u.subject + 1,
+            u.strength_n,
+            u.threshold_n
+        );
+    }
+    print_cohort(summary);
     print_published(&cohort_json);
     if let Some(dir) = &args.out {
-        println!("wrote {} MCAP logs to {}", n * modes.len(), dir.display());
+        println!(
+            "wrote {} MCAP logs to {}",
+            (n - cohort.unable_to_start.len()) * modes.len(),
+            dir.display()
+        );
     }
     Ok(())
 }
