@@ -23,14 +23,10 @@ pub(crate) struct ArmArgs {
     /// along --direction before a joint's torque limit, N.)
     #[arg(long, default_value = "yoshikawa")]
     index: String,
-    /// Direction of the force for --index force-capacity.
-    #[arg(
-        long,
-        value_name = "X,Y,Z",
-        allow_hyphen_values = true,
-        default_value = "0,0,-1"
-    )]
-    direction: String,
+    /// Direction of the force for --index force-capacity (default 0,0,-1: downwards; refused
+    /// with any other index, which has no direction).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    direction: Option<String>,
     /// Redundancy resolution.
     /// (seed: the first solution of the point's fixed list of starts — the closed-form branch
     /// nearest the middle of the joint ranges for UR arms; maximise: the best over every start
@@ -73,10 +69,16 @@ impl ArmArgs {
 
     /// `--index` (with `--direction` for force-capacity).
     pub(crate) fn index(&self) -> CliResult<MapIndex> {
-        let d = if self.index == "force-capacity" {
-            values::exactly::<3>("--direction", &self.direction)?
-        } else {
-            [0.0, 0.0, -1.0]
+        let d = match (&self.direction, self.index == "force-capacity") {
+            (Some(text), true) => values::exactly::<3>("--direction", text)?,
+            (None, true) => [0.0, 0.0, -1.0],
+            (Some(_), false) => {
+                return Err(CliError::input(format!(
+                    "--direction: only with --index force-capacity (--index {} has no direction)",
+                    self.index
+                )))
+            }
+            (None, false) => [0.0, 0.0, -1.0],
         };
         MapIndex::from_name(&self.index, d).map_err(as_flag)
     }

@@ -212,6 +212,9 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
                 .map_or("-".into(), |c| format!("{:.1} mm", c * 1000.0))
         );
     }
+    if let Some(note) = &out.note {
+        println!("note: {note}");
+    }
     println!(
         "I_av  velocity {:.4}  force {:.4}  ({} ellipsoid names)",
         out.velocity, out.force, out.convention

@@ -64,6 +64,9 @@ struct OptimumOut {
     /// The nearest pair at the pose of the smallest clearance.
     #[serde(skip_serializing_if = "Option::is_none")]
     nearest: Option<[String; 2]>,
+    /// Every closed pose lost to the patient's hand (the handle's length is the fix).
+    #[serde(skip)]
+    blocked_by_the_hand: bool,
 }
 
 impl OptimumOut {
@@ -79,6 +82,7 @@ impl OptimumOut {
             infeasible_poses: None,
             min_clearance_m: None,
             nearest: None,
+            blocked_by_the_hand: false,
         };
         if station.collisions().is_some() {
             let e = station
@@ -88,6 +92,7 @@ impl OptimumOut {
             out.infeasible_poses = Some(e.infeasible_poses());
             out.min_clearance_m = e.min_clearance();
             out.nearest = e.nearest().map(|(_, c)| [c.robot.clone(), c.other.clone()]);
+            out.blocked_by_the_hand = e.every_pose_blocked_by_the_hand();
         }
         Ok(out)
     }
@@ -356,6 +361,13 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
                     );
                 }
             }
+        }
+        let optima = s
+            .planes
+            .iter()
+            .flat_map(|p| p.grid.values().chain(p.refined.values()));
+        if optima.clone().count() > 0 && optima.clone().all(|o| o.blocked_by_the_hand) {
+            println!("note: {}", optimiser::station::report::HAND_NOTE);
         }
     }
     if let Some(p) = &s.population {

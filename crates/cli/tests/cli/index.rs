@@ -177,3 +177,35 @@ fn index_bad_input_is_a_clear_error() {
         "q5 (elbow_pronation) = 95",
     );
 }
+
+/// A checked station whose every closed pose is lost to the patient's hand says what to
+/// change (the handle's length), in the table and the JSON; with a handle it says nothing.
+#[test]
+fn a_station_lost_to_the_hand_says_to_give_the_handle_its_length() {
+    let without = json(&[
+        "index",
+        "--base",
+        "-0.2,1.1,0",
+        "--collision",
+        "check",
+        "--json",
+    ]);
+    assert_eq!(without["feasible_poses"], 0);
+    assert!(without["note"]
+        .as_str()
+        .unwrap()
+        .contains("handle_length_m"));
+    let table = crate::harness::ok(&["index", "--base", "-0.2,1.1,0", "--collision", "check"]);
+    assert!(table.contains("note: every closed pose collides with the patient's hand"));
+    let with = json(&[
+        "index",
+        "--base",
+        "-0.2,1.1,0",
+        "--collision",
+        "check",
+        "--handle",
+        "0.12",
+        "--json",
+    ]);
+    assert!(with.get("note").is_none());
+}

@@ -65,6 +65,17 @@ pub struct RefineOptions {
 
 /// Most refinement starts per plane and objective.
 pub const MAX_STARTS: usize = 100;
+
+/// Most planes of one optimisation.
+pub const MAX_PLANES: usize = 100;
+
+/// Most grid cells of one optimisation, over all its planes (each plane also within
+/// [`grid::MAX_CELLS_PER_PLANE`]).
+pub const MAX_CELLS_IN_ALL: usize = 5_000_000;
+
+/// Most refinement evaluations of one optimisation in the worst case: planes × objectives ×
+/// starts × Nelder–Mead's evaluation budget.
+pub const MAX_REFINE_EVALUATIONS_IN_ALL: f64 = 1e8;
 /// Most Nelder–Mead iterations or evaluations of one refinement.
 pub const MAX_REFINE_EVALUATIONS: usize = 1_000_000;
 
@@ -126,6 +137,52 @@ impl Default for RefineOptions {
     }
 }
 
+/// Bounds the work of an optimisation as a whole before it starts: at most [`MAX_PLANES`]
+/// planes, [`MAX_CELLS_IN_ALL`] grid cells over all of them (`cells` a plane), and
+/// [`MAX_REFINE_EVALUATIONS_IN_ALL`] refinement evaluations in the worst case.
+///
+/// # Errors
+/// [`crate::Error::InvalidInput`] naming `plane` or `refine`.
+pub fn check_work(
+    planes: usize,
+    cells: usize,
+    objectives: usize,
+    refine: Option<&RefineOptions>,
+) -> Result<()> {
+    let bad = |field: &str, reason: String| {
+        Err(crate::Error::InvalidInput {
+            field: field.to_string(),
+            reason,
+        })
+    };
+    if planes > MAX_PLANES {
+        return bad("plane", format!("{planes} planes, more than {MAX_PLANES}"));
+    }
+    if cells.saturating_mul(planes) > MAX_CELLS_IN_ALL {
+        return bad(
+            "plane",
+            format!(
+                "{planes} planes of {cells} grid cells: {} cells in all, more than {MAX_CELLS_IN_ALL}",
+                cells.saturating_mul(planes)
+            ),
+        );
+    }
+    if let Some(r) = refine {
+        let budget = r.nelder_mead.max_evaluations.unwrap_or(200 * 3) as f64;
+        let worst = planes as f64 * objectives as f64 * r.starts as f64 * budget;
+        if worst > MAX_REFINE_EVALUATIONS_IN_ALL {
+            return bad(
+                "refine",
+                format!(
+                    "{planes} planes × {objectives} objectives × {} starts × {budget} evaluations may take {worst:.3e} evaluations, more than {MAX_REFINE_EVALUATIONS_IN_ALL:.0e}",
+                    r.starts
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Everything the optimisation needs.
 #[derive(Debug, Clone)]
 pub struct LayoutProblem<'a> {
@@ -181,7 +238,6 @@ impl LayoutProblem<'_> {
                 );
             }
         }
-        self.grid.cells()?;
         if self.objectives.is_empty() {
             return bad("objectives", "at least one objective is needed".into());
         }
@@ -198,6 +254,12 @@ impl LayoutProblem<'_> {
         if let Some(r) = &self.refine {
             r.validate()?;
         }
+        check_work(
+            self.planes.len(),
+            self.grid.cells()?,
+            self.objectives.len(),
+            self.refine.as_ref(),
+        )?;
         Ok(())
     }
 }

@@ -3,7 +3,8 @@
 
 use crate::{Error, Result};
 
-/// The values `lo + i·step`, `i = 0 … n` with `n = ⌊(hi − lo)/step + 10⁻⁹⌋`; `field` names
+/// The values `lo + i·step` (a value within 10⁻¹² of a multiple of 10⁻¹² taken as it), `i = 0 … n`
+/// with `n = ⌊(hi − lo)/step + 10⁻⁹⌋`; `field` names
 /// the range and `step_field` the step in errors.
 ///
 /// # Errors
@@ -16,6 +17,8 @@ use crate::{Error, Result};
 /// assert_eq!(axis(("x", "step"), 0.0, 0.3, 0.1, 100).unwrap().len(), 4);
 /// assert!(axis(("x", "step"), 0.0, 1.0, 1e-300, 1_000_000).is_err());
 /// assert!(axis(("x", "step"), 1.0, 0.0, 0.1, 100).is_err());
+/// // Round numbers stay round: not −0.19999999999999996.
+/// assert_eq!(axis(("x", "step"), -0.7, 0.4, 0.1, 100).unwrap()[5], -0.2);
 /// ```
 pub fn axis(
     fields: (&str, &str),
@@ -25,7 +28,7 @@ pub fn axis(
     max_points: usize,
 ) -> Result<Vec<f64>> {
     let n = count(fields, lo, hi, step, max_points)?;
-    Ok((0..n).map(|i| lo + i as f64 * step).collect())
+    Ok((0..n).map(|i| snapped(lo + i as f64 * step)).collect())
 }
 
 /// The number of values [`axis`] would return, with the same checks.
@@ -133,10 +136,16 @@ pub fn lattice_span(
 /// The lattice point `k·step`, snapped to 12 decimals where that is within rounding (19 × 0.05
 /// is 0.9500000000000001 in floating point; the lattice's point is 0.95).
 pub fn lattice_value(k: f64, step: f64) -> f64 {
-    let v = k * step;
-    let snapped = (v * 1e12).round() / 1e12;
-    if (snapped - v).abs() <= 1e-12 * v.abs().max(1.0) {
-        snapped
+    snapped(k * step)
+}
+
+/// `v` on the nearest multiple of 10⁻¹² when it is within 10⁻¹² (relative, at least
+/// absolute) of it: a value a step sum left a few ulps off a round number (−0.7 + 5 · 0.1 =
+/// −0.19999999999999996) reads as that number (−0.2); any other value is kept.
+fn snapped(v: f64) -> f64 {
+    let s = (v * 1e12).round() / 1e12;
+    if (s - v).abs() <= 1e-12 * v.abs().max(1.0) {
+        s
     } else {
         v
     }

@@ -70,7 +70,14 @@ pub struct StationReport {
     pub min_clearance_m: Option<f64>,
     /// Every hand pose, in cloud order.
     pub poses: Vec<PoseReport>,
+    /// What to change when the figures point at a setting rather than the base (every pose
+    /// lost to the patient's hand: give the handle its length).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
+
+/// The note of a station whose every closed pose collides with the patient's hand.
+pub const HAND_NOTE: &str = "every closed pose collides with the patient's hand: the robot's target is the grip point itself; give the handle its length (robot.handle_length_m in the scenario, --handle at the command line; 0.12 m in the clinic scenario)";
 
 impl StationReport {
     /// The report of `eval`, `station`'s evaluation at `base`; `postures_given` when the
@@ -137,6 +144,9 @@ impl StationReport {
                         .map(|(a, b)| [a, b]),
                 })
                 .collect(),
+            note: eval
+                .every_pose_blocked_by_the_hand()
+                .then(|| HAND_NOTE.to_string()),
         }
     }
 }

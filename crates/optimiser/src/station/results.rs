@@ -120,6 +120,21 @@ impl Evaluation {
             .min_by(|a, b| a.1.clearance_m.total_cmp(&b.1.clearance_m))
     }
 
+    /// Whether collisions were checked, some poses closed, and every closed pose failed with
+    /// the patient's hand in its nearest pair: the sign of a robot whose target is the grip
+    /// point itself, with no handle between the flange and the hand (the fix is the handle's
+    /// length: `robot.handle_length_m`, `--handle`).
+    pub fn every_pose_blocked_by_the_hand(&self) -> bool {
+        let closed: Vec<&PoseScore> = self.poses.iter().filter(|p| p.closed).collect();
+        !closed.is_empty()
+            && closed.iter().all(|p| {
+                p.feasible == Some(false)
+                    && p.clearance
+                        .as_ref()
+                        .is_some_and(|c| c.other == "hand" || c.robot == "hand")
+            })
+    }
+
     /// The smallest clearance over the closed poses (m), when collisions are checked.
     pub fn min_clearance(&self) -> Option<f64> {
         self.nearest().map(|(_, c)| c.clearance_m)

@@ -146,6 +146,15 @@ impl Trajectory {
                 reason: "a coordinate is not finite".into(),
             });
         }
+        if points.iter().all(|p| p == &points[0]) {
+            return Err(Error::InvalidInput {
+                field: "waypoints".into(),
+                reason: format!(
+                    "every point is ({}, {}): a trajectory of length 0 has nothing to place",
+                    points[0][0], points[0][1]
+                ),
+            });
+        }
         let n = points.len();
         let tangents = (0..n)
             .map(|k| {

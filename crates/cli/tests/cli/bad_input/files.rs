@@ -165,6 +165,11 @@ pub(super) fn csv_cases() -> Vec<Case> {
         place("u,v\n0.1\n0.2,0.3\n", "one column", "w.csv:2"),
         place("u,v\n0.1,0.2,0.3\n", "three columns", "w.csv:2"),
         place("u,v\n0.1,0.2\n", "one waypoint", "w.csv"),
+        place(
+            "u,v\n0.1,0.2\n0.1,0.2\n0.1,0.2\n",
+            "every point the same (a trajectory of length 0)",
+            "length 0",
+        ),
         place("", "empty", "w.csv"),
         place("u,v\nhello,world\n", "a second header", "w.csv:2"),
         place("\u{feff}u,v\n0.1,0.2\nx,0.3\n", "BOM and text", "w.csv:3"),

@@ -139,6 +139,13 @@ pub(super) fn generated_list_cases() -> Vec<Case> {
 /// Scalar flags with values out of range (typed by clap or checked by the command).
 pub(super) fn scalar_cases() -> Vec<Case> {
     let mut cases = Vec::new();
+    // A direction the index has no use for is refused, not ignored.
+    cases.push(case(
+        "map --direction without force-capacity",
+        &["map", "--step", "0.2", "--direction", "0,0,-1"],
+        2,
+        "--direction: only with --index force-capacity",
+    ));
     let scalars: Vec<(Vec<&str>, &str, Vec<&str>)> = vec![
         (
             vec!["index", "--base", "0,1.1,0"],

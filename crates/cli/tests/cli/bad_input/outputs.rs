@@ -76,6 +76,14 @@ pub(super) fn output_cases() -> Vec<Case> {
             );
         }
     }
+    // `merge --out` onto a file: named as a file (the shard folder need not exist: the output
+    // is refused first).
+    cases.push(case(
+        "merge --out a file",
+        &["merge", "notes", "--out", "keep.csv"],
+        2,
+        "is not a folder (a file)",
+    ));
     // Plane names that map to one file name.
     cases.push(
         case("optimise: plane names that collide as file names", &["optimise", "s.toml", "--out", "o"], 2, "both named")

@@ -264,6 +264,19 @@ pub(super) fn scenario_cases() -> Vec<Case> {
         ("binary", "\u{0}\u{1}\u{2}garbage", "line"),
     ];
     let mut cases = Vec::new();
+    let many_planes = (0..2000)
+        .map(|k| format!("[[plane]]\nname = \"p{k}\"\nz = {}\n", k as f64 * 1e-4))
+        .collect::<String>();
+    // Work bounded as a whole, not only per plane: refused at once, naming the file.
+    cases.push(
+        case(
+            "scenario: 2000 planes",
+            &["optimise", "s.toml"],
+            2,
+            "s.toml: plane: 2000 planes",
+        )
+        .with("s.toml", format!("name = \"many\"\n{many_planes}")),
+    );
     for (name, text, needle) in bad {
         let body = if text.starts_with("[grid]") || text.starts_with("name") {
             text.to_string()

@@ -35,7 +35,15 @@ impl Scenario {
             self.population_patients().map_err(&at)?;
         }
         self.validate_objectives().map_err(&at)?;
-        self.refine_options().validate().map_err(&at)
+        let refine = self.refine_options();
+        refine.validate().map_err(&at)?;
+        crate::layout::search::check_work(
+            self.planes.len(),
+            self.grid().cells().map_err(&at)?,
+            self.objectives.len(),
+            self.refine.enabled.then_some(&refine),
+        )
+        .map_err(&at)
     }
 
     /// At least one plane, each with one finite height and its own name; exclusion boxes with
