@@ -3,6 +3,7 @@
 #   scripts/slurm-local.sh start DIR   writes DIR/slurm.conf, starts munged, slurmctld and slurmd,
 #                                      waits until the node is idle; prints `export SLURM_CONF=…`
 #   scripts/slurm-local.sh stop DIR    stops them
+# Each cluster listens on two free ports of its own, so two runs on one machine do not meet.
 # Needs root (the daemons run as root) and the packages installed (`apt-get install slurm-wlm
 # munge`). Everything the cluster keeps (state, spool, logs) stays in DIR.
 set -euo pipefail
@@ -12,6 +13,22 @@ conf="$dir/slurm.conf"
 case "$cmd" in
 start)
   mkdir -p "$dir/state" "$dir/spool"
+  # Two free ports, so that two test runs on one machine each have their own cluster.
+  free_port() {
+    local p
+    for _ in $(seq 1 200); do
+      p=$(( 20000 + RANDOM % 40000 ))
+      if ! (exec 3<>"/dev/tcp/127.0.0.1/$p") 2>/dev/null; then
+        echo "$p"
+        return
+      fi
+    done
+    echo "slurm-local: no free port found" >&2
+    exit 1
+  }
+  ctld_port=$(free_port)
+  slurmd_port=$(free_port)
+  while [ "$slurmd_port" = "$ctld_port" ]; do slurmd_port=$(free_port); done
   cpus=$(nproc)
   mem=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 / 2 ))
   cat >"$conf" <<CONF
@@ -27,8 +44,8 @@ SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log
 SlurmdLogFile=$dir/slurmd.log
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
