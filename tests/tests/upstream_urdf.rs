@@ -135,3 +135,73 @@ fn human_urdf_right_arm_loads() {
     let body = urdf::load_file(&path, "middle_pelvis", "right_hand").unwrap();
     assert!(body.dof() > 7);
 }
+
+/// The largest difference between two chains' gravity torques and mass matrices over random
+/// configurations, relative to the largest entry.
+fn dynamics_gap(a: &Chain, b: &Chain) -> f64 {
+    use kinematics::dynamics::GRAVITY;
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(62);
+    let mut worst = 0.0f64;
+    for _ in 0..200 {
+        let q = random_q(b, &mut r);
+        let (ga, gb) = (
+            a.gravity_torques(&q, &GRAVITY).unwrap(),
+            b.gravity_torques(&q, &GRAVITY).unwrap(),
+        );
+        let scale = gb.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
+        worst = worst.max(
+            ga.iter()
+                .zip(&gb)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+                / scale,
+        );
+        let (ma, mb) = (a.mass_matrix(&q).unwrap(), b.mass_matrix(&q).unwrap());
+        worst = worst.max((ma - &mb).amax() / mb.amax());
+    }
+    worst
+}
+
+/// franka_description's links carry Gaz et al.'s bodies, as the `panda` preset does; the hand
+/// and fingers beyond `panda_link8` are not part of that chain. Tolerance 1e-12: the same
+/// printed numbers in frames that agree exactly.
+#[test]
+fn the_panda_preset_carries_the_upstream_bodies_and_nothing_beyond_the_tip() {
+    let file = upstream("panda_description__urdf__panda.urdf");
+    let to_flange = urdf::load_file(&file, "panda_link0", "panda_link8").unwrap();
+    let preset = preset::load("panda").unwrap();
+    let gap = dynamics_gap(&to_flange, &preset);
+    assert!(gap < 1e-12, "{gap:e}");
+    // To the hand, the hand's body (fixed to the flange) is merged into link 7: the same as
+    // the flange chain carrying it as a payload in the hand's frame.
+    let to_hand = urdf::load_file(&file, "panda_link0", "panda_hand").unwrap();
+    let hand = kinematics::inertial::Inertial::new(
+        0.73,
+        Vector3::new(-0.01, 0.0, 0.03),
+        kinematics::Matrix3::from_diagonal(&Vector3::new(0.001, 0.0025, 0.0017)),
+    )
+    .unwrap()
+    .transformed(&Pose::from_parts(
+        Default::default(),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), -PI / 4.0),
+    ));
+    let mut carrying = to_flange.clone();
+    carrying.set_payload(hand);
+    let gap = dynamics_gap(&to_hand, &carrying);
+    assert!(gap < 1e-12, "{gap:e}");
+    assert!(dynamics_gap(&to_hand, &to_flange) > 1e-3);
+}
+
+/// The `ur5` preset's bodies are the upstream URDF's moved into the DH frames (rounded to
+/// 1e-9 m there): gravity torques and mass matrices agree to 1e-8 relative. The base turn
+/// Rz(π) between the two changes neither (gravity is along z).
+#[test]
+fn the_ur5_preset_carries_its_urdfs_bodies() {
+    let u = urdf::load_file(
+        upstream("ur_description__urdf__ur5_robot.urdf"),
+        "base_link",
+        "tool0",
+    )
+    .unwrap();
+    let gap = dynamics_gap(&u, &preset::load("ur5").unwrap());
+    assert!(gap < 1e-8, "{gap:e}");
+}

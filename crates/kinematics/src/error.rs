@@ -70,6 +70,12 @@ pub enum Error {
         /// Why it was rejected.
         reason: String,
     },
+    /// Joint torques were asked of a chain that has no link inertials.
+    #[error("robot '{robot}' has no link inertials (each link's mass, centre of mass and inertia), which joint torques need")]
+    MissingInertials {
+        /// The chain's name.
+        robot: String,
+    },
     /// The chain does not have the structure a closed-form solver needs.
     #[error("closed-form IK not applicable: {0}")]
     NotApplicable(String),

@@ -33,10 +33,12 @@ pub use nalgebra;
 
 mod chain;
 pub mod dh;
+pub mod dynamics;
 mod error;
 pub mod geometry;
 pub mod human;
 pub mod ik;
+pub mod inertial;
 pub mod input;
 mod joint;
 #[cfg(feature = "presets")]

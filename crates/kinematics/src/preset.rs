@@ -4,9 +4,10 @@
 //! The file format is documented in `data/robots/README.md`. A preset file is parsed
 //! with `deny_unknown_fields`: a misspelt field is an error naming the file, line and field.
 
+use crate::inertial::Inertial;
 use crate::{
-    rotation_from_rpy, Chain, DhConvention, DhRow, DhTable, Error, JointLimits, Pose, Result,
-    Translation3,
+    rotation_from_rpy, Chain, DhConvention, DhRow, DhTable, Error, JointLimits, Matrix3, Pose,
+    Result, Translation3, Vector3,
 };
 use serde::Deserialize;
 use std::path::Path;
@@ -68,6 +69,8 @@ pub struct Preset {
     pub source: String,
     /// DH convention of the table.
     pub convention: DhConvention,
+    /// The payload the maker rates the arm for (kg), when the preset gives it.
+    pub rated_payload_kg: Option<f64>,
     /// The chain, with the preset's mounting base rotation and its tool.
     pub chain: Chain,
 }
@@ -162,6 +165,24 @@ struct PresetFile {
     /// The DH frames whose solids the patient's hand may touch (the wrist carrying the
     /// handle); default: the last frame.
     hand_contact_links: Option<Vec<usize>>,
+    /// Mass properties, one per moving link (`link`: DH frame `i`), or none.
+    #[serde(default)]
+    inertial: Vec<PresetInertial>,
+    /// The payload rated by the maker (kg), if given.
+    rated_payload_kg: Option<f64>,
+}
+
+/// One `[[inertial]]` entry: a link's body in its DH frame.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PresetInertial {
+    link: usize,
+    mass: f64,
+    #[serde(deserialize_with = "crate::input::exact_array")]
+    com: [f64; 3],
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]` about the centre of mass, in the DH frame's axes.
+    #[serde(deserialize_with = "crate::input::exact_array")]
+    inertia: [f64; 6],
 }
 
 #[derive(Debug, Deserialize)]
@@ -197,6 +218,52 @@ fn table_rows(chain: &Chain) -> Vec<Pose> {
 }
 
 impl PresetFile {
+    /// The `[[inertial]]` entries as the chain's inertials (link frame `i`: `post_i · body`),
+    /// none when there are none; every moving link once otherwise.
+    fn inertials(&self, post: &[Pose], origin: &str) -> Result<Vec<Inertial>> {
+        if self.inertial.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut bodies: Vec<Option<Inertial>> = vec![None; post.len()];
+        for (k, b) in self.inertial.iter().enumerate() {
+            let bad = |field: &str, reason: String| Error::Preset {
+                origin: origin.to_string(),
+                reason: format!("inertial[{k}] (link {}).{field}: {reason}", b.link),
+            };
+            if b.link == 0 || b.link > post.len() {
+                return Err(bad(
+                    "link",
+                    format!("must be a moving link, 1..={}", post.len()),
+                ));
+            }
+            let [xx, yy, zz, xy, xz, yz] = b.inertia;
+            let tensor = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+            let body =
+                Inertial::new(b.mass, Vector3::from(b.com), tensor).map_err(|e| match e {
+                    Error::InvalidValue { field, reason } => bad(&field, reason),
+                    other => bad("inertia", other.to_string()),
+                })?;
+            let slot = &mut bodies[b.link - 1];
+            if slot.is_some() {
+                return Err(bad("link", "given twice".into()));
+            }
+            *slot = Some(body.transformed(&post[b.link - 1]));
+        }
+        bodies
+            .into_iter()
+            .enumerate()
+            .map(|(i, b)| {
+                b.ok_or_else(|| Error::Preset {
+                    origin: origin.to_string(),
+                    reason: format!(
+                        "inertial: link {} has none; give every moving link its [[inertial]]",
+                        i + 1
+                    ),
+                })
+            })
+            .collect()
+    }
+
     /// The `[[collision]]` entries as solids on the chain's link frames: a pose given in DH
     /// frame `i` becomes `post_i · pose` in link frame `i` (see [`table_rows`]).
     fn collision_solids(
@@ -311,15 +378,26 @@ impl PresetFile {
         }
         chain.set_base(self.base.pose());
         chain.set_tool(self.tool.pose());
-        let solids = self.collision_solids(&table_rows(&chain), origin)?;
+        let post = table_rows(&chain);
+        let solids = self.collision_solids(&post, origin)?;
         chain
             .set_geometry(solids)
             .map_err(|e| bad("collision".into(), &e.to_string()))?;
+        let bodies = self.inertials(&post, origin)?;
+        chain
+            .set_inertials(bodies)
+            .map_err(|e| bad("inertial".into(), &e.to_string()))?;
+        if let Some(kg) = self.rated_payload_kg {
+            if !(kg.is_finite() && kg > 0.0) {
+                return Err(bad("rated_payload_kg".into(), "must be a positive number"));
+            }
+        }
         Ok(Preset {
             name: self.name,
             description: self.description,
             source: self.source,
             convention: self.convention,
+            rated_payload_kg: self.rated_payload_kg,
             chain,
         })
     }

@@ -21,8 +21,17 @@
 //!   folder `NAME` in the URDF's folder or one of its parents. A missing, unreadable or non-STL
 //!   mesh is an error naming the file. The solids of the last link (the tip's) are the ones the
 //!   patient's hand may touch ([`LinkSolid::hand_contact`](crate::geometry::LinkSolid)).
+//! * The `<inertial>` elements of the links on the path become the chain's
+//!   [`inertials`](crate::Chain::inertials): each moving link's body is its URDF link's body
+//!   merged with those of the links fixed to it ([`Inertial::merged`]), in its link frame. The
+//!   root link and what is fixed to it do not move and carry no load; links beyond the tip are
+//!   not part of the chain (give a longer chain to count a tool's mass, or set a
+//!   [payload](crate::Chain::set_payload)). Every link's body on the path must satisfy
+//!   [the rule](crate::inertial) (a link without `<inertial>` is massless); a chain whose moving
+//!   links are all massless has no inertials.
 
 use crate::geometry::{Point3, Shape};
+use crate::inertial::Inertial;
 use crate::{
     rotation_from_rpy, Chain, Error, Joint, JointKind, JointLimits, Pose, Result, Translation3,
     UnitVector3, Vector3,
@@ -219,11 +228,26 @@ fn parse_inner(
     }
     let mut chain =
         Chain::from_joints(robot.name.clone(), joints, carry).map_err(|e| err(e.to_string()))?;
+    let link_of = |name: &str| robot.links.iter().find(|l| l.name == name);
+    let mut bodies = vec![Inertial::ZERO; chain.dof()];
+    for &(name, index, at) in &placed {
+        let Some(link) = link_of(name) else { continue };
+        let body = link_inertial(&link.inertial)
+            .map_err(|(f, r)| err(format!("link '{name}' inertial: {f}: {r}")))?;
+        if index > 0 {
+            bodies[index - 1] = bodies[index - 1].merged(&body.transformed(&at));
+        }
+    }
+    if bodies.iter().any(|b| b.mass > 0.0) {
+        chain
+            .set_inertials(bodies)
+            .map_err(|e| err(e.to_string()))?;
+    }
     if let Some(dir) = mesh_dir {
         let n_joints = chain.dof();
         let mut solids = Vec::new();
         for (name, index, at) in placed {
-            let Some(link) = robot.links.iter().find(|l| l.name == name) else {
+            let Some(link) = link_of(name) else {
                 continue;
             };
             for (k, c) in link.collision.iter().enumerate() {
@@ -311,6 +335,21 @@ fn mesh_path(filename: &str, dir: &Path) -> std::result::Result<std::path::PathB
     }
     let plain = filename.strip_prefix("file://").unwrap_or(filename);
     Ok(dir.join(plain))
+}
+
+/// A URDF link's `<inertial>`, checked by [`Inertial::new`], in the link's frame.
+fn link_inertial(i: &urdf_rs::Inertial) -> std::result::Result<Inertial, (String, String)> {
+    let t = &i.inertia;
+    let tensor = crate::Matrix3::new(
+        t.ixx, t.ixy, t.ixz, //
+        t.ixy, t.iyy, t.iyz, //
+        t.ixz, t.iyz, t.izz,
+    );
+    let body = Inertial::new(i.mass.value, Vector3::zeros(), tensor).map_err(|e| match e {
+        Error::InvalidValue { field, reason } => (field, reason),
+        other => ("inertial".into(), other.to_string()),
+    })?;
+    Ok(body.transformed(&urdf_pose(&i.origin)))
 }
 
 fn urdf_pose(p: &urdf_rs::Pose) -> Pose {

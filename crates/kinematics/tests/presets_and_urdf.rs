@@ -103,3 +103,42 @@ fn urdf_file_that_does_not_exist_is_an_io_error() {
     assert!(matches!(e, Error::Io { .. }));
     assert!(e.to_string().contains("/nonexistent/robot.urdf"));
 }
+
+/// A link inertia that no rigid body has is refused, naming the link and the field. The
+/// numbers are franka_description's `link4` (inertials.yaml): its principal moments
+/// (0.00368, 0.00796, 0.01274 kg·m²) break the triangle inequality λ₃ ≤ λ₁ + λ₂ by 0.0011.
+#[test]
+fn urdf_with_an_impossible_inertia_names_the_link() {
+    let xml = r#"<robot name="r">
+      <link name="a"/>
+      <link name="link4">
+        <inertial>
+          <origin xyz="0 0 0" rpy="0 0 0"/>
+          <mass value="2.2037"/>
+          <inertia ixx="0.00784585566" ixy="-0.00339591957" ixz="0.00158704074"
+                   iyy="0.00649543136" iyz="-0.00181477884" izz="0.01003079917"/>
+        </inertial>
+      </link>
+      <joint name="j" type="revolute">
+        <parent link="a"/><child link="link4"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/>
+      </joint>
+    </robot>"#;
+    let e = urdf::parse(xml, "fer.urdf", "a", "link4")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("fer.urdf:") && e.contains("link 'link4' inertial: inertia"),
+        "{e}"
+    );
+    // The same link with a physical tensor loads and carries its mass.
+    let fixed = xml
+        .replace("izz=\"0.01003079917\"", "izz=\"0.0100\"")
+        .replace(
+            "ixy=\"-0.00339591957\" ixz=\"0.00158704074\"",
+            "ixy=\"0\" ixz=\"0\"",
+        );
+    let fixed = fixed.replace("iyz=\"-0.00181477884\"", "iyz=\"0\"");
+    let chain = urdf::parse(&fixed, "fer.urdf", "a", "link4").unwrap();
+    assert_eq!(chain.inertials().unwrap()[0].mass, 2.2037);
+}

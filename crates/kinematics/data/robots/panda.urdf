@@ -1,23 +1,67 @@
 <?xml version="1.0"?>
 <!--
-  Franka Emika Panda, kinematics only, written from Franka's published modified (Craig) DH table
+  Franka Emika Panda, without meshes or hand, written from Franka's published modified (Craig) DH table
   (Franka Control Interface documentation, "Robot and interface specifications"):
     A_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i), rows (a, d, alpha):
     (0, 0.333, 0), (0, 0, -90), (0, 0.316, 90), (0.0825, 0, 90), (-0.0825, 0.384, -90),
     (0, 0, 90), (0.088, 0, 90); flange d = 0.107.
   Joint i rotates about its own z; its origin is Tz(d_{i-1}) Rx(alpha_{i-1}) Tx(a_{i-1}), i.e.
   xyz = "a_{i-1} 0 d_{i-1}", rpy = "alpha_{i-1} 0 0". panda_link8 is the flange.
+  Inertials: the `panda` preset's bodies (Gaz et al. 2019, see panda.toml), written in by
+  scripts/urdf-inertials.py: each <inertial> origin is Tz(d_i) applied to the centre of mass.
   Limits q_min/q_max and efforts tau_max from the same document. Equals the `panda` preset (tested).
 -->
 <robot name="panda">
   <link name="panda_link0"/>
-  <link name="panda_link1"/>
-  <link name="panda_link2"/>
-  <link name="panda_link3"/>
-  <link name="panda_link4"/>
-  <link name="panda_link5"/>
-  <link name="panda_link6"/>
-  <link name="panda_link7"/>
+  <link name="panda_link1">
+    <inertial>
+      <origin xyz="0.003875 0.002081 0.28538" rpy="0.0 0 0"/>
+      <mass value="4.970684"/>
+      <inertia ixx="0.70337" iyy="0.70661" izz="0.009117" ixy="-0.000139" ixz="0.006772" iyz="0.019169"/>
+    </inertial>
+  </link>
+  <link name="panda_link2">
+    <inertial>
+      <origin xyz="-0.003141 -0.02872 0.003495" rpy="0.0 0 0"/>
+      <mass value="0.646926"/>
+      <inertia ixx="0.007962" iyy="0.02811" izz="0.025995" ixy="-0.003925" ixz="0.010254" iyz="0.000704"/>
+    </inertial>
+  </link>
+  <link name="panda_link3">
+    <inertial>
+      <origin xyz="0.027518 0.039252 0.249498" rpy="0.0 0 0"/>
+      <mass value="3.228604"/>
+      <inertia ixx="0.037242" iyy="0.036155" izz="0.01083" ixy="-0.004761" ixz="-0.011396" iyz="-0.012805"/>
+    </inertial>
+  </link>
+  <link name="panda_link4">
+    <inertial>
+      <origin xyz="-0.05317 0.104419 0.027454" rpy="0.0 0 0"/>
+      <mass value="3.587895"/>
+      <inertia ixx="0.025853" iyy="0.019552" izz="0.028323" ixy="0.007796" ixz="-0.001332" iyz="0.008641"/>
+    </inertial>
+  </link>
+  <link name="panda_link5">
+    <inertial>
+      <origin xyz="-0.011953 0.041065 0.345563" rpy="0.0 0 0"/>
+      <mass value="1.225946"/>
+      <inertia ixx="0.035549" iyy="0.029474" izz="0.008627" ixy="-0.002117" ixz="-0.004037" iyz="0.000229"/>
+    </inertial>
+  </link>
+  <link name="panda_link6">
+    <inertial>
+      <origin xyz="0.060149 -0.014117 -0.010517" rpy="0.0 0 0"/>
+      <mass value="1.666555"/>
+      <inertia ixx="0.001964" iyy="0.004354" izz="0.005433" ixy="0.000109" ixz="-0.001158" iyz="0.000341"/>
+    </inertial>
+  </link>
+  <link name="panda_link7">
+    <inertial>
+      <origin xyz="0.010517 -0.004252 0.061597" rpy="0.0 0 0"/>
+      <mass value="0.735522"/>
+      <inertia ixx="0.012516" iyy="0.010027" izz="0.004815" ixy="-0.000428" ixz="-0.001196" iyz="-0.000741"/>
+    </inertial>
+  </link>
   <link name="panda_link8"/>
   <joint name="panda_joint1" type="revolute">
     <parent link="panda_link0"/>

@@ -4,6 +4,7 @@ use super::steps::{steps_of, OriginStep};
 use super::Chain;
 use crate::geometry::{LinkSolid, Solid};
 use crate::geometry::{Point3, Shape};
+use crate::inertial::Inertial;
 use crate::{Joint, JointKind, Matrix3, Pose, Rotation3, Translation3, Vector3};
 
 impl Chain {
@@ -54,6 +55,20 @@ impl Chain {
             tip,
             tip_step: OriginStep::of(&tip),
             dh: None,
+            inertials: self
+                .inertials
+                .iter()
+                .map(|b| Inertial {
+                    mass: b.mass,
+                    com: s * b.com,
+                    inertia: s * b.inertia * s,
+                })
+                .collect(),
+            payload: Inertial {
+                mass: self.payload.mass,
+                com: s * self.payload.com,
+                inertia: s * self.payload.inertia * s,
+            },
             geometry: self
                 .geometry
                 .iter()

@@ -7,6 +7,7 @@
 
 use crate::dh::{rot_x, rot_z, trans};
 use crate::geometry::LinkSolid;
+use crate::inertial::Inertial;
 use crate::{DhConvention, DhTable, Error, Joint, JointKind, JointLimits, Pose, Result, Vector3};
 
 mod mirror;
@@ -43,6 +44,11 @@ pub struct Chain {
     dh: Option<DhTable>,
     /// Collision solids attached to the link frames (empty unless set).
     geometry: Vec<LinkSolid>,
+    /// Mass properties of the moving links: index `i` is link frame `i + 1` (the body moved
+    /// by joint `i + 1`), in that frame; empty when the chain has none.
+    inertials: Vec<Inertial>,
+    /// A payload at the tool (the handle, what it holds), in the tool frame.
+    payload: Inertial,
     /// How each joint's origin and motion are applied ([`OriginStep`], [`Motion`]; derived
     /// from `joints`).
     steps: Vec<(OriginStep, Motion)>,
@@ -96,6 +102,8 @@ impl Chain {
             joints,
             dh: None,
             geometry: Vec::new(),
+            inertials: Vec::new(),
+            payload: Inertial::ZERO,
         })
     }
 
@@ -293,6 +301,39 @@ impl Chain {
         }
         self.geometry = geometry;
         Ok(())
+    }
+    /// The moving links' mass properties (index `i`: link frame `i + 1`), `None` when the
+    /// chain has none (dynamics then cannot be computed).
+    pub fn inertials(&self) -> Option<&[Inertial]> {
+        (!self.inertials.is_empty()).then_some(&self.inertials[..])
+    }
+
+    /// Sets the moving links' mass properties, one per joint (index `i`: link frame `i + 1`, in
+    /// that frame); an empty list removes them.
+    ///
+    /// # Errors
+    /// [`Error::InvalidChain`] for a list whose length is neither 0 nor the number of joints.
+    pub fn set_inertials(&mut self, inertials: Vec<Inertial>) -> Result<()> {
+        if !inertials.is_empty() && inertials.len() != self.joints.len() {
+            return Err(Error::InvalidChain(format!(
+                "{}: {} inertials for {} joints",
+                self.name,
+                inertials.len(),
+                self.joints.len()
+            )));
+        }
+        self.inertials = inertials;
+        Ok(())
+    }
+
+    /// The payload at the tool (in the tool frame; [`Inertial::ZERO`] by default).
+    pub fn payload(&self) -> &Inertial {
+        &self.payload
+    }
+
+    /// Sets the payload at the tool (in the tool frame).
+    pub fn set_payload(&mut self, payload: Inertial) {
+        self.payload = payload;
     }
 
     fn check_len(&self, q: &[f64]) -> Result<()> {

@@ -34,7 +34,7 @@ impl Chain {
 
     /// `last · flange · tool`, through the tip's [`OriginStep`].
     #[inline(always)]
-    fn with_tip(&self, mut last: Pose) -> Pose {
+    pub(crate) fn with_tip(&self, mut last: Pose) -> Pose {
         apply_origin(&mut last, &self.tip, self.tip_step);
         last
     }
@@ -47,7 +47,7 @@ impl Chain {
     /// (`libm::sincos`: one argument reduction for both), or from `known_sincos` when the caller
     /// has them (`(sin, cos)` of `q_i + offset_i` for each joint, checked in length).
     #[inline(always)]
-    fn walk(
+    pub(crate) fn walk(
         &self,
         q: &[f64],
         known_sincos: Option<&[(f64, f64)]>,
