@@ -1,6 +1,6 @@
 #![allow(missing_docs)] // gungraun's macros generate undocumented items
 //! The performance gate: instruction counts (Valgrind's callgrind, through gungraun) of the hot
-//! paths — FK, Jacobian, the UR closed-form IK, the numerical IK, a workspace-map point's
+//! paths — FK, Jacobian, the UR closed-form IK, RNEA, gravity torques, the mass matrix, the numerical IK, a workspace-map point's
 //! search, one station evaluation, a simulated session —
 //! each held under its committed baseline (`benches/gate-baseline.toml`) plus a tolerance.
 //!
@@ -17,7 +17,9 @@ use exercise::ExerciseConfig;
 use gungraun::{
     library_benchmark, library_benchmark_group, main, Callgrind, EventKind, LibraryBenchmarkConfig,
 };
+use kinematics::dynamics::{Wrench, GRAVITY};
 use kinematics::ik::ur::UrSolver;
+use kinematics::nalgebra::DMatrix;
 use kinematics::{preset, Chain, Matrix6xX, Pose};
 use optimiser::layout::Scenario;
 use optimiser::station::{IkPolicy, Station};
@@ -89,10 +91,98 @@ fn jacobian_panda((chain, j): (&Chain, &mut Matrix6xX)) -> Pose {
     black_box(chain.jacobian_into(black_box(&Q_PANDA), j).unwrap())
 }
 
+const QD: [f64; 7] = [0.5, -0.4, 0.3, 0.8, -0.6, 0.2, 0.7];
+const QDD: [f64; 7] = [1.0, -0.7, 0.4, 0.9, 0.3, -0.5, 0.6];
+
+/// A robot and an output of its joint count.
+fn with_torques(name: &str) -> (&'static Chain, &'static mut [f64]) {
+    let chain = robot(name);
+    (chain, Box::leak(vec![0.0; chain.dof()].into_boxed_slice()))
+}
+
+fn with_mass_matrix(name: &str) -> (&'static Chain, &'static mut DMatrix<f64>) {
+    let chain = robot(name);
+    let n = chain.dof();
+    (chain, Box::leak(Box::new(DMatrix::zeros(n, n))))
+}
+
+/// The configuration of a robot's joint count from the fixed test states.
+fn state(chain: &Chain) -> &'static [f64] {
+    if chain.dof() == 6 {
+        &Q_UR
+    } else {
+        &Q_PANDA
+    }
+}
+
+fn rnea((chain, tau): (&Chain, &mut [f64])) -> f64 {
+    let n = chain.dof();
+    chain
+        .inverse_dynamics_into(
+            black_box(state(chain)),
+            &QD[..n],
+            &QDD[..n],
+            &GRAVITY,
+            &Wrench::ZERO,
+            tau,
+        )
+        .unwrap();
+    black_box(tau[0])
+}
+
+#[library_benchmark(config = limit("rnea_ur5e"))]
+#[bench::q(args = ("ur5e"), setup = with_torques)]
+fn rnea_ur5e(setup: (&Chain, &mut [f64])) -> f64 {
+    rnea(setup)
+}
+
+#[library_benchmark(config = limit("rnea_panda"))]
+#[bench::q(args = ("panda"), setup = with_torques)]
+fn rnea_panda(setup: (&Chain, &mut [f64])) -> f64 {
+    rnea(setup)
+}
+
+#[library_benchmark(config = limit("gravity_ur5e"))]
+#[bench::q(args = ("ur5e"), setup = with_torques)]
+fn gravity_ur5e((chain, tau): (&Chain, &mut [f64])) -> f64 {
+    chain
+        .gravity_torques_into(black_box(&Q_UR), &GRAVITY, tau)
+        .unwrap();
+    black_box(tau[0])
+}
+
+#[library_benchmark(config = limit("gravity_panda"))]
+#[bench::q(args = ("panda"), setup = with_torques)]
+fn gravity_panda((chain, tau): (&Chain, &mut [f64])) -> f64 {
+    chain
+        .gravity_torques_into(black_box(&Q_PANDA), &GRAVITY, tau)
+        .unwrap();
+    black_box(tau[0])
+}
+
+#[library_benchmark(config = limit("mass_matrix_ur5e"))]
+#[bench::q(args = ("ur5e"), setup = with_mass_matrix)]
+fn mass_matrix_ur5e((chain, m): (&Chain, &mut DMatrix<f64>)) -> f64 {
+    chain.mass_matrix_into(black_box(&Q_UR), m).unwrap();
+    black_box(m[(0, 0)])
+}
+
+#[library_benchmark(config = limit("mass_matrix_panda"))]
+#[bench::q(args = ("panda"), setup = with_mass_matrix)]
+fn mass_matrix_panda((chain, m): (&Chain, &mut DMatrix<f64>)) -> f64 {
+    chain.mass_matrix_into(black_box(&Q_PANDA), m).unwrap();
+    black_box(m[(0, 0)])
+}
+
 fn ur_problem() -> (&'static UrSolver, Pose) {
     let chain = robot("ur5e");
     let target = chain.fk(&Q_UR).unwrap();
-    (leak(UrSolver::new(chain).unwrap()), target)
+    let solver = leak(UrSolver::new(chain).unwrap());
+    // One solve before the measured one: its result's allocation then finds the heap settled
+    // (glibc consolidates its free lists on the first large request after the setup's
+    // frees, some 3,000 instructions that depend on what the setup allocated, not on IK).
+    drop(black_box(solver.solve(&target)));
+    (solver, target)
 }
 
 #[library_benchmark(config = limit("ur_ik_all_branches"))]
@@ -227,6 +317,12 @@ library_benchmark_group!(
 );
 
 library_benchmark_group!(
+    name = dynamics_group;
+    benchmarks = rnea_ur5e, rnea_panda, gravity_ur5e, gravity_panda, mass_matrix_ur5e,
+        mass_matrix_panda
+);
+
+library_benchmark_group!(
     name = station_group;
     benchmarks = station_evaluation_seeded, station_evaluation_best
 );
@@ -243,6 +339,7 @@ library_benchmark_group!(
 
 main!(
     library_benchmark_groups = kinematics_group,
+    dynamics_group,
     station_group,
     workspace_group,
     session_group

@@ -157,7 +157,27 @@ fn loaded_chains() -> Vec<Chain> {
         ));
         out.push(c);
     }
+    out.push(two_arms_in_series());
     out
+}
+
+/// Two UR5e arms, the second on the first's flange: 12 joints, beyond the compact capacity
+/// the dynamics keeps for arms of up to 8, so that its general path is checked too.
+fn two_arms_in_series() -> Chain {
+    let arm = preset::load("ur5e").unwrap();
+    let mut joints = arm.joints().to_vec();
+    let mut second = arm.joints().to_vec();
+    second[0].origin = arm.flange() * second[0].origin;
+    for j in &mut second {
+        j.name = format!("second_{}", j.name);
+    }
+    joints.extend(second);
+    let mut chain = Chain::from_joints("two ur5e", joints, *arm.flange()).unwrap();
+    let mut bodies = arm.inertials().unwrap().to_vec();
+    bodies.extend_from_slice(arm.inertials().unwrap());
+    chain.set_inertials(bodies).unwrap();
+    chain.set_payload(payload());
+    chain
 }
 
 #[test]

@@ -1,34 +1,40 @@
 //! One walk down the chain: each joint's world axis and each link's body in world axes.
 
+/// The capacity of the compact [`Bodies`]: chains of up to this many joints.
+pub(super) const SMALL: usize = 8;
+
 use crate::inertial::Inertial;
-use crate::{Chain, JointKind, Matrix3, Vector3, MAX_DOF};
+use crate::{Chain, JointKind, Matrix3, Vector3};
 
 /// The chain at one configuration, as the dynamics passes read it. Points are relative to
 /// `origin` (the base's position), which keeps the sums of moments free of a large lever
 /// when the robot stands far from the world origin; no result depends on it.
-pub(super) struct Bodies {
+///
+/// `N` is the capacity (at least the joint count): [`SMALL`] for the arms users meet, so that
+/// a call touches a few hundred bytes of stack rather than [`crate::MAX_DOF`]'s kilobytes.
+pub(super) struct Bodies<const N: usize> {
     /// Number of joints.
     pub n: usize,
     /// The base's position in the world (every point below is relative to it).
     pub origin: Vector3,
     /// Whether joint `i` is prismatic.
-    pub prismatic: [bool; MAX_DOF],
+    pub prismatic: [bool; N],
     /// Joint `i`'s unit axis (world axes).
-    pub axis: [Vector3; MAX_DOF],
+    pub axis: [Vector3; N],
     /// A point on joint `i`'s axis: its frame before its motion.
-    pub at: [Vector3; MAX_DOF],
+    pub at: [Vector3; N],
     /// Link `i`'s mass (kg), the payload included in the last link's.
-    pub mass: [f64; MAX_DOF],
+    pub mass: [f64; N],
     /// Link `i`'s centre of mass.
-    pub com: [Vector3; MAX_DOF],
+    pub com: [Vector3; N],
     /// Link `i`'s inertia tensor about its centre of mass, world axes (only from
     /// [`Bodies::full`]; zero otherwise).
-    pub inertia: [Matrix3; MAX_DOF],
+    pub inertia: [Matrix3; N],
     /// The tool-frame origin.
     pub tip: Vector3,
 }
 
-impl Bodies {
+impl<const N: usize> Bodies<N> {
     /// Axes, masses and centres of mass (enough for gravity and potential energy).
     pub(super) fn masses(chain: &Chain, q: &[f64]) -> Self {
         Self::walk(chain, q, false)
@@ -52,16 +58,10 @@ impl Bodies {
             let tip = chain.flange() * chain.tool();
             inertials[n - 1].merged(&payload.transformed(&tip))
         });
-        let (mut prismatic, mut axis, mut at) = (
-            [false; MAX_DOF],
-            [Vector3::zeros(); MAX_DOF],
-            [Vector3::zeros(); MAX_DOF],
-        );
-        let (mut mass, mut com, mut inertia) = (
-            [0.0; MAX_DOF],
-            [Vector3::zeros(); MAX_DOF],
-            [Matrix3::zeros(); MAX_DOF],
-        );
+        let (mut prismatic, mut axis, mut at) =
+            ([false; N], [Vector3::zeros(); N], [Vector3::zeros(); N]);
+        let (mut mass, mut com, mut inertia) =
+            ([0.0; N], [Vector3::zeros(); N], [Matrix3::zeros(); N]);
         let last = chain.walk(
             q,
             None,

@@ -49,6 +49,20 @@ mod rnea;
 
 use crate::{Chain, Error, Result, Vector3};
 
+/// `$body` with `$b` the chain's [`bodies::Bodies`] at `q` (`masses` or `full`), in the compact
+/// capacity when the chain fits it.
+macro_rules! with_bodies {
+    ($chain:expr, $q:expr, $make:ident, |$b:ident| $body:expr) => {
+        if $chain.dof() <= bodies::SMALL {
+            let $b = bodies::Bodies::<{ bodies::SMALL }>::$make($chain, $q);
+            $body
+        } else {
+            let $b = bodies::Bodies::<{ crate::MAX_DOF }>::$make($chain, $q);
+            $body
+        }
+    };
+}
+
 /// Gravity at the Earth's surface as the world frame sees it: 9.81 m/s² along −z (the value
 /// and direction Pinocchio and most robot controllers use).
 pub const GRAVITY: Vector3 = Vector3::new(0.0, 0.0, -9.81);
@@ -141,8 +155,7 @@ impl Chain {
         out: &mut [f64],
     ) -> Result<()> {
         check(self, &[q], out.len())?;
-        let b = bodies::Bodies::masses(self, q);
-        rnea::gravity(&b, gravity, out);
+        with_bodies!(self, q, masses, |b| rnea::gravity(&b, gravity, out));
         Ok(())
     }
 
@@ -195,8 +208,9 @@ impl Chain {
         out: &mut [f64],
     ) -> Result<()> {
         check(self, &[q, qd, qdd], out.len())?;
-        let b = bodies::Bodies::full(self, q);
-        rnea::rnea(&b, qd, qdd, gravity, wrench, out);
+        with_bodies!(self, q, full, |b| rnea::rnea(
+            &b, qd, qdd, gravity, wrench, out
+        ));
         Ok(())
     }
 
@@ -235,8 +249,7 @@ impl Chain {
             out.nrows()
         };
         check(self, &[q], size)?;
-        let b = bodies::Bodies::full(self, q);
-        crba::mass_matrix(&b, out);
+        with_bodies!(self, q, full, |b| crba::mass_matrix(&b, out));
         Ok(())
     }
 
@@ -247,10 +260,9 @@ impl Chain {
     /// [`Error::MissingInertials`]; [`Error::JointCount`].
     pub fn potential_energy(&self, q: &[f64], gravity: &Vector3) -> Result<f64> {
         check(self, &[q], q.len())?;
-        let b = bodies::Bodies::masses(self, q);
-        Ok(-(0..b.n)
+        Ok(with_bodies!(self, q, masses, |b| -(0..b.n)
             .map(|k| b.mass[k] * (b.com[k] + b.origin).dot(gravity))
-            .sum::<f64>())
+            .sum::<f64>()))
     }
 
     /// The kinetic energy `½ q̇ᵀ M(q) q̇` (J), summed link by link
@@ -260,7 +272,8 @@ impl Chain {
     /// [`Error::MissingInertials`]; [`Error::JointCount`].
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
         check(self, &[q, qd], q.len())?;
-        let b = bodies::Bodies::full(self, q);
-        Ok(rnea::kinetic_energy(&b, qd))
+        Ok(with_bodies!(self, q, full, |b| rnea::kinetic_energy(
+            &b, qd
+        )))
     }
 }

@@ -3,7 +3,7 @@
 
 use super::bodies::Bodies;
 use super::Wrench;
-use crate::{Vector3, MAX_DOF};
+use crate::Vector3;
 
 /// `τ = M q̈ + C q̇ + g + Jᵀ w` (see [`crate::Chain::inverse_dynamics`]).
 ///
@@ -14,8 +14,8 @@ use crate::{Vector3, MAX_DOF};
 /// `Fᵢ = mᵢ a(cᵢ)` and moment `Nᵢ = Iᵢ ω̇ᵢ + ωᵢ × Iᵢ ωᵢ` at its centre of mass. Backward pass
 /// from the tool's wrench: `fᵢ = Fᵢ + fᵢ₊₁`, `nᵢ = Nᵢ + (cᵢ − pᵢ) × Fᵢ + nᵢ₊₁ + (pᵢ₊₁ − pᵢ) × fᵢ₊₁`
 /// about joint `i`'s axis point `pᵢ`; `τᵢ = zᵢ · nᵢ` (revolute) or `zᵢ · fᵢ` (prismatic).
-pub(super) fn rnea(
-    b: &Bodies,
+pub(super) fn rnea<const N: usize>(
+    b: &Bodies<N>,
     qd: &[f64],
     qdd: &[f64],
     gravity: &Vector3,
@@ -23,8 +23,8 @@ pub(super) fn rnea(
     out: &mut [f64],
 ) {
     let n = b.n;
-    let mut force = [Vector3::zeros(); MAX_DOF];
-    let mut moment = [Vector3::zeros(); MAX_DOF];
+    let mut force = [Vector3::zeros(); N];
+    let mut moment = [Vector3::zeros(); N];
     let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), -gravity);
     // The point whose acceleration `a` is (a point of the current link).
     let mut from = Vector3::zeros();
@@ -63,7 +63,7 @@ pub(super) fn rnea(
 
 /// `g(q)` from the masses alone: `gᵢ = −zᵢ · ((Hᵢ − Mᵢ pᵢ) × gravity)` (revolute) or
 /// `−zᵢ · Mᵢ gravity` (prismatic), with `Mᵢ = Σ_{k ≥ i} mₖ` and `Hᵢ = Σ_{k ≥ i} mₖ cₖ`.
-pub(super) fn gravity(b: &Bodies, gravity: &Vector3, out: &mut [f64]) {
+pub(super) fn gravity<const N: usize>(b: &Bodies<N>, gravity: &Vector3, out: &mut [f64]) {
     let (mut mass, mut first) = (0.0, Vector3::zeros());
     for i in (0..b.n).rev() {
         mass += b.mass[i];
@@ -77,7 +77,7 @@ pub(super) fn gravity(b: &Bodies, gravity: &Vector3, out: &mut [f64]) {
 }
 
 /// `Σₖ ½ mₖ ‖v(cₖ)‖² + ½ ωₖᵀ Iₖ ωₖ`, the velocities carried down the chain as in [`rnea`].
-pub(super) fn kinetic_energy(b: &Bodies, qd: &[f64]) -> f64 {
+pub(super) fn kinetic_energy<const N: usize>(b: &Bodies<N>, qd: &[f64]) -> f64 {
     let (mut w, mut v, mut from) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     let mut energy = 0.0;
     for (i, &rate) in qd.iter().enumerate().take(b.n) {
