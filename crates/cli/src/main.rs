@@ -65,6 +65,9 @@ enum Command {
     Fk(commands::fk::FkArgs),
     /// Inverse kinematics: numerical from a seed, or every closed-form branch (--all).
     Ik(commands::ik::IkArgs),
+    /// Joint torques of one state (RNEA with gravity, payload and a tool wrench), gravity
+    /// torques, mass matrix and the margins to the torque limits.
+    Dynamics(commands::dynamics::DynamicsArgs),
     /// Layout quality I_av (human-robot ellipsoid alignment) of one robot base position.
     Index(commands::index::IndexArgs),
     /// Optimise the robot base position: grid over candidate planes, then Nelder-Mead.
@@ -110,6 +113,7 @@ fn main() -> ExitCode {
         Command::Robots { json } => commands::robots::run(*json),
         Command::Fk(args) => commands::fk::run(args),
         Command::Ik(args) => commands::ik::run(args),
+        Command::Dynamics(args) => commands::dynamics::run(args),
         Command::Index(args) => commands::index::run(args),
         Command::Optimise(args) => commands::optimise::run(args),
         Command::Batch(args) => commands::batch::run(args),

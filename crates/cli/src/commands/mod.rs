@@ -3,6 +3,7 @@
 pub(crate) mod arm;
 pub(crate) mod batch;
 pub(crate) mod check;
+pub(crate) mod dynamics;
 pub(crate) mod fk;
 pub(crate) mod ik;
 pub(crate) mod import_rtde;

@@ -248,3 +248,129 @@ fn malformed_urdf_file_names_the_file_and_line() {
         "broken.urdf",
     );
 }
+
+/// `dynamics` against an independent computation: at rest and without a wrench τ is g(q); a
+/// wrench adds Jᵀw, with J from `fk --jacobian`; the margins follow from the datasheet limits.
+#[test]
+fn dynamics_torques_are_gravity_plus_the_wrench_through_the_jacobian() {
+    let q = "20,-70,80,-100,-90,30";
+    let base = json(&["dynamics", "--robot", "ur5e", "--q", q, "--json"]);
+    let pushed = json(&[
+        "dynamics",
+        "--robot",
+        "ur5e",
+        "--q",
+        q,
+        "--wrench",
+        "10,-20,-50",
+        "--json",
+    ]);
+    let jac = json(&["fk", "--robot", "ur5e", "--q", q, "--jacobian", "--json"]);
+    let rows = |v: &serde_json::Value| -> Vec<Vec<f64>> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    let vec = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let j = rows(&jac["jacobian"]);
+    let (tau0, g0, tau1) = (
+        vec(&base["tau_nm"]),
+        vec(&base["gravity_nm"]),
+        vec(&pushed["tau_nm"]),
+    );
+    let limits = vec(&base["tau_max_nm"]);
+    assert_eq!(limits, [150.0, 150.0, 150.0, 28.0, 28.0, 28.0]);
+    let f = [10.0, -20.0, -50.0];
+    for i in 0..6 {
+        assert!((tau0[i] - g0[i]).abs() < 1e-9);
+        let jt_f: f64 = (0..3).map(|r| j[r][i] * f[r]).sum();
+        assert!((tau1[i] - tau0[i] - jt_f).abs() < 1e-9, "joint {i}");
+    }
+    let worst = vec(&pushed["margin"])
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(pushed["min_margin"].as_f64().unwrap(), worst);
+    let m = rows(&base["mass_matrix"]);
+    assert!((0..6).all(|a| (0..6).all(|b| m[a][b] == m[b][a])));
+}
+
+#[test]
+fn dynamics_bad_input_names_the_robot_or_the_flag() {
+    fails_with(
+        &["dynamics", "--robot", "ur5e-thesis", "--q", "0,0,0,0,0,0"],
+        "robot 'ur5e-thesis' has no link inertials",
+    );
+    fails_with(
+        &[
+            "dynamics",
+            "--robot",
+            "ur5e",
+            "--q",
+            "0,0,0,0,0,0",
+            "--payload",
+            "5.5",
+        ],
+        "--payload: 5.5 kg is beyond the robot's rated payload of 5 kg",
+    );
+    fails_with(
+        &[
+            "dynamics",
+            "--robot",
+            "ur5e",
+            "--q",
+            "0,0,0,0,0,0",
+            "--payload",
+            "-1",
+        ],
+        "--payload: mass -1 kg is negative",
+    );
+    fails_with(
+        &[
+            "dynamics",
+            "--robot",
+            "ur5e",
+            "--q",
+            "0,0,0,0,0,0",
+            "--wrench",
+            "1,2",
+        ],
+        "--wrench: 2 values",
+    );
+    let dir = temp_dir();
+    let urdf = dir.path().join("bare.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="r"><link name="a"/><link name="b"/>
+        <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
+    )
+    .unwrap();
+    fails_with(
+        &[
+            "dynamics",
+            "--urdf",
+            urdf.to_str().unwrap(),
+            "--base-link",
+            "a",
+            "--tip-link",
+            "b",
+            "--q",
+            "0",
+        ],
+        "bare.urdf' has no link inertials",
+    );
+}

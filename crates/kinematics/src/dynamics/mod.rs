@@ -5,7 +5,8 @@
 //! * [`Chain::inverse_dynamics`] — `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + J(q)ᵀ w`, by the recursive
 //!   Newton–Euler algorithm;
 //! * [`Chain::mass_matrix`] — `M(q)`, by the composite-rigid-body algorithm;
-//! * [`Chain::potential_energy`], [`Chain::kinetic_energy`] — `V(q)` and `½ q̇ᵀ M q̇`.
+//! * [`Chain::potential_energy`], [`Chain::kinetic_energy`] — `V(q)` and `½ q̇ᵀ M q̇`;
+//! * [`TorqueMargin`], [`Chain::torque_limits`] — how far torques stay from the joints' limits.
 //!
 //! **Frames and signs.** Everything is computed in the world frame of [`Chain::fk`]: the
 //! gravity vector is given there (default [`GRAVITY`], 9.81 m/s² along −z), so an arm mounted
@@ -45,7 +46,10 @@
 
 mod bodies;
 mod crba;
+mod margin;
 mod rnea;
+
+pub use margin::TorqueMargin;
 
 use crate::{Chain, Error, Result, Vector3};
 

@@ -26,6 +26,27 @@ fn list_flags() -> Vec<(Vec<&'static str>, &'static str, &'static str)> {
             "0.3,0.25,0.2",
         ),
         (vec!["ik", "--robot", "ur5e"], "--position", "0.4,0.2,0.3"),
+        (vec!["dynamics", "--robot", "ur5e"], "--q", "0,0,0,0,0,0"),
+        (
+            vec!["dynamics", "--robot", "ur5e", "--q", "0,0,0,0,0,0"],
+            "--qd",
+            "0,0,0,0,0,0",
+        ),
+        (
+            vec!["dynamics", "--robot", "ur5e", "--q", "0,0,0,0,0,0"],
+            "--qdd",
+            "0,0,0,0,0,0",
+        ),
+        (
+            vec!["dynamics", "--robot", "ur5e", "--q", "0,0,0,0,0,0"],
+            "--wrench",
+            "0,0,-50",
+        ),
+        (
+            vec!["dynamics", "--robot", "ur5e", "--q", "0,0,0,0,0,0"],
+            "--payload",
+            "2,0,0,0.05",
+        ),
         (
             vec!["ik", "--robot", "ur5e", "--position", "0.4,0.2,0.3"],
             "--rotation",
