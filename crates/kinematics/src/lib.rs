@@ -41,6 +41,7 @@ pub mod ik;
 pub mod inertial;
 pub mod input;
 mod joint;
+pub mod limb_load;
 #[cfg(feature = "presets")]
 pub mod preset;
 mod reach;

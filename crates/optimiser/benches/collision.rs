@@ -12,11 +12,11 @@ use kinematics::geometry::{Point3, Shape, Solid};
 use kinematics::{Pose, Vector3};
 use optimiser::collision::Collider;
 use optimiser::layout::optimise;
-use optimiser::layout::scenario::{CollisionMode, Scenario};
+use optimiser::layout::scenario::{CheckMode, Scenario};
 
 const CLINIC: &str = include_str!("../data/scenarios/clinic-h170.toml");
 
-fn clinic(mode: CollisionMode) -> Scenario {
+fn clinic(mode: CheckMode) -> Scenario {
     let mut s = Scenario::from_toml_str(CLINIC, "clinic-h170.toml").unwrap();
     s.station.collision = mode;
     s
@@ -45,20 +45,20 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(&c1).distance(black_box(&c2)));
     });
 
-    let scenario = clinic(CollisionMode::Check);
+    let scenario = clinic(CheckMode::Check);
     let station = scenario.station().unwrap();
     let base = Vector3::new(-0.1, 1.03, -0.24);
     c.bench_function("station_evaluate_clinic_check", |b| {
         b.iter(|| station.scores(black_box(&base)).unwrap());
     });
-    let off = clinic(CollisionMode::Off).station().unwrap();
+    let off = clinic(CheckMode::Off).station().unwrap();
     c.bench_function("station_evaluate_clinic_off", |b| {
         b.iter(|| off.scores(black_box(&base)).unwrap());
     });
 
     let mut g = c.benchmark_group("clinic");
     g.sample_size(10);
-    for (mode, name) in [(CollisionMode::Off, "off"), (CollisionMode::Check, "check")] {
+    for (mode, name) in [(CheckMode::Off, "off"), (CheckMode::Check, "check")] {
         let s = clinic(mode);
         g.bench_function(name, |b| {
             b.iter(|| {

@@ -36,6 +36,7 @@
 pub mod collision;
 mod error;
 pub mod layout;
+pub mod loads;
 pub mod numerics;
 pub mod scene;
 pub mod station;

@@ -40,5 +40,5 @@ fn serde_display_and_from_str_agree_on_every_name() {
     names_agree::<optimiser::station::HumanIkMethod>();
     names_agree::<optimiser::workspace::Redundancy>();
     names_agree::<optimiser::workspace::Axis>();
-    names_agree::<optimiser::layout::scenario::CollisionMode>();
+    names_agree::<optimiser::layout::scenario::CheckMode>();
 }

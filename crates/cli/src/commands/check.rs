@@ -7,7 +7,7 @@
 use crate::error::{CliError, CliResult};
 use clap::Args;
 use kinematics::Vector3;
-use optimiser::layout::scenario::{CollisionMode, Scenario};
+use optimiser::layout::scenario::{CheckMode, Scenario};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -77,8 +77,11 @@ pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
         let mut s = scenario.clone();
         s.patient = p.clone();
         if let Some(m) = spec.min_clearance_m {
-            s.station.collision = CollisionMode::Check;
+            s.station.collision = CheckMode::Check;
             s.station.clearance_m = m;
+        }
+        if spec.min_torque_margin.is_some() {
+            s.station.torque = CheckMode::Check;
         }
         let label = match p.arm_lengths {
             Some([a, f, h]) => format!("arm {a}/{f}/{h} m, {}", p.side.as_str()),
@@ -146,6 +149,25 @@ pub(crate) fn run(args: &CheckArgs) -> CliResult<()> {
                 (None, None) => "no pose closes".into(),
             };
             add("clearance".into(), value, t, detail);
+        }
+        if let Some(t) = spec.min_torque_margin {
+            let least = e.least_torque_margin();
+            let detail = match least {
+                Some((pose, v)) => format!(
+                    "smallest torque margin {:.3} at pose {} ({}), {} pose(s) beyond a limit",
+                    v.margin,
+                    pose.label,
+                    v.limiting_joint,
+                    e.torque_limited_poses()
+                ),
+                None => "no pose closes".into(),
+            };
+            add(
+                "torque margin".into(),
+                least.map(|(_, v)| v.margin),
+                t,
+                detail,
+            );
         }
     }
     let failures = verdicts.iter().filter(|v| !v.pass).count();

@@ -7,7 +7,7 @@ use clap::Args;
 use kinematics::Vector3;
 use manipulability::Convention;
 use optimiser::collision::PatientBody;
-use optimiser::layout::scenario::CollisionMode;
+use optimiser::layout::scenario::CheckMode;
 use optimiser::station::report::StationReport;
 use optimiser::station::{postures, HumanIkMethod, IkPolicy, Station, StationOptions};
 use std::path::PathBuf;
@@ -50,8 +50,8 @@ pub(crate) struct IndexArgs {
     convention: Convention,
     /// Check collisions (docs/models.md §10): off, or check the robot against the seated
     /// patient and itself at every closed pose (an infeasible pose scores 0).
-    #[arg(long, value_parser = values::named::<CollisionMode>, default_value = "off")]
-    collision: CollisionMode,
+    #[arg(long, value_parser = values::named::<CheckMode>, default_value = "off")]
+    collision: CheckMode,
     /// Length of the straight handle on the flange the patient holds (m; 0: the grip at the
     /// flange, as in the thesis).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -63,9 +63,65 @@ pub(crate) struct IndexArgs {
     /// Clearance margin for --collision check (m).
     #[arg(long, default_value_t = optimiser::collision::DEFAULT_CLEARANCE_M, allow_hyphen_values = true)]
     clearance: f64,
+    /// Check joint torques (docs/loads.md): off, or hold the robot's torques — its weight, the
+    /// patient's arm, the exercise force in its worst axis direction — to the joints' limits
+    /// at every closed pose (a pose beyond a limit scores 0).
+    #[arg(long, value_parser = values::named::<CheckMode>, default_value = "off")]
+    torque: CheckMode,
+    /// The patient's body mass for --torque check (kg, 20–300; default 22 h²).
+    #[arg(long, value_name = "KG", allow_hyphen_values = true)]
+    patient_mass: Option<f64>,
+    /// The share of the arm's weight the robot carries, for --torque check (0–1).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    limb_support: f64,
+    /// The exercise force the robot exerts on the hand, for --torque check (N).
+    #[arg(long, default_value_t = optimiser::loads::DEFAULT_EXERCISE_FORCE_N, allow_hyphen_values = true)]
+    exercise_force: f64,
+    /// A point-mass payload at the tool for --torque check: mass (kg) and optionally its centre
+    /// X,Y,Z in the tool frame (m).
+    #[arg(long, value_name = "KG[,CX,CY,CZ]", allow_hyphen_values = true)]
+    payload: Option<String>,
+    /// Joint torque limits for --torque check (N m, one per joint, at most the datasheet's).
+    #[arg(long, value_name = "T1,..,TN", allow_hyphen_values = true)]
+    torque_limit: Option<String>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// The loads of `--torque check` from the flags.
+fn load_spec(args: &IndexArgs) -> CliResult<optimiser::loads::LoadSpec> {
+    let mut spec = optimiser::loads::LoadSpec::for_height(args.patient.height);
+    if let Some(m) = args.patient_mass {
+        spec.patient_mass_kg = m;
+    }
+    spec.limb_support = args.limb_support;
+    spec.exercise_force_n = args.exercise_force;
+    if let Some(text) = &args.payload {
+        let p = crate::commands::dynamics::payload(text, None)?;
+        spec.payload_kg = p.mass;
+        spec.payload_com_m = p.com.into();
+    }
+    if let Some(text) = &args.torque_limit {
+        spec.torque_limit_nm = Some(values::numbers("--torque-limit", text)?);
+    }
+    Ok(spec)
+}
+
+/// A loads error under the flag that set the field.
+fn as_torque_flag(e: &optimiser::Error) -> CliError {
+    let text = e.to_string();
+    let flag = [
+        ("patient.mass_kg", "--patient-mass"),
+        ("station.limb_support", "--limb-support"),
+        ("station.exercise_force_n", "--exercise-force"),
+        ("station.payload", "--payload"),
+        ("station.torque_limit_nm", "--torque-limit"),
+    ]
+    .iter()
+    .find(|(field, _)| text.contains(field))
+    .map_or("--torque", |(_, flag)| flag);
+    CliError::input(format!("{flag}: {text}"))
 }
 
 /// The obstacles of an `--obstacles` file (none without one); its margin comes from
@@ -128,7 +184,7 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
         }
         None => Station::new(&arm, robot, options.clone()),
     }?;
-    let checked = args.collision == CollisionMode::Check;
+    let checked = args.collision == CheckMode::Check;
     let station = if checked {
         let spec = optimiser::collision::CollisionSpec {
             body: Some(PatientBody::seated(
@@ -145,6 +201,17 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
     } else {
         station
     };
+    let station = if args.torque == CheckMode::Check {
+        let rated = kinematics::preset::get(&args.robot)
+            .ok()
+            .and_then(|p| p.rated_payload_kg);
+        station
+            .with_torques(&arm, rated, &load_spec(args)?)
+            .map_err(|e| as_torque_flag(&e))?
+    } else {
+        station
+    };
+    let torques = args.torque == CheckMode::Check;
     let base = Vector3::new(x, y, z);
     let eval = station.evaluate(&base)?;
     let out = StationReport::new(&station, &eval, &base, args.human_q.is_some());
@@ -181,6 +248,12 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             p.velocity,
             p.force
         );
+        if torques {
+            line.push_str(&match &p.torque {
+                Some(t) => format!("  torque margin {:>6.3} ({})", t.margin, t.limiting_joint),
+                None => "  torque margin      -".into(),
+            });
+        }
         if checked {
             let pair = match (&p.nearest, &p.self_collision) {
                 (_, Some([a, b])) => format!("self: {a} / {b}"),
@@ -210,6 +283,12 @@ pub(crate) fn run(args: &IndexArgs) -> CliResult<()> {
             m * 1000.0,
             out.min_clearance_m
                 .map_or("-".into(), |c| format!("{:.1} mm", c * 1000.0))
+        );
+    }
+    if let (true, Some(m)) = (torques, out.min_torque_margin) {
+        let beyond = eval.torque_limited_poses();
+        println!(
+            "torques: smallest margin {m:.3} over the closed poses; {beyond} pose(s) beyond a limit (scored 0)"
         );
     }
     if let Some(note) = &out.note {

@@ -67,6 +67,15 @@ struct OptimumOut {
     /// Every closed pose lost to the patient's hand (the handle's length is the fix).
     #[serde(skip)]
     blocked_by_the_hand: bool,
+    /// The smallest torque margin over the closed poses, when torques are checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_torque_margin: Option<f64>,
+    /// The pose and the joint with that margin.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    torque_limited_by: Option<[String; 2]>,
+    /// Closed poses beyond a torque limit (scored 0), when torques are checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    torque_limited_poses: Option<usize>,
 }
 
 impl OptimumOut {
@@ -83,11 +92,24 @@ impl OptimumOut {
             min_clearance_m: None,
             nearest: None,
             blocked_by_the_hand: false,
+            min_torque_margin: None,
+            torque_limited_by: None,
+            torque_limited_poses: None,
         };
+        if station.collisions().is_none() && station.torques().is_none() {
+            return Ok(out);
+        }
+        let e = station
+            .evaluate(&kinematics::Vector3::from(o.base))
+            .map_err(|e| CliError::failure(e.to_string()))?;
+        if station.torques().is_some() {
+            out.min_torque_margin = e.least_torque_margin().map(|(_, t)| t.margin);
+            out.torque_limited_by = e
+                .least_torque_margin()
+                .map(|(p, t)| [p.label.to_string(), t.limiting_joint.clone()]);
+            out.torque_limited_poses = Some(e.torque_limited_poses());
+        }
         if station.collisions().is_some() {
-            let e = station
-                .evaluate(&kinematics::Vector3::from(o.base))
-                .map_err(|e| CliError::failure(e.to_string()))?;
             out.feasible_poses = Some(e.feasible_poses());
             out.infeasible_poses = Some(e.infeasible_poses());
             out.min_clearance_m = e.min_clearance();
@@ -335,10 +357,10 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
             );
         }
     }
-    if scenario.station.collision == optimiser::layout::scenario::CollisionMode::Off {
+    if scenario.station.collision == optimiser::layout::scenario::CheckMode::Off {
         println!("collisions: not checked (station.collision = \"check\" measures the clearance)");
     }
-    if scenario.station.collision == optimiser::layout::scenario::CollisionMode::Check {
+    if scenario.station.collision == optimiser::layout::scenario::CheckMode::Check {
         println!(
             "collisions checked, margin {:.0} mm: feasible poses / smallest clearance at each optimum",
             scenario.station.clearance_m * 1000.0
@@ -370,6 +392,7 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
             println!("note: {}", optimiser::station::report::HAND_NOTE);
         }
     }
+    print_torques(scenario, s);
     if let Some(p) = &s.population {
         println!(
             "population of {} patients, aggregate {}; the base in the first patient's frame, each patient's exclusion zones held in their own. Each patient at the population's optimum (their own optimum by the same search; loss = own - here, negative only where the population's base beats the patient's own local optimum):",
@@ -467,4 +490,43 @@ fn file_stem(name: &str) -> String {
             }
         })
         .collect()
+}
+
+/// The torque lines of the table: each optimum's smallest margin, where, and the poses lost.
+fn print_torques(scenario: &Scenario, s: &Summary<'_>) {
+    use optimiser::layout::scenario::CheckMode;
+    if scenario.station.torque == CheckMode::Off {
+        println!(
+            "torques: not checked (station.torque = \"check\" holds them to the joints' limits)"
+        );
+        return;
+    }
+    let spec = scenario.load_spec();
+    println!(
+        "torques checked: robot, {} kg payload, {:.0} % of a {:.1} kg patient's arm, {:.0} N exercise force in the worst axis direction; smallest margin 1 - |tau|/tau_max at each optimum",
+        spec.payload_kg,
+        spec.limb_support * 100.0,
+        spec.patient_mass_kg,
+        spec.exercise_force_n
+    );
+    for p in &s.planes {
+        for (kind, map) in [("grid", &p.grid), ("refined", &p.refined)] {
+            for (name, o) in map {
+                println!(
+                    "{:<5} {:<9} {:<8} margin {} {}, {} pose(s) beyond a limit",
+                    p.name,
+                    name,
+                    kind,
+                    o.min_torque_margin
+                        .map_or("-".into(), |m| format!("{m:.3}")),
+                    o.torque_limited_by
+                        .as_ref()
+                        .map_or(String::new(), |[pose, joint]| format!(
+                            "(pose {pose}, {joint})"
+                        )),
+                    o.torque_limited_poses.unwrap_or(0)
+                );
+            }
+        }
+    }
 }

@@ -32,7 +32,8 @@ impl Station {
         exact_clearance: bool,
     ) -> Result<(Scores, Option<CellClearance>)> {
         let e = self.evaluate_inner(base, false, exact_clearance)?;
-        let clearance = self.collisions.as_ref().map(|_| CellClearance {
+        let checked = self.collisions.is_some() || self.torques.is_some();
+        let clearance = checked.then(|| CellClearance {
             feasible_poses: e.feasible_poses(),
             infeasible_poses: e.infeasible_poses(),
             min_clearance_m: if exact_clearance {
@@ -84,7 +85,7 @@ impl Station {
                     || Matrix6xX::zeros(self.robot.dof()),
                     |jac, (k, hp)| {
                         let geometry = self.pose_geometry(&at, k);
-                        self.pose_score(hp, &shift, geometry, label, exact, jac)
+                        self.pose_score(k, hp, &shift, geometry, label, exact, jac)
                     },
                 )
                 .collect::<Result<_>>()?
@@ -95,7 +96,7 @@ impl Station {
             let mut poses = Vec::with_capacity(self.poses.len());
             for (k, hp) in self.poses.iter().enumerate() {
                 let geometry = self.pose_geometry(&at, k);
-                poses.push(self.pose_score(hp, &shift, geometry, label, exact, &mut jac)?);
+                poses.push(self.pose_score(k, hp, &shift, geometry, label, exact, &mut jac)?);
             }
             poses
         };
@@ -111,9 +112,12 @@ impl Station {
         })
     }
 
-    /// The robot's result at one hand pose, for the base at `-shift` (`jac`: a 6 × dof buffer).
+    /// The robot's result at hand pose `k` (`hp`), for the base at `-shift` (`jac`: a 6 × dof
+    /// buffer).
+    #[allow(clippy::too_many_arguments)] // the evaluation's context, passed down as it is
     pub(super) fn pose_score(
         &self,
+        k: usize,
         hp: &HumanPose,
         shift: &Translation3,
         geometry: PoseGeometry<'_>,
@@ -137,6 +141,7 @@ impl Station {
                 arm_angle: None,
                 feasible: None,
                 clearance: None,
+                torque: None,
             });
         }
         let RobotAnswer {
@@ -168,11 +173,20 @@ impl Station {
             }
             _ => None,
         };
+        let torque = match &self.torques {
+            Some(t) if closed => Some(t.verdict(k, &q, jac)?),
+            _ => None,
+        };
         // Only what was checked has a verdict: a pose that does not close, or a station
-        // without the check, has none.
-        let feasible = match (&clearance, &self.collisions) {
+        // without any check, has none; with both checks, the pose must pass both.
+        let keeps_clearance = match (&clearance, &self.collisions) {
             (Some(cl), Some(c)) => Some(cl.feasible(c.clearance_m())),
             _ => None,
+        };
+        let within_torques = torque.as_ref().map(|t| t.within_limits);
+        let feasible = match (keeps_clearance, within_torques) {
+            (None, None) => None,
+            (a, b) => Some(a.unwrap_or(true) && b.unwrap_or(true)),
         };
         let (velocity, force) = if closed && feasible != Some(false) {
             (v, f)
@@ -200,6 +214,7 @@ impl Station {
             arm_angle,
             feasible,
             clearance,
+            torque,
         })
     }
 }

@@ -56,6 +56,8 @@ pub struct Station {
     collisions: Option<crate::collision::Collisions>,
     /// The patient's arm placed for the collision check, per pose (with `collisions`).
     arm_placed: Vec<Vec<crate::collision::Placed>>,
+    /// The torque check, when in force.
+    torques: Option<crate::loads::TorqueCheck>,
 }
 
 impl Station {
@@ -219,6 +221,7 @@ impl Station {
             options,
             collisions: None,
             arm_placed: Vec::new(),
+            torques: None,
         })
     }
 
@@ -237,6 +240,49 @@ impl Station {
             .collect();
         self.collisions = Some(c);
         Ok(self)
+    }
+
+    /// With the torque check of `spec` ([`crate::loads`], docs/loads.md): a closed pose at
+    /// which the robot's joint torques — its own weight and payload, the patient's arm and the
+    /// exercise force in its worst direction — exceed a limit is infeasible and scores 0.
+    /// `arm` must be the arm the station was built for; `rated_payload_kg` the robot's rated
+    /// payload, where known.
+    ///
+    /// # Returns
+    /// [`Error::InvalidInput`] naming the field when the loads are bad or the robot has no
+    /// link inertials or torque limits.
+    ///
+    /// # Examples
+    /// ```
+    /// use optimiser::{layout::Scenario, loads::LoadSpec};
+    /// let mut scenario = Scenario::thesis();
+    /// scenario.robot.preset = "ur5e".into();
+    /// let arm = scenario.arm().unwrap();
+    /// let station = scenario
+    ///     .station()
+    ///     .unwrap()
+    ///     .with_torques(&arm, Some(5.0), &LoadSpec::for_height(1.70))
+    ///     .unwrap();
+    /// let e = station.evaluate(&kinematics::Vector3::new(0.0, 0.8, 0.0)).unwrap();
+    /// let (_, worst) = e.least_torque_margin().unwrap();
+    /// assert!(worst.margin < 1.0);
+    /// ```
+    pub fn with_torques(
+        mut self,
+        arm: &HumanArm,
+        rated_payload_kg: Option<f64>,
+        spec: &crate::loads::LoadSpec,
+    ) -> Result<Self> {
+        let postures: Vec<&[f64]> = self.poses.iter().map(|p| p.q.as_slice()).collect();
+        let check =
+            crate::loads::TorqueCheck::new(&self.robot, rated_payload_kg, arm, &postures, spec)?;
+        self.torques = Some(check);
+        Ok(self)
+    }
+
+    /// The torque check in force, if any.
+    pub fn torques(&self) -> Option<&crate::loads::TorqueCheck> {
+        self.torques.as_ref()
     }
 
     /// Every collision pair's distance for the robot at `q` and the base at `base`, at the

@@ -40,6 +40,9 @@ pub struct PoseReport {
     /// Overlapping non-adjacent robot solids, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub self_collision: Option<[String; 2]>,
+    /// The torque verdict, when torques are checked and the pose closes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque: Option<crate::loads::TorqueVerdict>,
 }
 
 /// A station's evaluation at one base.
@@ -62,12 +65,17 @@ pub struct StationReport {
     /// The margin, when checked (m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clearance_margin_m: Option<f64>,
-    /// Closed poses keeping the margin, when checked.
+    /// Closed poses passing every check in force (clearance, torques), when one is.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub feasible_poses: Option<usize>,
     /// The smallest clearance over the closed poses (m), when checked.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_clearance_m: Option<f64>,
+    /// `check` or `off`: whether the joint torques were checked (docs/loads.md).
+    pub torque: &'static str,
+    /// The smallest torque margin over the closed poses, when checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_torque_margin: Option<f64>,
     /// Every hand pose, in cloud order.
     pub poses: Vec<PoseReport>,
     /// What to change when the figures point at a setting rather than the base (every pose
@@ -115,8 +123,15 @@ impl StationReport {
             base: [base.x, base.y, base.z],
             collision: if checked.is_some() { "check" } else { "off" },
             clearance_margin_m: checked,
-            feasible_poses: checked.map(|_| eval.feasible_poses()),
+            feasible_poses: (checked.is_some() || station.torques().is_some())
+                .then(|| eval.feasible_poses()),
             min_clearance_m: eval.min_clearance(),
+            torque: if station.torques().is_some() {
+                "check"
+            } else {
+                "off"
+            },
+            min_torque_margin: eval.least_torque_margin().map(|(_, t)| t.margin),
             poses: eval
                 .poses
                 .iter()
@@ -142,6 +157,7 @@ impl StationReport {
                         .as_ref()
                         .and_then(|c| c.self_collision.clone())
                         .map(|(a, b)| [a, b]),
+                    torque: p.torque.clone(),
                 })
                 .collect(),
             note: eval

@@ -53,15 +53,19 @@ pub struct PoseScore {
     /// closes; `None` otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub arm_angle: Option<f64>,
-    /// Whether the pose keeps the clearance margin, where that was checked (a closed pose of a
-    /// station with the collision check); `None` where nothing was checked. `Some(false)` also
-    /// scores the pose 0.
+    /// Whether the pose passes every check in force — the clearance margin (collision check),
+    /// the joint torques' limits (torque check) — where something was checked (a closed pose of
+    /// a station with a check); `None` where nothing was. `Some(false)` also scores the pose 0.
     pub feasible: Option<bool>,
     /// The nearest robot–patient or robot–furniture pair, when collisions are checked and the
     /// chain closes. From [`Station::scores`](crate::station::Station::scores) (the grid search) it may be the first pair found
     /// inside the margin rather than the nearest; [`Station::evaluate`](crate::station::Station::evaluate) gives the nearest.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clearance: Option<crate::collision::Clearance>,
+    /// The torque verdict, when torques are checked and the chain closes
+    /// ([`crate::loads`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque: Option<crate::loads::TorqueVerdict>,
 }
 
 /// `I_av` of both kinds at one base.
@@ -76,7 +80,7 @@ pub struct Scores {
 /// The collision figures of one base (see [`Station::cell`](crate::station::Station::cell)).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CellClearance {
-    /// Closed poses that keep the margin.
+    /// Closed poses that pass every check in force (clearance, torques).
     pub feasible_poses: usize,
     /// Closed poses that do not (scored 0).
     pub infeasible_poses: usize,
@@ -133,6 +137,23 @@ impl Evaluation {
                         .as_ref()
                         .is_some_and(|c| c.other == "hand" || c.robot == "hand")
             })
+    }
+
+    /// The closed pose with the smallest torque margin and its verdict (the first of equals),
+    /// when torques are checked.
+    pub fn least_torque_margin(&self) -> Option<(&PoseScore, &crate::loads::TorqueVerdict)> {
+        self.poses
+            .iter()
+            .filter_map(|p| p.torque.as_ref().map(|t| (p, t)))
+            .min_by(|a, b| a.1.margin.total_cmp(&b.1.margin))
+    }
+
+    /// Closed poses whose joint torques exceed a limit (scored 0), when torques are checked.
+    pub fn torque_limited_poses(&self) -> usize {
+        self.poses
+            .iter()
+            .filter(|p| p.torque.as_ref().is_some_and(|t| !t.within_limits))
+            .count()
     }
 
     /// The smallest clearance over the closed poses (m), when collisions are checked.

@@ -112,6 +112,7 @@ impl Default for PatientSpec {
             height: 1.70,
             arm_lengths: None,
             side: Side::Right,
+            mass_kg: None,
         }
     }
 }
@@ -136,9 +137,15 @@ impl Default for StationSpec {
             closure_tolerance_m: crate::station::CLOSURE_TOLERANCE,
             human_q: None,
             human_ik: HumanIkMethod::default(),
-            collision: CollisionMode::Off,
+            collision: CheckMode::Off,
             clearance_m: crate::collision::DEFAULT_CLEARANCE_M,
             robot_seed_deg: None,
+            torque: CheckMode::Off,
+            limb_support: 1.0,
+            exercise_force_n: crate::loads::DEFAULT_EXERCISE_FORCE_N,
+            payload_kg: 0.0,
+            payload_com_m: [0.0; 3],
+            torque_limit_nm: None,
         }
     }
 }
@@ -246,10 +253,46 @@ impl Scenario {
             }
             None => Station::new(&arm, robot, self.station_options())?,
         };
-        match self.station.collision {
-            CollisionMode::Off => Ok(station),
-            CollisionMode::Check => station.with_collisions(&self.collision_spec()?),
+        let station = match self.station.collision {
+            CheckMode::Off => station,
+            CheckMode::Check => station.with_collisions(&self.collision_spec()?)?,
+        };
+        match self.station.torque {
+            CheckMode::Off => Ok(station),
+            CheckMode::Check => self.with_torques(station),
         }
+    }
+
+    /// `station` with this scenario's torque check (docs/loads.md), whatever `station.torque`
+    /// says (the quality bar's `min_torque_margin` asks for it too).
+    pub fn with_torques(&self, station: Station) -> Result<Station> {
+        station.with_torques(&self.arm()?, self.rated_payload_kg(), &self.load_spec())
+    }
+
+    /// The loads of the torque check: the patient's body mass (given, or 22 h²), the limb
+    /// support, the exercise force, the payload and the limits of `[station]`.
+    pub fn load_spec(&self) -> crate::loads::LoadSpec {
+        let s = &self.station;
+        crate::loads::LoadSpec {
+            patient_mass_kg: self.patient.mass_kg.unwrap_or_else(|| {
+                kinematics::limb_load::body_mass_from_height(self.patient.height)
+            }),
+            limb_support: s.limb_support,
+            exercise_force_n: s.exercise_force_n,
+            payload_kg: s.payload_kg,
+            payload_com_m: s.payload_com_m,
+            torque_limit_nm: s.torque_limit_nm.clone(),
+        }
+    }
+
+    /// The preset robot's rated payload (none for a URDF robot).
+    pub fn rated_payload_kg(&self) -> Option<f64> {
+        if self.robot.urdf.is_some() {
+            return None;
+        }
+        kinematics::preset::get(&self.robot.preset)
+            .ok()
+            .and_then(|p| p.rated_payload_kg)
     }
 
     /// The collision setting: the seated patient, the obstacles and the margin (checked also

@@ -58,6 +58,7 @@ impl Scenario {
                     height: h,
                     arm_lengths: None,
                     side,
+                    mass_kg: None,
                 });
             }
         }
@@ -99,6 +100,7 @@ impl Scenario {
                     height: h,
                     arm_lengths: None,
                     side,
+                    mass_kg: None,
                 });
             }
         }

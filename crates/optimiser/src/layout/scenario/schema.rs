@@ -64,6 +64,9 @@ pub struct CheckSpec {
     /// Lowest acceptable clearance at every closed pose (m); checks collisions with this
     /// margin even if `station.collision` is off.
     pub min_clearance_m: Option<f64>,
+    /// Lowest acceptable torque margin `min 1 − |τᵢ|/τ_limit,i` at every closed pose (−1 to
+    /// 1); checks torques even if `station.torque` is off.
+    pub min_torque_margin: Option<f64>,
     /// The patients (default: the scenario's `[patient]`).
     #[serde(default, rename = "patient")]
     pub patients: Vec<PatientSpec>,
@@ -80,6 +83,10 @@ pub struct PatientSpec {
     pub arm_lengths: Option<[f64; 3]>,
     /// `right` or `left`.
     pub side: Side,
+    /// Body mass (kg, 20–300), for the arm's weight in the torque check; default 22 h² (a
+    /// body-mass index of 22).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_kg: Option<f64>,
 }
 
 /// The robot.
@@ -119,7 +126,7 @@ pub struct StationSpec {
     /// as the thesis ran it) or `reach` (closes more poses).
     pub human_ik: HumanIkMethod,
     /// `off` (default, the thesis) or `check`: robot against patient, furniture and itself.
-    pub collision: CollisionMode,
+    pub collision: CheckMode,
     /// The clearance margin when collisions are checked (m).
     pub clearance_m: f64,
     /// The robot's seed for the `seeded` policy (degrees, one per robot joint); default: the
@@ -127,18 +134,36 @@ pub struct StationSpec {
     /// ([`crate::station::redundant::default_seed`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub robot_seed_deg: Option<Vec<f64>>,
+    /// `off` (default, the thesis) or `check`: the robot's joint torques against their limits
+    /// at every closed pose (docs/loads.md).
+    pub torque: CheckMode,
+    /// The share of the patient's arm weight the robot carries (0–1; default 1).
+    pub limb_support: f64,
+    /// The exercise force the robot exerts on the hand, in its worst axis direction (N;
+    /// default 50, the assist/resist law's saturation).
+    pub exercise_force_n: f64,
+    /// The payload at the tool: handle and sensor (kg; default 0), at most the rated payload.
+    pub payload_kg: f64,
+    /// The payload's centre in the tool frame (m).
+    #[serde(deserialize_with = "kinematics::input::exact_array")]
+    pub payload_com_m: [f64; 3],
+    /// Each joint's torque limit (N·m), at most the datasheet's: a stricter safety
+    /// configuration (default: the datasheet's `max_torque_nm`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_limit_nm: Option<Vec<f64>>,
 }
 
-/// Whether a scenario checks collisions.
+/// Whether a scenario runs a per-pose check (`station.collision`, `station.torque`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 #[derive(strum::IntoStaticStr, strum::EnumString, strum::Display, strum::VariantArray)]
 #[strum(serialize_all = "lowercase")]
-pub enum CollisionMode {
-    /// Geometry is not checked (the thesis: only the exclusion rectangle).
+pub enum CheckMode {
+    /// Not checked (the thesis: only the exclusion rectangle, no loads).
     #[default]
     Off,
-    /// Every closed pose is checked (docs/models.md §10).
+    /// Every closed pose is checked (docs/models.md §10 for collisions, docs/loads.md for
+    /// torques).
     Check,
 }
 

@@ -30,6 +30,7 @@ impl Scenario {
         self.validate_planes().map_err(&at)?;
         self.validate_station().map_err(&at)?;
         self.collision_spec().map_err(&at)?;
+        self.validate_loads().map_err(&at)?;
         self.validate_check().map_err(&at)?;
         if self.population.is_some() {
             self.population_patients().map_err(&at)?;
@@ -110,6 +111,31 @@ impl Scenario {
         Ok(())
     }
 
+    /// The loads' values always (a bad entry is never silent); against the robot when torques
+    /// are checked (`station.torque`, `check.min_torque_margin`).
+    fn validate_loads(&self) -> Result<()> {
+        if let Some(p) = &self.population {
+            for (i, patient) in p.patients.iter().enumerate() {
+                if let Some(m) = patient.mass_kg {
+                    kinematics::limb_load::check_body_mass(m).map_err(|e| {
+                        bad(format!("population.patient[{i}].mass_kg"), e.to_string())
+                    })?;
+                }
+            }
+        }
+        let spec = self.load_spec();
+        let torques = self.station.torque == CheckMode::Check
+            || self
+                .check
+                .as_ref()
+                .is_some_and(|c| c.min_torque_margin.is_some());
+        if !torques {
+            return spec.validate_values();
+        }
+        let robot = crate::collision::with_handle(self.robot_chain()?, self.robot.handle_length_m)?;
+        spec.validate(&robot, self.rated_payload_kg())
+    }
+
     /// A `[check]`: a finite base, bars in [0, 1] (at least one), valid patients.
     fn validate_check(&self) -> Result<()> {
         let Some(c) = &self.check else {
@@ -129,16 +155,33 @@ impl Scenario {
                 }
             }
         }
-        if c.min_index.is_none() && c.min_closed_fraction.is_none() && c.min_clearance_m.is_none() {
+        if let Some(v) = c.min_torque_margin {
+            if !(v.is_finite() && (-1.0..=1.0).contains(&v)) {
+                return Err(bad(
+                    "check.min_torque_margin",
+                    format!("{v} is not in [-1, 1]"),
+                ));
+            }
+        }
+        if c.min_index.is_none()
+            && c.min_closed_fraction.is_none()
+            && c.min_clearance_m.is_none()
+            && c.min_torque_margin.is_none()
+        {
             return Err(bad(
                 "check",
-                "give at least one of min_index, min_closed_fraction, min_clearance_m".into(),
+                "give at least one of min_index, min_closed_fraction, min_clearance_m, \
+                 min_torque_margin"
+                    .into(),
             ));
         }
         for (i, p) in c.patients.iter().enumerate() {
             let mut one = self.clone();
             one.patient = p.clone();
             one.arm()
+                .map_err(|e| bad(format!("check.patient[{i}]"), e.to_string()))?;
+            one.load_spec()
+                .validate_values()
                 .map_err(|e| bad(format!("check.patient[{i}]"), e.to_string()))?;
         }
         Ok(())

@@ -1,0 +1,143 @@
+//! The torque check (docs/loads.md) against an independent computation and on the clinic
+//! scenarios.
+
+use kinematics::dynamics::{Wrench, GRAVITY};
+use kinematics::inertial::Inertial;
+use kinematics::{Matrix6xX, Vector3};
+use optimiser::layout::Scenario;
+
+fn scenario(text: &str) -> Scenario {
+    Scenario::from_toml_str(text, "test.toml").unwrap()
+}
+
+const CLINIC: &str = include_str!("../data/scenarios/clinic-h170.toml");
+const STRICT: &str = include_str!("../data/scenarios/clinic-h170-100kg-strict.toml");
+
+/// Every closed pose's verdict equals the full Newton–Euler torques (RNEA at rest, the
+/// wrench applied at the tool) over the six directions, min over joints of 1 − |τ|/τ_max;
+/// the check itself takes g(q) + J_vᵀ F. The support force comes from the arm model alone.
+#[test]
+fn each_verdict_is_the_newton_euler_torques_against_the_limits() {
+    let mut s = scenario(CLINIC);
+    s.station.payload_kg = 1.2;
+    s.station.payload_com_m = [0.0, 0.01, 0.05];
+    let station = s.station().unwrap();
+    let check = station.torques().unwrap();
+    let mut robot = station.robot().clone();
+    robot.set_payload(Inertial::point(1.2, Vector3::new(0.0, 0.01, 0.05)));
+    let limits = robot.torque_limits().unwrap();
+    let base = Vector3::new(-0.1418, 1.1403, 0.0032);
+    let e = station.evaluate(&base).unwrap();
+    let mut checked = 0;
+    for (k, p) in e.poses.iter().enumerate() {
+        let Some(v) = &p.torque else {
+            assert!(!p.closed);
+            continue;
+        };
+        let zero = vec![0.0; robot.dof()];
+        let mut worst = f64::INFINITY;
+        for d in [
+            Vector3::x(),
+            -Vector3::x(),
+            Vector3::y(),
+            -Vector3::y(),
+            Vector3::z(),
+            -Vector3::z(),
+        ] {
+            let w = Wrench::force(check.support_forces()[k] + d * 50.0);
+            let tau = robot
+                .inverse_dynamics(&p.robot_q, &zero, &zero, &GRAVITY, &w)
+                .unwrap();
+            for (t, l) in tau.iter().zip(&limits) {
+                worst = worst.min(1.0 - t.abs() / l);
+            }
+        }
+        assert!(
+            (v.margin - worst).abs() < 1e-12,
+            "pose {}: {} {worst}",
+            p.label,
+            v.margin
+        );
+        checked += 1;
+    }
+    assert!(checked >= 12, "{checked}");
+    let mut jac = Matrix6xX::zeros(robot.dof());
+    assert!(check.verdict(99, &e.poses[0].robot_q, &mut jac).is_err());
+}
+
+/// The 100 kg patient with 60 % limits loses poses the default patient keeps: those poses are
+/// infeasible and score 0, and the quality falls.
+#[test]
+fn a_heavier_patient_and_stricter_limits_lose_poses() {
+    let base = Vector3::new(-0.1418, 1.1403, 0.0032);
+    let default = scenario(CLINIC).station().unwrap().evaluate(&base).unwrap();
+    let strict = scenario(STRICT).station().unwrap().evaluate(&base).unwrap();
+    assert_eq!(default.torque_limited_poses(), 0);
+    assert!(
+        strict.torque_limited_poses() >= 2,
+        "{}",
+        strict.torque_limited_poses()
+    );
+    for (a, b) in default.poses.iter().zip(&strict.poses) {
+        let (Some(ta), Some(tb)) = (&a.torque, &b.torque) else {
+            continue;
+        };
+        // Same robot configuration (the check does not steer the branch choice), more load.
+        assert_eq!(a.robot_q, b.robot_q);
+        assert!(tb.margin < ta.margin);
+        if !tb.within_limits {
+            assert_eq!((b.velocity, b.force, b.feasible), (0.0, 0.0, Some(false)));
+        }
+    }
+    assert!(strict.scores.force < default.scores.force);
+}
+
+/// Half the arm carried by the robot lies between none and all of it, margin-wise; without an
+/// exercise force or the arm, only the robot's own weight is left.
+#[test]
+fn the_limb_support_share_scales_the_arms_load() {
+    let base = Vector3::new(-0.1418, 1.1403, 0.0032);
+    let margin = |support: f64, force: f64| {
+        let mut s = scenario(CLINIC);
+        s.station.limb_support = support;
+        s.station.exercise_force_n = force;
+        let station = s.station().unwrap();
+        let e = station.evaluate(&base).unwrap();
+        let f = station.torques().unwrap().support_forces()[0];
+        (e.least_torque_margin().unwrap().1.margin, f)
+    };
+    let (none, f0) = margin(0.0, 50.0);
+    let (half, f_half) = margin(0.5, 50.0);
+    let (all, f1) = margin(1.0, 50.0);
+    assert!(all < none, "{all} {half} {none}");
+    assert_eq!(f0, Vector3::zeros());
+    assert!((f_half * 2.0 - f1).norm() < 1e-12);
+    let (bare, _) = margin(0.0, 0.0);
+    assert!(bare > none && bare < 1.0);
+}
+
+#[test]
+fn bad_loads_name_the_field() {
+    for (edit, field) in [
+        ("[patient]\nheight = 1.70\nmass_kg = 350\n", "patient.mass_kg"),
+        ("[station]\ntorque = \"check\"\nlimb_support = 1.5\n", "station.limb_support"),
+        ("[station]\nexercise_force_n = -5\n", "station.exercise_force_n"),
+        ("[station]\npayload_kg = -1\n", "station.payload_kg"),
+        (
+            "[robot]\npreset = \"ur5e\"\n[station]\ntorque = \"check\"\npayload_kg = 6\n",
+            "rated payload of 5 kg",
+        ),
+        (
+            "[robot]\npreset = \"ur5e\"\n[station]\ntorque = \"check\"\ntorque_limit_nm = [1, 2]\n",
+            "station.torque_limit_nm",
+        ),
+        (
+            "[robot]\npreset = \"ur5e\"\n[station]\ntorque = \"check\"\ntorque_limit_nm = [150, 150, 200, 28, 28, 28]\n",
+            "above the datasheet's 150 N m",
+        ),
+        ("[station]\ntorque = \"check\"\n", "robot 'ur5e-thesis' has no link inertials"),
+    ] {
+        let e = Scenario::from_toml_str(edit, "bad.toml").unwrap_err().to_string();
+        assert!(e.starts_with("bad.toml") && e.contains(field), "{edit}: {e}");
+    }
+}
