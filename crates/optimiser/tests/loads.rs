@@ -82,9 +82,13 @@ fn a_heavier_patient_and_stricter_limits_lose_poses() {
         let (Some(ta), Some(tb)) = (&a.torque, &b.torque) else {
             continue;
         };
-        // Same robot configuration (the check does not steer the branch choice), more load.
-        assert_eq!(a.robot_q, b.robot_q);
-        assert!(tb.margin < ta.margin);
+        // The same configuration carries more load; where the check moved the robot to
+        // another branch, that branch is within the limits.
+        if a.robot_q == b.robot_q {
+            assert!(tb.margin < ta.margin);
+        } else {
+            assert!(tb.within_limits || b.feasible == Some(false));
+        }
         if !tb.within_limits {
             assert_eq!((b.velocity, b.force, b.feasible), (0.0, 0.0, Some(false)));
         }
@@ -140,4 +144,36 @@ fn bad_loads_name_the_field() {
         let e = Scenario::from_toml_str(edit, "bad.toml").unwrap_err().to_string();
         assert!(e.starts_with("bad.toml") && e.contains(field), "{edit}: {e}");
     }
+}
+
+/// Under the `best` policy a pose is lost to the torques only when no closed-form branch
+/// holds the load: brute force over every branch at every pose (collisions off, so that the
+/// torques alone decide).
+#[test]
+fn a_pose_is_lost_only_when_no_branch_holds_the_load() {
+    let mut s = scenario(STRICT);
+    s.station.collision = optimiser::layout::scenario::CheckMode::Off;
+    let station = s.station().unwrap();
+    let check = station.torques().unwrap();
+    let solver = kinematics::ik::ur::UrSolver::new(station.robot()).unwrap();
+    let base = Vector3::new(-0.1418, 1.1403, 0.0032);
+    let e = station.evaluate(&base).unwrap();
+    let mut jac = Matrix6xX::zeros(6);
+    let (mut lost, mut kept) = (0, 0);
+    for (k, (p, hp)) in e.poses.iter().zip(station.human_poses()).enumerate() {
+        let Some(v) = &p.torque else { continue };
+        let target = kinematics::Translation3::from(-base) * hp.robot_target;
+        let any_within = solver
+            .solve(&target)
+            .solutions
+            .iter()
+            .any(|b| check.verdict(k, &b.q, &mut jac).unwrap().within_limits);
+        assert_eq!(v.within_limits, any_within, "pose {}", p.label);
+        if v.within_limits {
+            kept += 1;
+        } else {
+            lost += 1;
+        }
+    }
+    assert!(lost > 0 && kept > 0, "{lost} lost, {kept} kept");
 }

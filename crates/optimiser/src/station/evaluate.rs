@@ -151,6 +151,7 @@ impl Station {
             clearance: checked,
         } = self.robot_ik(
             &PoseQuery {
+                index: k,
                 target: &target,
                 hp,
                 geometry,

@@ -163,17 +163,21 @@ impl Station {
         self.pick(scored.into_iter().map(Ok), at)
     }
 
-    /// The best candidate (the first of equals, in the given order); with collisions checked,
-    /// the best that keeps the margin, else the best of all (which the check then scores 0);
-    /// the seed when there is none. Without a collision check one scan finds it; with one, the
-    /// candidates are checked from the best down.
+    /// The best candidate (the first of equals, in the given order); with a check in force
+    /// (collisions, torques), the best that passes every check, else the best of all (which
+    /// the checks then score 0); the seed when there is none. Without a check one scan finds
+    /// it; with one, the candidates are checked from the best down.
     fn pick<'c>(
         &self,
         candidates: impl IntoIterator<Item = Result<Candidate<'c>>>,
         pose: &PoseQuery<'_>,
     ) -> Result<RobotAnswer> {
         let exact = pose.exact;
-        let (Some(c), Some((at, arm))) = (&self.collisions, pose.geometry) else {
+        let collisions = match (&self.collisions, pose.geometry) {
+            (Some(c), Some(g)) => Some((c, g)),
+            _ => None,
+        };
+        if collisions.is_none() && self.torques.is_none() {
             let mut top: Option<Candidate<'c>> = None;
             for candidate in candidates {
                 let candidate = candidate?;
@@ -185,7 +189,7 @@ impl Station {
                 }
             }
             return Ok(top.map_or_else(|| RobotAnswer::seed(&self.robot_seed), |t| t.answer(None)));
-        };
+        }
         let mut scored = candidates
             .into_iter()
             .map(|c| c.map(Some))
@@ -195,13 +199,28 @@ impl Station {
         let score = |i: usize| scored[i].as_ref().map_or(f64::NEG_INFINITY, |c| c.score);
         let mut order: Vec<usize> = (0..scored.len()).collect();
         order.sort_by(|&a, &b| score(b).total_cmp(&score(a)));
+        let mut jac = Matrix6xX::zeros(if self.torques.is_some() {
+            self.robot.dof()
+        } else {
+            0
+        });
         let mut first = None;
         for candidate in order.into_iter().filter_map(|i| scored[i].take()) {
-            let frames = self.robot.link_frames(&candidate.q)?;
-            let cl = c.check_at(at, &frames, arm, exact);
-            let keeps = cl.feasible(c.clearance_m());
-            let answer = candidate.answer(Some(cl));
-            if keeps {
+            let (clearance, keeps) = match collisions {
+                Some((c, (at, arm))) => {
+                    let frames = self.robot.link_frames(&candidate.q)?;
+                    let cl = c.check_at(at, &frames, arm, exact);
+                    let keeps = cl.feasible(c.clearance_m());
+                    (Some(cl), keeps)
+                }
+                None => (None, true),
+            };
+            let within = match &self.torques {
+                Some(t) if keeps => t.verdict(pose.index, &candidate.q, &mut jac)?.within_limits,
+                _ => true,
+            };
+            let answer = candidate.answer(clearance);
+            if keeps && within {
                 return Ok(answer);
             }
             first.get_or_insert(answer);
@@ -277,9 +296,12 @@ impl RobotAnswer {
     }
 }
 
-/// What the IK policies are asked at one hand pose: the robot's (base-relative) target, the
-/// patient there, the pose's collision context, and whether clearances are measured exactly.
+/// What the IK policies are asked at one hand pose: its index, the robot's (base-relative)
+/// target, the patient there, the pose's collision context, and whether clearances are
+/// measured exactly.
 pub(super) struct PoseQuery<'a> {
+    /// The hand pose's index (cloud order).
+    pub(super) index: usize,
     pub(super) target: &'a Pose,
     pub(super) hp: &'a HumanPose,
     pub(super) geometry: PoseGeometry<'a>,
