@@ -24,8 +24,9 @@ pub use ellipsoid::{
 };
 pub use index::alignment_index;
 pub use measures::{
-    force_capacity, force_capacity_general, inverse_condition_number, yoshikawa, yoshikawa_general,
-    yoshikawa_translational, MeasureError,
+    force_capacity, force_capacity_general, inverse_condition_number, torque_capacity,
+    torque_capacity_any_direction, yoshikawa, yoshikawa_general, yoshikawa_translational,
+    MeasureError,
 };
 
 pub use nalgebra;

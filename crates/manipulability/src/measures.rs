@@ -106,6 +106,101 @@ pub fn force_capacity(j: &Matrix6xX, d: &Vector3, tau_max: &[f64]) -> Result<f64
     Ok(best)
 }
 
+/// Static force capacity after gravity: the largest force along unit direction `d` the tool can
+/// exert while every joint stays within its limit, given the torques `tau_held` the joints
+/// already spend (gravity, payload): `max F ≥ 0` with `|tau_held,i + F (Jpᵀ d)_i| ≤ τ_max,i`
+/// for every `i`, i.e. `min_i (τ_max,i − s_i tau_held,i) / |(Jpᵀ d)_i|` with `s_i` the sign of
+/// `(Jpᵀ d)_i` (CAD&A 2023's question: the force bound "strictly related to the joint
+/// configuration", with the robot's own weight counted).
+///
+/// # Returns
+/// Newtons; 0 when a joint is at or beyond its limit already in the direction `d` loads it;
+/// `f64::INFINITY` when no joint feels a force along `d`.
+///
+/// # Errors
+/// As [`force_capacity`]; [`MeasureError::LengthMismatch`] unless `tau_held` has one entry per
+/// joint.
+///
+/// # Examples
+/// ```
+/// use manipulability::torque_capacity;
+/// use nalgebra::Matrix6xX;
+/// // One joint, 0.5 m lever along x pushing along y: 10 N m spent holding, 30 N m limit.
+/// let mut j = Matrix6xX::zeros(1);
+/// j[(1, 0)] = 0.5;
+/// let up = nalgebra::Vector3::y();
+/// assert_eq!(torque_capacity(&j, &up, &[10.0], &[30.0]).unwrap(), 40.0); // (30 − 10) / 0.5
+/// assert_eq!(torque_capacity(&j, &-up, &[10.0], &[30.0]).unwrap(), 80.0); // (30 + 10) / 0.5
+/// ```
+pub fn torque_capacity(
+    j: &Matrix6xX,
+    d: &Vector3,
+    tau_held: &[f64],
+    tau_max: &[f64],
+) -> Result<f64, MeasureError> {
+    let n = d.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return Err(MeasureError::InvalidDirection);
+    }
+    for got in [tau_max.len(), tau_held.len()] {
+        if got != j.ncols() {
+            return Err(MeasureError::LengthMismatch {
+                expected: j.ncols(),
+                got,
+            });
+        }
+    }
+    let d = d / n;
+    let mut best = f64::INFINITY;
+    for i in 0..j.ncols() {
+        let load = j[(0, i)] * d.x + j[(1, i)] * d.y + j[(2, i)] * d.z;
+        if load != 0.0 {
+            let room = tau_max[i] - load.signum() * tau_held[i];
+            best = best.min((room / load.abs()).max(0.0));
+        }
+    }
+    Ok(best)
+}
+
+/// The smallest of [`torque_capacity`] over every direction: the largest force the tool can
+/// exert whatever its direction, `min_i (τ_max,i − |tau_held,i|) / ‖Jp,i‖` (each joint's worst
+/// direction loads it along its own column `Jp,i`, with the sign that adds to what it holds);
+/// 0 when a joint is at or beyond its limit already.
+///
+/// # Errors
+/// [`MeasureError::LengthMismatch`] unless both vectors have one entry per joint.
+///
+/// # Examples
+/// ```
+/// use manipulability::torque_capacity_any_direction;
+/// use nalgebra::Matrix6xX;
+/// let mut j = Matrix6xX::zeros(1);
+/// j[(1, 0)] = 0.5;
+/// assert_eq!(torque_capacity_any_direction(&j, &[10.0], &[30.0]).unwrap(), 40.0);
+/// ```
+pub fn torque_capacity_any_direction(
+    j: &Matrix6xX,
+    tau_held: &[f64],
+    tau_max: &[f64],
+) -> Result<f64, MeasureError> {
+    for got in [tau_max.len(), tau_held.len()] {
+        if got != j.ncols() {
+            return Err(MeasureError::LengthMismatch {
+                expected: j.ncols(),
+                got,
+            });
+        }
+    }
+    let mut best = f64::INFINITY;
+    for i in 0..j.ncols() {
+        let lever = j.fixed_view::<3, 1>(0, i).norm();
+        if lever > 0.0 {
+            best = best.min(((tau_max[i] - tau_held[i].abs()) / lever).max(0.0));
+        }
+    }
+    Ok(best)
+}
+
 /// Yoshikawa's index of any m × n Jacobian, `sqrt(det(J Jᵀ))` (0 when n < m).
 ///
 /// For a planar two-link arm (2 × 2 Jacobian) this is `l1·l2·|sin q2|`.

@@ -177,3 +177,85 @@ fn a_pose_is_lost_only_when_no_branch_holds_the_load() {
     }
     assert!(lost > 0 && kept > 0, "{lost} lost, {kept} kept");
 }
+
+/// `map --index torque-capacity` against the Newton–Euler torques: at the capacity along a
+/// direction some joint is exactly at its limit and none beyond; 0.1 % more puts one beyond.
+/// Over every direction: no sampled direction gives less, and the joints' own columns (each
+/// joint's worst direction) reach it.
+#[test]
+fn torque_capacity_is_the_largest_force_the_joints_allow() {
+    use optimiser::workspace::MapIndex;
+    use rand::{Rng, SeedableRng};
+    let panda = kinematics::preset::load("panda").unwrap();
+    let limits = panda.torque_limits().unwrap();
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+    let mut jac = Matrix6xX::zeros(7);
+    let worst_share = |q: &[f64], f: Vector3| {
+        let zero = [0.0; 7];
+        let tau = panda
+            .inverse_dynamics(q, &zero, &zero, &GRAVITY, &Wrench::force(f))
+            .unwrap();
+        tau.iter()
+            .zip(&limits)
+            .map(|(t, l)| t.abs() / l)
+            .fold(0.0f64, f64::max)
+    };
+    let unit = |r: &mut rand_chacha::ChaCha8Rng| loop {
+        let v = Vector3::new(
+            r.random_range(-1.0..1.0),
+            r.random_range(-1.0..1.0),
+            r.random_range(-1.0..1.0),
+        );
+        if v.norm() > 0.1 && v.norm() <= 1.0 {
+            break v.normalize();
+        }
+    };
+    let mut states = 0;
+    for _ in 0..50 {
+        let q: Vec<f64> = panda
+            .joints()
+            .iter()
+            .map(|j| {
+                let l = j.limits.unwrap();
+                r.random_range(l.lower..l.upper)
+            })
+            .collect();
+        if worst_share(&q, Vector3::zeros()) >= 1.0 {
+            continue;
+        }
+        let any = MapIndex::TorqueCapacity(None)
+            .value(&panda, &q, &mut jac)
+            .unwrap();
+        for _ in 0..20 {
+            let d = unit(&mut r);
+            let cap = MapIndex::TorqueCapacity(Some(d.into()))
+                .value(&panda, &q, &mut jac)
+                .unwrap();
+            assert!(cap >= any - 1e-9 * any.max(1.0), "{cap} < {any}");
+            if cap.is_finite() {
+                assert!((worst_share(&q, d * cap) - 1.0).abs() < 1e-9);
+                assert!(worst_share(&q, d * cap * 1.001) > 1.0);
+            }
+        }
+        panda.jacobian_into(&q, &mut jac).unwrap();
+        let columns: Vec<Vector3> = (0..7)
+            .map(|i| jac.fixed_view::<3, 1>(0, i).into_owned())
+            .filter(|c| c.norm() > 1e-9)
+            .collect();
+        let reached = columns
+            .iter()
+            .flat_map(|c| [c.normalize(), -c.normalize()])
+            .map(|d| {
+                MapIndex::TorqueCapacity(Some(d.into()))
+                    .value(&panda, &q, &mut jac)
+                    .unwrap()
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (reached - any).abs() < 1e-9 * any.max(1.0),
+            "{reached} {any}"
+        );
+        states += 1;
+    }
+    assert!(states >= 40, "{states}");
+}

@@ -20,11 +20,14 @@ pub(crate) struct ArmArgs {
     /// Index to map.
     /// (yoshikawa: sqrt(det(J Jᵀ)) of the full Jacobian; translational: of its 3 × n
     /// translational block; inverse-condition: σ_min/σ_max; force-capacity: the largest force
-    /// along --direction before a joint's torque limit, N.)
+    /// along --direction before a joint's torque limit, N; torque-capacity: the same with the
+    /// robot's own weight held, along --direction or, without it, the smallest over every
+    /// direction, N — needs link inertials, docs/loads.md.)
     #[arg(long, default_value = "yoshikawa")]
     index: String,
-    /// Direction of the force for --index force-capacity (default 0,0,-1: downwards; refused
-    /// with any other index, which has no direction).
+    /// Direction of the force for --index force-capacity (default 0,0,-1: downwards) or
+    /// torque-capacity (default: every direction); refused with any other index, which has
+    /// no direction.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
     direction: Option<String>,
     /// Redundancy resolution.
@@ -67,14 +70,21 @@ impl ArmArgs {
         .map_err(|e| CliError::input(format!("--{e}")))
     }
 
-    /// `--index` (with `--direction` for force-capacity).
+    /// `--index` (with `--direction` for force-capacity and torque-capacity).
     pub(crate) fn index(&self) -> CliResult<MapIndex> {
+        if self.index == "torque-capacity" {
+            let d = match &self.direction {
+                Some(text) => Some(values::exactly::<3>("--direction", text)?),
+                None => None,
+            };
+            return Ok(MapIndex::TorqueCapacity(d));
+        }
         let d = match (&self.direction, self.index == "force-capacity") {
             (Some(text), true) => values::exactly::<3>("--direction", text)?,
             (None, true) => [0.0, 0.0, -1.0],
             (Some(_), false) => {
                 return Err(CliError::input(format!(
-                    "--direction: only with --index force-capacity (--index {} has no direction)",
+                    "--direction: only with --index force-capacity or torque-capacity (--index {} has no direction)",
                     self.index
                 )))
             }

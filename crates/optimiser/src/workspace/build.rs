@@ -53,6 +53,7 @@ pub fn build_map_with(
     spec: &MapSpec,
     obstacles: Option<&crate::collision::Collisions>,
 ) -> Result<WorkspaceMap> {
+    spec.index.check_for(chain)?;
     // The box's lattice, and around it a halo of PROPAGATION_ROUNDS points on every side that
     // is computed but not returned: a point of the box then sees the same neighbours, to the
     // depth the propagation reaches, in any box that holds it.

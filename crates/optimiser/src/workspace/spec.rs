@@ -4,7 +4,8 @@
 use crate::Result;
 use kinematics::{Chain, Matrix6xX, Rotation3, Vector3};
 use manipulability::{
-    force_capacity, inverse_condition_number, yoshikawa, yoshikawa_translational,
+    force_capacity, inverse_condition_number, torque_capacity, torque_capacity_any_direction,
+    yoshikawa, yoshikawa_translational,
 };
 use serde::{Deserialize, Serialize};
 
@@ -20,19 +21,26 @@ pub enum MapIndex {
     InverseCondition,
     /// The largest force along the given direction before a joint reaches its torque limit (N).
     ForceCapacity([f64; 3]),
+    /// The largest force the tool can exert along the given direction — or, for `None`,
+    /// whatever its direction — with the robot's own weight and payload held, before a joint
+    /// reaches its torque limit (N; [`manipulability::torque_capacity`], docs/loads.md). Needs
+    /// a chain with link inertials.
+    TorqueCapacity(Option<[f64; 3]>),
 }
 
 /// The names of the map indices, as [`MapIndex::name`] gives them.
-pub const MAP_INDEX_NAMES: [&str; 4] = [
+pub const MAP_INDEX_NAMES: [&str; 5] = [
     "yoshikawa",
     "translational",
     "inverse-condition",
     "force-capacity",
+    "torque-capacity",
 ];
 
 impl MapIndex {
     /// The index called `name` (one of [`MAP_INDEX_NAMES`]); `direction` is the force's
-    /// direction for `force-capacity` (ignored otherwise).
+    /// direction for `force-capacity` (ignored otherwise). `torque-capacity` is taken over
+    /// every direction here; [`MapIndex::TorqueCapacity`] with `Some` holds one.
     ///
     /// # Errors
     /// [`crate::Error::InvalidInput`] naming `index` for an unknown name, or `direction` for a
@@ -59,6 +67,7 @@ impl MapIndex {
                 }
                 MapIndex::ForceCapacity(direction)
             }
+            "torque-capacity" => MapIndex::TorqueCapacity(None),
             other => {
                 return Err(crate::Error::InvalidInput {
                     field: "index".into(),
@@ -78,7 +87,48 @@ impl MapIndex {
             MapIndex::Translational => MAP_INDEX_NAMES[1],
             MapIndex::InverseCondition => MAP_INDEX_NAMES[2],
             MapIndex::ForceCapacity(_) => MAP_INDEX_NAMES[3],
+            MapIndex::TorqueCapacity(_) => MAP_INDEX_NAMES[4],
         }
+    }
+
+    /// Checks that `chain` can give this index: `torque-capacity` needs link inertials and a
+    /// torque limit on every joint, a direction (when given) finite and non-zero.
+    ///
+    /// # Errors
+    /// [`crate::Error::InvalidInput`] naming `index` or `direction`.
+    pub fn check_for(&self, chain: &Chain) -> Result<()> {
+        let MapIndex::TorqueCapacity(direction) = self else {
+            return Ok(());
+        };
+        let bad = |field: &str, reason: String| {
+            Err(crate::Error::InvalidInput {
+                field: field.into(),
+                reason,
+            })
+        };
+        if let Some(d) = direction {
+            let d = Vector3::from(*d);
+            if !(d.iter().all(|v| v.is_finite()) && d.norm() > 0.0) {
+                return bad("direction", "must be a non-zero finite vector".into());
+            }
+        }
+        if chain.inertials().is_none() {
+            return bad(
+                "index",
+                format!(
+                    "torque-capacity: robot '{}' has no link inertials (each link's mass, \
+                     centre of mass and inertia), which joint torques need",
+                    chain.name()
+                ),
+            );
+        }
+        chain
+            .torque_limits()
+            .map(|_| ())
+            .map_err(|e| crate::Error::InvalidInput {
+                field: "index".into(),
+                reason: format!("torque-capacity: {e}"),
+            })
     }
 
     /// The index at configuration `q` (its Jacobian `jac` is computed here).
@@ -101,6 +151,21 @@ impl MapIndex {
                         field: "direction".into(),
                         reason: e.to_string(),
                     }
+                })?
+            }
+            MapIndex::TorqueCapacity(direction) => {
+                self.check_for(chain)?;
+                let n = chain.dof();
+                let limits = chain.torque_limits()?;
+                let mut held = [0.0; kinematics::MAX_DOF];
+                chain.gravity_torques_into(q, &kinematics::dynamics::GRAVITY, &mut held[..n])?;
+                let capacity = match direction {
+                    Some(d) => torque_capacity(jac, &Vector3::from(*d), &held[..n], &limits),
+                    None => torque_capacity_any_direction(jac, &held[..n], &limits),
+                };
+                capacity.map_err(|e| crate::Error::InvalidInput {
+                    field: "direction".into(),
+                    reason: e.to_string(),
                 })?
             }
         })

@@ -165,7 +165,7 @@ pub(super) fn scalar_cases() -> Vec<Case> {
         "map --direction without force-capacity",
         &["map", "--step", "0.2", "--direction", "0,0,-1"],
         2,
-        "--direction: only with --index force-capacity",
+        "--direction: only with --index force-capacity or torque-capacity",
     ));
     let scalars: Vec<(Vec<&str>, &str, Vec<&str>)> = vec![
         (
