@@ -335,3 +335,74 @@ fn draw_grid<DB: DrawingBackend>(
     }))?;
     Ok(())
 }
+
+/// Joint torques along a placed trajectory: one curve per joint against the sample, the best
+/// placement solid and the worst feasible one dashed (CAD&A 2023's validation figure).
+pub(crate) struct TorquePicture {
+    /// Title line.
+    pub title: String,
+    /// Joint names, for the legend.
+    pub joints: Vec<String>,
+    /// Per sample, the torque of each joint (N m), along the best placement.
+    pub best: Vec<Vec<f64>>,
+    /// The same along the worst feasible placement.
+    pub worst: Vec<Vec<f64>>,
+}
+
+/// Renders [`TorquePicture`] to an SVG string.
+pub(crate) fn torques_svg(p: &TorquePicture) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (860, 520)).into_drawing_area();
+        draw_torques(&root, p).map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+fn draw_torques<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &TorquePicture,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let samples = p.best.len().max(p.worst.len()).max(2);
+    let all = p.best.iter().chain(&p.worst).flatten();
+    let (lo, hi) = all.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
+    let pad = ((hi - lo) * 0.05).max(1e-3);
+    let mut chart = ChartBuilder::on(root)
+        .caption(&p.title, ("sans-serif", 15))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0f64..(samples - 1) as f64, (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc("sample")
+        .y_desc("joint torque (N m)")
+        .draw()?;
+    for (i, name) in p.joints.iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        let line = |rows: &Vec<Vec<f64>>| -> Vec<(f64, f64)> {
+            rows.iter()
+                .enumerate()
+                .map(|(k, t)| (k as f64, t[i]))
+                .collect()
+        };
+        chart
+            .draw_series(LineSeries::new(line(&p.best), colour.stroke_width(2)))?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+        chart.draw_series(DashedLineSeries::new(
+            line(&p.worst),
+            4,
+            3,
+            colour.stroke_width(1),
+        ))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}

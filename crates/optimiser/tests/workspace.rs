@@ -188,6 +188,7 @@ fn best_placement_is_a_continuous_path_inside_the_box() {
             index: MapIndex::Yoshikawa,
             redundancy,
             obstacles: None,
+            force_n: None,
         };
         let s = study(&panda, &scoring, &traj, &plane, &spec)
             .unwrap()
@@ -255,6 +256,7 @@ fn placement_in_a_tilted_plane_stays_in_it() {
         index: MapIndex::Yoshikawa,
         redundancy: Redundancy::Seed,
         obstacles: None,
+        force_n: None,
     };
     let s = study(&panda, &scoring, &traj, &plane, &spec)
         .unwrap()

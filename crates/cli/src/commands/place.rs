@@ -45,6 +45,12 @@ pub(crate) struct PlaceArgs {
     /// and best-path.csv (the best placement's samples: position, index, joints).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// The exercise force along the trajectory (N, either sense): a placement at which the
+    /// joint torques — the robot's weight and this force — exceed a limit at any sample is
+    /// infeasible; with --out, torques.csv and torques.svg give the torques along the best and
+    /// the worst placement (docs/loads.md). Needs a robot with link inertials.
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
+    force: Option<f64>,
     /// Print JSON instead of a summary.
     #[arg(long)]
     json: bool,
@@ -57,6 +63,8 @@ struct PlacementOut {
     beta_deg: f64,
     m_min: f64,
     force_capacity_n: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    min_torque_margin: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -116,13 +124,18 @@ pub(crate) fn run(args: &PlaceArgs) -> CliResult<()> {
         index,
         redundancy: args.arm.redundancy,
         obstacles: obstacles.as_ref(),
+        force_n: args.force,
     };
     let study = pool
         .install(|| placement::study(&chain, &scoring, &traj, &plane, &s))
         .map_err(as_flag)?
         .ok_or_else(|| {
             CliError::failure(
-                "no feasible placement: no placement has a continuous joint path through every sample",
+                if args.force.is_some() {
+                    "no feasible placement: no placement has a continuous joint path through every sample within the joints' torque limits under --force"
+                } else {
+                    "no feasible placement: no placement has a continuous joint path through every sample"
+                },
             )
         })?;
     let result = &study.search;
@@ -132,6 +145,7 @@ pub(crate) fn run(args: &PlaceArgs) -> CliResult<()> {
         beta_deg: e.scored.placement.beta.to_degrees(),
         m_min: e.scored.m_min,
         force_capacity_n: e.force_capacity_n,
+        min_torque_margin: e.min_torque_margin,
     };
     let out = PlaceOut {
         robot: chain.name().to_string(),
@@ -214,6 +228,21 @@ pub(crate) fn run(args: &PlaceArgs) -> CliResult<()> {
         })
         .map_err(|e| CliError::input(format!("drawing: {e}")))?;
         files.write("slice.svg", slice_svg.as_bytes())?;
+        if let Some([best, worst]) = &study.torques {
+            files.write("torques.csv", torques_csv(&chain, best, worst)?.as_bytes())?;
+            let svg = crate::plot::torques_svg(&crate::plot::TorquePicture {
+                title: format!(
+                    "{}: joint torques along the trajectory under {} N (solid: best placement, dashed: worst feasible)",
+                    out.robot,
+                    args.force.unwrap_or(0.0)
+                ),
+                joints: chain.joints().iter().map(|j| j.name.clone()).collect(),
+                best: best.iter().map(|t| t.tau_nm.clone()).collect(),
+                worst: worst.iter().map(|t| t.tau_nm.clone()).collect(),
+            })
+            .map_err(|e| CliError::input(format!("drawing: {e}")))?;
+            files.write("torques.svg", svg.as_bytes())?;
+        }
         files.publish()?;
     }
     if args.json {
@@ -238,5 +267,43 @@ pub(crate) fn run(args: &PlaceArgs) -> CliResult<()> {
         "worst feasible: m_min = {:.5} at a = {:.3}, b = {:.3}, β = {:.1}°; force capacity {:.1} N",
         out.worst.m_min, out.worst.a, out.worst.b, out.worst.beta_deg, out.worst.force_capacity_n
     );
+    if let (Some(f), Some(b), Some(w)) = (
+        args.force,
+        out.best.min_torque_margin,
+        out.worst.min_torque_margin,
+    ) {
+        println!(
+            "torques under {f} N along the trajectory: smallest margin 1 - |tau|/tau_max {b:.3} (best), {w:.3} (worst feasible)"
+        );
+    }
     Ok(())
+}
+
+/// `placement,sample,tau1..taun,margin,sense` for the best and the worst placement (N m).
+fn torques_csv(
+    chain: &kinematics::Chain,
+    best: &[optimiser::workspace::SampleTorques],
+    worst: &[optimiser::workspace::SampleTorques],
+) -> CliResult<String> {
+    let mut csv = String::from("placement,sample");
+    for i in 1..=chain.dof() {
+        csv.push_str(&format!(",tau{i}_nm"));
+    }
+    csv.push_str(",margin,sense\n");
+    for (name, rows) in [("best", best), ("worst", worst)] {
+        for (k, t) in rows.iter().enumerate() {
+            let mut cells = vec![name.to_string(), k.to_string()];
+            for v in t.tau_nm.iter().chain([&t.margin, &t.sense]) {
+                if !v.is_finite() {
+                    return Err(CliError::failure(format!(
+                        "torques.csv: {name} sample {k} has a non-finite value; nothing written"
+                    )));
+                }
+                cells.push(format!("{v}"));
+            }
+            csv.push_str(&cells.join(","));
+            csv.push('\n');
+        }
+    }
+    Ok(csv)
 }

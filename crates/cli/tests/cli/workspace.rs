@@ -222,3 +222,124 @@ fn place_out_writes_the_best_joint_path() {
     let slice = std::fs::read_to_string(dir.join("slice.svg")).unwrap();
     assert!(slice.contains("index in the slice") && slice.contains("best trajectory"));
 }
+
+/// `place --force`: torques along the trajectory. Every feasible placement under the force was
+/// feasible without it; the torques written are the best and the worst placement's, each
+/// sample's worst sense, within the limits, and they equal `dynamics` at that sample's joints
+/// with the force along the arc's tangent.
+#[test]
+fn place_under_a_force_keeps_the_torques_within_the_limits() {
+    let run = |force: Option<&str>, dir: &std::path::Path| {
+        let mut args = vec![
+            "place",
+            "--robot",
+            "panda",
+            "--arc",
+            "0.3,0,90",
+            "--samples",
+            "7",
+            "--slice",
+            "z=0.3",
+            "--search",
+            "-0.6,0.6,-0.6,0.6,0.1,45",
+            "--out",
+            dir.to_str().unwrap(),
+            "--json",
+        ];
+        if let Some(f) = force {
+            args.extend(["--force", f]);
+        }
+        json(&args)
+    };
+    let (free_dir, loaded_dir) = (temp_dir(), temp_dir());
+    let free = run(None, free_dir.path());
+    let loaded = run(Some("60"), loaded_dir.path());
+    let count = |v: &serde_json::Value| v["feasible"].as_u64().unwrap();
+    assert!(count(&loaded) <= count(&free) && count(&loaded) > 0);
+    assert!(!free_dir.path().join("torques.csv").exists());
+    let csv = std::fs::read_to_string(loaded_dir.path().join("torques.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "placement,sample,tau1_nm,tau2_nm,tau3_nm,tau4_nm,tau5_nm,tau6_nm,tau7_nm,margin,sense"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 14);
+    let limits = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0];
+    for r in &rows {
+        let tau: Vec<f64> = r[2..9].iter().map(|c| c.parse().unwrap()).collect();
+        let margin: f64 = r[9].parse().unwrap();
+        let expected = tau
+            .iter()
+            .zip(limits)
+            .map(|(t, l)| 1.0 - t.abs() / l)
+            .fold(f64::INFINITY, f64::min);
+        assert!((margin - expected).abs() < 1e-12 && margin >= 0.0, "{r:?}");
+    }
+    let best_margin = loaded["best"]["min_torque_margin"].as_f64().unwrap();
+    let smallest = rows
+        .iter()
+        .filter(|r| r[0] == "best")
+        .map(|r| r[9].parse::<f64>().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(best_margin, smallest);
+    // The first sample of the best placement through `dynamics`: its joints from
+    // best-path.csv, the force along the tangent from the arc's first two samples' positions.
+    let path = std::fs::read_to_string(loaded_dir.path().join("best-path.csv")).unwrap();
+    let samples: Vec<Vec<f64>> = path
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let q: Vec<String> = samples[0][5..12].iter().map(|v| v.to_string()).collect();
+    // The arc's tangent at its start is perpendicular to the radius: the chord to the next
+    // sample, corrected by half the step's turn (15° between 7 samples over 90°).
+    let (p0, p1) = (&samples[0][1..4], &samples[1][1..4]);
+    let chord = kinematics::Vector3::new(p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]);
+    let half = kinematics::Rotation3::from_axis_angle(
+        &kinematics::Vector3::z_axis(),
+        -7.5f64.to_radians(),
+    );
+    let sense: f64 = rows[0][10].parse().unwrap();
+    let candidates = [half * chord, half.inverse() * chord];
+    let tau_csv: Vec<f64> = rows[0][2..9].iter().map(|c| c.parse().unwrap()).collect();
+    let matched = candidates.iter().any(|t| {
+        let f = t.normalize() * 60.0 * sense;
+        let w = format!("{},{},{}", f.x, f.y, f.z);
+        let d = json(&[
+            "dynamics",
+            "--robot",
+            "panda",
+            "--q",
+            &q.join(","),
+            "--wrench",
+            &w,
+            "--json",
+        ]);
+        d["tau_nm"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .zip(&tau_csv)
+            .all(|(a, b)| (a.as_f64().unwrap() - b).abs() < 1e-6)
+    });
+    assert!(matched, "no tangent sense reproduces {tau_csv:?}");
+    fails_with(
+        &[
+            "place", "--robot", "panda", "--arc", "0.3,0,90", "--force", "-1",
+        ],
+        "--force",
+    );
+    fails_with(
+        &[
+            "place",
+            "--robot",
+            "ur5e-thesis",
+            "--arc",
+            "0.3,0,90",
+            "--force",
+            "20",
+        ],
+        "no link inertials",
+    );
+}

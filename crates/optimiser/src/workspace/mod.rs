@@ -24,7 +24,8 @@ pub use build::{build_map, build_map_with, plane_indices, MAX_MAP_POINTS, PROPAG
 pub use geometry::{map_obstacles, MapGeometry};
 pub use map::{Axis, MapPoint, SliceGrid, WorkspaceMap};
 pub use path::{
-    climb_path, path_force_capacity, path_indices, PathSample, MAX_JOINT_STEP, PATH_STARTS,
+    climb_path, path_force_capacity, path_indices, path_torques, PathSample, SampleTorques,
+    MAX_JOINT_STEP, PATH_STARTS,
 };
 pub use solver::{maximise, PointSolver, MAP_STARTS};
 pub use spec::{paper_flange_rotation, MapIndex, MapSpec, Redundancy, MAP_INDEX_NAMES};

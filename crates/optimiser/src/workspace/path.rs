@@ -6,6 +6,7 @@ use super::*;
 use crate::station::robot_ik::joint_distance2;
 use crate::Result;
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose, Rotation3, Translation3, Vector3};
+use serde::Serialize;
 
 /// One sample of a path: its index and configuration.
 pub type PathSample = (f64, Vec<f64>);
@@ -190,4 +191,94 @@ pub fn path_force_capacity(chain: &Chain, qs: &[Vec<f64>], tangents: &[Vector3])
         worst = worst.min(f);
     }
     Ok(worst)
+}
+
+/// The joint torques at one sample of a placed trajectory while the tool pushes the exercise
+/// force along the trajectory's tangent, in whichever sense loads the joints more.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampleTorques {
+    /// Joint torques (N·m): gravity (robot and payload) plus `J_vᵀ (±F t)`.
+    pub tau_nm: Vec<f64>,
+    /// `min_i 1 − |τᵢ| / τ_limit,i` ([`kinematics::dynamics::TorqueMargin`]).
+    pub margin: f64,
+    /// The sense of the force along the tangent there: +1 (with the motion) or −1.
+    pub sense: f64,
+}
+
+/// [`SampleTorques`] at each sample: configurations `qs`, unit tangents `tangents`, a force of
+/// `force_n` newtons along them (both senses; the worse kept), against the chain's datasheet
+/// limits (docs/loads.md).
+///
+/// # Errors
+/// [`crate::Error::InvalidInput`] for a chain without inertials or torque limits, a force that
+/// is negative or not finite, or mismatched lengths.
+pub fn path_torques(
+    chain: &Chain,
+    qs: &[Vec<f64>],
+    tangents: &[Vector3],
+    force_n: f64,
+) -> Result<Vec<SampleTorques>> {
+    let bad = |field: &str, reason: String| crate::Error::InvalidInput {
+        field: field.into(),
+        reason,
+    };
+    if !(force_n.is_finite() && (0.0..=crate::loads::MAX_EXERCISE_FORCE_N).contains(&force_n)) {
+        return Err(bad(
+            "force",
+            format!(
+                "{force_n} N is not in [0, {}] N",
+                crate::loads::MAX_EXERCISE_FORCE_N
+            ),
+        ));
+    }
+    if qs.len() != tangents.len() {
+        return Err(bad(
+            "path",
+            format!(
+                "{} configurations for {} tangents",
+                qs.len(),
+                tangents.len()
+            ),
+        ));
+    }
+    if chain.inertials().is_none() {
+        return Err(bad(
+            "force",
+            format!(
+                "robot '{}' has no link inertials (each link's mass, centre of mass and \
+                 inertia), which joint torques need",
+                chain.name()
+            ),
+        ));
+    }
+    let limits = chain
+        .torque_limits()
+        .map_err(|e| bad("force", e.to_string()))?;
+    let n = chain.dof();
+    let mut jac = Matrix6xX::zeros(n);
+    let mut held = vec![0.0; n];
+    qs.iter()
+        .zip(tangents)
+        .map(|(q, t)| {
+            chain.gravity_torques_into(q, &kinematics::dynamics::GRAVITY, &mut held)?;
+            chain.jacobian_into(q, &mut jac)?;
+            let mut worst: Option<SampleTorques> = None;
+            for sense in [1.0, -1.0] {
+                let f = t.normalize() * (sense * force_n);
+                let tau: Vec<f64> = (0..n)
+                    .map(|i| held[i] + jac.fixed_view::<3, 1>(0, i).dot(&f))
+                    .collect();
+                let margin = kinematics::dynamics::TorqueMargin::of(&tau, &limits)
+                    .map_or(f64::NEG_INFINITY, |m| m.margin);
+                if worst.as_ref().is_none_or(|w| margin < w.margin) {
+                    worst = Some(SampleTorques {
+                        tau_nm: tau,
+                        margin,
+                        sense,
+                    });
+                }
+            }
+            Ok(worst.expect("two senses"))
+        })
+        .collect()
 }

@@ -631,13 +631,16 @@ where
 }
 
 /// A scored placement with the trajectory's force capacity along it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EvaluatedPlacement {
     /// The placement and its `m_min`.
     pub scored: ScoredPlacement,
     /// The smallest, over the trajectory's samples, of the largest force along the tangent
     /// that the robot can apply before a joint reaches its torque limit (N).
     pub force_capacity_n: f64,
+    /// With [`PathScoring::force_n`]: the smallest torque margin along the trajectory, its
+    /// weight and the force included ([`crate::workspace::path_torques`]).
+    pub min_torque_margin: Option<f64>,
 }
 
 /// The whole placement study of one trajectory: the search, then the best and the worst
@@ -653,6 +656,9 @@ pub struct PlacementStudy {
     pub worst: EvaluatedPlacement,
     /// The best placement's samples: position (m), index and configuration (rad).
     pub best_path: Vec<([f64; 3], crate::workspace::PathSample)>,
+    /// With [`PathScoring::force_n`]: the joint torques along the best and the worst
+    /// placement, sample by sample.
+    pub torques: Option<[Vec<crate::workspace::SampleTorques>; 2]>,
 }
 
 /// How a placed trajectory is solved and scored.
@@ -669,6 +675,10 @@ pub struct PathScoring<'a> {
     /// Obstacles every configuration must clear (see
     /// [`crate::workspace::PointSolver::with_obstacles`]).
     pub obstacles: Option<&'a crate::collision::Collisions>,
+    /// The exercise force along the trajectory (N, either sense): a placement at which any
+    /// sample's joint torques — the robot's weight and this force — exceed a limit is
+    /// infeasible (docs/loads.md). `None`: torques are not checked.
+    pub force_n: Option<f64>,
 }
 
 /// Places `traj` in `plane` for `chain`: [`search`] scored by the worst point of a continuous
@@ -689,22 +699,44 @@ pub fn study(
     spec: &PlacementSearch,
 ) -> Result<Option<PlacementStudy>> {
     use crate::workspace::{
-        climb_path, path_force_capacity, path_indices, PointSolver, Redundancy,
+        climb_path, path_force_capacity, path_indices, path_torques, PointSolver, Redundancy,
     };
     let solver = match scoring.obstacles {
         Some(o) => PointSolver::new(chain).with_obstacles(o),
         None => PointSolver::new(chain),
     };
     let (rotation, index) = (&scoring.rotation, &scoring.index);
+    if let Some(f) = scoring.force_n {
+        // Refused before the search: a chain without bodies, a bad force.
+        path_torques(chain, &[], &[], f)?;
+    }
     let path = |pts: &[Vector3]| path_indices(&solver, rotation, index, pts, scoring.redundancy);
-    let score = |pts: &[Vector3], _: &[Vector3]| -> Option<f64> {
+    let torques = |samples: &[crate::workspace::PathSample], tans: &[Vector3]| match scoring.force_n
+    {
+        Some(f) => {
+            let qs: Vec<Vec<f64>> = samples.iter().map(|(_, q)| q.clone()).collect();
+            path_torques(chain, &qs, tans, f).map(Some)
+        }
+        None => Ok(None),
+    };
+    let score = |pts: &[Vector3], tans: &[Vector3]| -> Option<f64> {
         let samples = path(pts).ok()??;
+        if let Some(along) = torques(&samples, tans).ok()? {
+            if along.iter().any(|t| t.margin < 0.0) {
+                return None;
+            }
+        }
         samples.iter().map(|(m, _)| *m).reduce(f64::min)
     };
     let Some(result) = search(traj, plane, spec, score)? else {
         return Ok(None);
     };
-    let evaluate = |sp: &ScoredPlacement, climb: bool| -> Result<(EvaluatedPlacement, Vec<_>)> {
+    type Evaluated = (
+        EvaluatedPlacement,
+        Vec<([f64; 3], crate::workspace::PathSample)>,
+        Option<Vec<crate::workspace::SampleTorques>>,
+    );
+    let evaluate = |sp: &ScoredPlacement, climb: bool| -> Result<Evaluated> {
         let (pts, tans) = sp.placement.apply(traj, plane);
         let mut samples = path(&pts)?.unwrap_or_default();
         if climb && scoring.redundancy == Redundancy::Maximise {
@@ -716,22 +748,27 @@ pub fn study(
             .map(|(m, _)| *m)
             .reduce(f64::min)
             .unwrap_or(sp.m_min);
+        let along = torques(&samples, &tans)?;
         let evaluated = EvaluatedPlacement {
             scored: ScoredPlacement {
                 placement: sp.placement,
                 m_min,
             },
             force_capacity_n: path_force_capacity(chain, &qs, &tans)?,
+            min_torque_margin: along
+                .as_ref()
+                .map(|a| a.iter().map(|t| t.margin).fold(f64::INFINITY, f64::min)),
         };
         let positions = pts.iter().map(|p| [p.x, p.y, p.z]);
-        Ok((evaluated, positions.zip(samples).collect()))
+        Ok((evaluated, positions.zip(samples).collect(), along))
     };
-    let (best, best_path) = evaluate(&result.best, true)?;
-    let (worst, _) = evaluate(&result.worst, false)?;
+    let (best, best_path, best_torques) = evaluate(&result.best, true)?;
+    let (worst, _, worst_torques) = evaluate(&result.worst, false)?;
     Ok(Some(PlacementStudy {
         best,
         worst,
         best_path,
+        torques: best_torques.zip(worst_torques).map(|(b, w)| [b, w]),
         search: result,
     }))
 }
