@@ -34,6 +34,17 @@ fn blocks(kind: &str) -> Vec<(String, String)> {
     out
 }
 
+/// Whether the repository is here: a crate unpacked from its package has neither
+/// docs/cluster.md nor scripts/slurm-local.sh, and its tests then have nothing to run.
+fn repository_here() -> bool {
+    let here =
+        root().join("docs/cluster.md").exists() && root().join("scripts/slurm-local.sh").exists();
+    if !here {
+        eprintln!("skipped: no docs/cluster.md or scripts/ here (a packaged crate)");
+    }
+    here
+}
+
 fn on_path(program: &str) -> bool {
     Command::new("sh")
         .args(["-c", &format!("command -v {program}")])
@@ -125,6 +136,9 @@ impl Drop for Cluster {
 
 #[test]
 fn the_slurm_recipe_runs_as_written_and_its_merge_equals_the_unsharded_run() {
+    if !repository_here() {
+        return;
+    }
     let missing: Vec<&str> = ["sbatch", "slurmctld", "slurmd", "munged"]
         .into_iter()
         .filter(|p| !on_path(p) && !Path::new("/usr/sbin").join(p).exists())
@@ -219,6 +233,9 @@ fn the_slurm_recipe_runs_as_written_and_its_merge_equals_the_unsharded_run() {
 
 #[test]
 fn the_gnu_parallel_recipe_runs_as_written_and_its_merge_equals_the_unsharded_run() {
+    if !repository_here() {
+        return;
+    }
     if !on_path("parallel") {
         eprintln!("skipped: no GNU parallel here (`apt-get install parallel`)");
         return;
