@@ -54,6 +54,11 @@ pub struct RepetitionMetrics {
     pub robot_force_max_n: f64,
     /// Time with the robot force saturated (s).
     pub saturated_s: f64,
+    /// The robot's peak joint torque share `max |τᵢ| / τ_max,i` over the repetition, where
+    /// the log carries the model's torques (a 3-D scene of a robot with link inertials;
+    /// docs/loads.md); above 1 a joint was asked for more than its limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_torque_share: Option<f64>,
 }
 
 /// Metrics of a session.
@@ -118,6 +123,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
         let (mut f_sum, mut f_min, mut f_max) = (0.0, f64::INFINITY, f64::NEG_INFINITY);
         let mut f_abs_sum = 0.0;
         let (mut r_sum, mut r_max, mut sat) = (0.0, 0.0f64, 0.0);
+        let mut peak_share: Option<f64> = None;
         for (k, x) in seg.iter().enumerate() {
             let next_t = seg.get(k + 1).map_or(end_t, |n| n.t);
             let w = (next_t - x.t).max(0.0);
@@ -137,6 +143,9 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
             r_max = r_max.max(fr);
             if x.saturated {
                 sat += w;
+            }
+            if let Some(share) = x.effort_share {
+                peak_share = Some(peak_share.map_or(share, |p| p.max(share)));
             }
         }
         let mean = |v: f64| if w_sum > 0.0 { v / w_sum } else { 0.0 };
@@ -168,6 +177,7 @@ pub fn session_metrics(log: &SessionLog) -> SessionMetrics {
             robot_force_mean_n: mean(r_sum),
             robot_force_max_n: r_max,
             saturated_s: sat,
+            peak_torque_share: peak_share,
         });
     }
     SessionMetrics {
@@ -328,6 +338,7 @@ impl crate::session::SampleSink for MetricsSink {
             f_robot: s.f_robot,
             phase: s.phase,
             repetition: s.repetition,
+            effort_share: None,
             saturated: s.law.saturated,
         });
         Ok(())

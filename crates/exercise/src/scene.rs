@@ -7,7 +7,14 @@
 //! | `/tf` | `foxglove.FrameTransforms` | `world` → `exercise` (the session log's) → `robot_base` → `robot_link_1` … `robot_link_n` → `robot_tool` from the robot's joints; with a patient arm, `world` → `arm_base` → `arm_link_1` … `arm_link_7` → `arm_hand` |
 //! | `/scene` | `foxglove.SceneUpdate` | once: the caller's entities (robot solids, patient, furniture), the exercise line `P_i → P_f` and the stiffness cone; then at every scene step the patient's force (red) and the robot's (blue) as arrows at the handle (0.01 m per N) and the patient's arm |
 //! | `/log` | `foxglove.Log` | each phase change (INFO), and where the robot cannot follow the handle (WARNING) |
-//! | `/robot/joints` | `rehab.JointPositions` | joint names and values (rad), whether the robot reaches the handle, the residual (m) |
+//! | `/robot/joints` | `rehab.JointPositions` | joint names and values (rad), whether the robot reaches the handle, the residual (m); for a robot with link inertials the model's joint torques `efforts_nm` and their largest share of the limits `effort_share` |
+//!
+//! The joint torques (docs/loads.md) are the recursive Newton–Euler algorithm's at the scene
+//! step's joints, with the joints' rates and accelerations by differences between consecutive
+//! scene steps (zero at the first), gravity where the robot stands and the robot's force on
+//! the handle as the tool's force on its environment; `effort_share` is
+//! `max_i |τᵢ| / τ_max,i` (absent without torque limits). Foxglove's Plot panel draws
+//! `/robot/joints.efforts_nm[0]` and the rest.
 //!
 //! The robot's joints come from the recording where it has them (RTDE `actual_q`), otherwise
 //! from inverse kinematics of the handle pose: UR arms in closed form, the branch nearest to
@@ -78,7 +85,9 @@ pub const JOINTS_SCHEMA: Schema = Schema::json(
         r#"{"title":"rehab.JointPositions","description":"The robot's joint positions at one instant","type":"object","properties":{"timestamp":"#,
         r#"{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"required":["sec","nsec"]}"#,
         r#","names":{"type":"array","items":{"type":"string"}},"positions":{"type":"array","items":{"type":"number"},"description":"rad (revolute) or m (prismatic), in the order of names"},"#,
-        r#""source":{"type":"string","enum":["recorded","ik"]},"reached":{"type":"boolean","description":"whether the tool is at the handle pose"},"residual_m":{"type":"number","minimum":0,"description":"distance between the tool and the handle"}},"#,
+        r#""source":{"type":"string","enum":["recorded","ik"]},"reached":{"type":"boolean","description":"whether the tool is at the handle pose"},"residual_m":{"type":"number","minimum":0,"description":"distance between the tool and the handle"},"#,
+        r#""efforts_nm":{"type":"array","items":{"type":"number"},"description":"the model's joint torques (N m; N for prismatic joints), in the order of names: Newton-Euler with gravity, the rates and accelerations between scene steps and the robot's force on the handle; absent for a robot without link inertials"},"#,
+        r#""effort_share":{"type":"number","minimum":0,"description":"max over the joints of |effort| / torque limit; absent without efforts or limits"}},"#,
         r#""required":["timestamp","names","positions","source","reached","residual_m"]}"#
     ),
 );
@@ -240,6 +249,8 @@ pub struct SceneSink<W: Write + Seek> {
     warned: bool,
     /// The `/tf` message, its room kept from one scene step to the next.
     tf: FrameTransforms,
+    /// The joint torques, for a robot with link inertials.
+    efforts: Option<Efforts>,
 }
 
 /// The 3-D channels.
@@ -259,6 +270,68 @@ struct JointPositions<'a> {
     source: &'static str,
     reached: bool,
     residual_m: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    efforts_nm: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    effort_share: Option<f64>,
+}
+
+/// The joint torques along a session: the robot's limits, gravity in its frame, and the
+/// previous scene step's time, joints and rates (for the differences).
+struct Efforts {
+    limits: Option<Vec<f64>>,
+    gravity: Vector3,
+    previous: Option<(f64, Vec<f64>, Vec<f64>)>,
+    tau: Vec<f64>,
+}
+
+impl Efforts {
+    /// For a robot with link inertials, standing as `world_from_robot` places it.
+    fn of(robot: &Chain, world_from_robot: &Pose) -> Option<Self> {
+        robot.inertials()?;
+        Some(Self {
+            limits: robot.torque_limits().ok(),
+            gravity: world_from_robot.rotation.inverse() * kinematics::dynamics::GRAVITY,
+            previous: None,
+            tau: vec![0.0; robot.dof()],
+        })
+    }
+
+    /// The torques at time `t`, joints `q`, the robot pushing the handle with `force`
+    /// (robot frame), and their largest share of the limits.
+    fn at(&mut self, robot: &Chain, t: f64, q: &[f64], force: &Vector3) -> Result<Option<f64>> {
+        let n = q.len();
+        let (qd, qdd) = match &self.previous {
+            Some((t0, q0, qd0)) if t > *t0 => {
+                let dt = t - t0;
+                let qd: Vec<f64> = q.iter().zip(q0).map(|(a, b)| (a - b) / dt).collect();
+                let qdd = qd.iter().zip(qd0).map(|(a, b)| (a - b) / dt).collect();
+                (qd, qdd)
+            }
+            _ => (vec![0.0; n], vec![0.0; n]),
+        };
+        robot
+            .inverse_dynamics_into(
+                q,
+                &qd,
+                &qdd,
+                &self.gravity,
+                &kinematics::dynamics::Wrench::force(*force),
+                &mut self.tau,
+            )
+            .map_err(|e| Error::InvalidConfig {
+                field: "robot joints".into(),
+                reason: e.to_string(),
+            })?;
+        self.previous = Some((t, q.to_vec(), qd));
+        Ok(self.limits.as_ref().map(|l| {
+            self.tau
+                .iter()
+                .zip(l)
+                .map(|(t, l)| t.abs() / l)
+                .fold(0.0, f64::max)
+        }))
+    }
 }
 
 impl<W: Write + Seek> SceneSink<W> {
@@ -308,6 +381,7 @@ impl<W: Write + Seek> SceneSink<W> {
             unreached: 0,
             warned: false,
             tf: FrameTransforms::default(),
+            efforts: Efforts::of(&scene.robot, &scene.world_from_robot),
             scene,
         })
     }
@@ -483,6 +557,10 @@ impl<W: Write + Seek> SceneSink<W> {
         }
         self.inner
             .write_json(self.channels.tf, TOPIC_TF, s.t, &tf)?;
+        let effort_share = match &mut self.efforts {
+            Some(e) => e.at(&self.scene.robot, s.t, &self.q, &s.f_robot)?,
+            None => None,
+        };
         let joints = JointPositions {
             timestamp: ts,
             names: &self.names,
@@ -490,6 +568,8 @@ impl<W: Write + Seek> SceneSink<W> {
             source: if s.joints.is_some() { "recorded" } else { "ik" },
             reached,
             residual_m: residual,
+            efforts_nm: self.efforts.as_ref().map(|e| e.tau.as_slice()),
+            effort_share,
         };
         self.inner
             .write_json(self.channels.joints, TOPIC_JOINTS, s.t, &joints)?;

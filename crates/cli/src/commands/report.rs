@@ -71,10 +71,19 @@ pub(crate) fn print_repetitions(m: &SessionMetrics) {
         println!("no repetition in this log: the guided phase never started");
         return;
     }
-    println!("rep  end        duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s)");
+    let torques = m.repetitions.iter().any(|r| r.peak_torque_share.is_some());
+    println!(
+        "rep  end        duration (s)  error mean/max (mm)  patient F∥ mean/min/max (N)  robot |F| mean/max (N)  saturated (s){}",
+        if torques { "  peak |τ|/τ_max" } else { "" }
+    );
     for r in &m.repetitions {
+        let share = match (torques, r.peak_torque_share) {
+            (false, _) => String::new(),
+            (true, Some(v)) => format!("  {v:>14.3}"),
+            (true, None) => format!("  {:>14}", "-"),
+        };
         println!(
-            "{:>3}  {:<9}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}",
+            "{:>3}  {:<9}  {:>12.2}  {:>8.2} / {:>7.2}  {:>8.2} / {:>6.2} / {:>6.2}    {:>8.2} / {:>6.2}        {:>6.3}{share}",
             r.repetition,
             r.end.as_str(),
             r.duration_s,

@@ -56,7 +56,20 @@ fn a_log_with_json_state_channels_reads_back_like_its_cdr_twin() {
     let cdr = exercise::log::read_session(GOLDEN_LOG, "cdr").unwrap();
     let json = exercise::log::read_session(JSON_STATE_LOG, "json").unwrap();
     assert!(cdr.samples.len() > 100, "{} samples", cdr.samples.len());
-    assert_eq!(cdr.samples, json.samples);
+    // The same samples, but the joint torque shares of the scene steps, which the earlier
+    // version did not log.
+    assert!(cdr.samples.iter().any(|s| s.effort_share.is_some()));
+    assert!(json.samples.iter().all(|s| s.effort_share.is_none()));
+    let without_torques = |samples: &[exercise::log::LoggedSample]| {
+        samples
+            .iter()
+            .map(|s| exercise::log::LoggedSample {
+                effort_share: None,
+                ..*s
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(without_torques(&cdr.samples), json.samples);
     assert_eq!(cdr.config, json.config);
     // The same messages but the `/tf` placements of the exercise frame, which the earlier
     // version did not write.

@@ -479,3 +479,91 @@ fn an_import_without_joints_solves_them_and_its_clock_starts_before_the_file_was
     assert!(joints.iter().all(|m| m.body["source"] == "ik"));
     assert!(joints.iter().all(|m| m.body["reached"] == true));
 }
+
+/// A session's joint torques (docs/loads.md): every `/robot/joints` message's `efforts_nm` is
+/// the Newton–Euler torques recomputed here from the logged joints (rates and accelerations by
+/// differences of the logged times), gravity and the logged robot force; `effort_share` their
+/// largest share of the datasheet limits; `report` gives each repetition's peak of it.
+#[test]
+fn a_session_logs_the_robots_joint_torques() {
+    use kinematics::dynamics::{Wrench, GRAVITY};
+    let tmp = temp_dir();
+    let log = tmp.path().join("s.mcap");
+    ok(&[
+        "simulate",
+        "--reps",
+        "1",
+        "--robot",
+        "ur5e",
+        "--base",
+        "0.2,0.9,-0.1",
+        "--out",
+        log.to_str().unwrap(),
+    ]);
+    let msgs = messages(&log);
+    validate_all(&msgs);
+    let force: BTreeMap<u64, Vector3<f64>> = msgs
+        .iter()
+        .filter(|m| m.topic == "/robot/force")
+        .map(|m| (m.log_time, vec3(&m.body["vector"])))
+        .collect();
+    let joints: Vec<(u64, Vec<f64>, Vec<f64>, f64)> = msgs
+        .iter()
+        .filter(|m| m.topic == "/robot/joints")
+        .map(|m| {
+            let v = |k: &str| -> Vec<f64> {
+                m.body[k]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            };
+            (
+                m.log_time,
+                v("positions"),
+                v("efforts_nm"),
+                m.body["effort_share"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let ur5e = kinematics::preset::load("ur5e").unwrap();
+    let limits = ur5e.torque_limits().unwrap();
+    let rate = |a: &(u64, Vec<f64>, Vec<f64>, f64), b: &(u64, Vec<f64>, Vec<f64>, f64)| {
+        let dt = (b.0 - a.0) as f64 * 1e-9;
+        let qd: Vec<f64> = b.1.iter().zip(&a.1).map(|(x, y)| (x - y) / dt).collect();
+        (qd, dt)
+    };
+    let mut peak = 0.0f64;
+    for k in 2..joints.len() {
+        let (qd_prev, _) = rate(&joints[k - 2], &joints[k - 1]);
+        let (qd, dt) = rate(&joints[k - 1], &joints[k]);
+        let qdd: Vec<f64> = qd.iter().zip(&qd_prev).map(|(a, b)| (a - b) / dt).collect();
+        let (t, q, logged, share) = &joints[k];
+        let w = Wrench::force(force[t]);
+        let tau = ur5e.inverse_dynamics(q, &qd, &qdd, &GRAVITY, &w).unwrap();
+        let scale = tau.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (a, b) in tau.iter().zip(logged) {
+            assert!(
+                (a - b).abs() < 1e-6 * scale,
+                "at {t} ns: {tau:?} vs {logged:?}"
+            );
+        }
+        let want = logged
+            .iter()
+            .zip(&limits)
+            .map(|(t, l)| t.abs() / l)
+            .fold(0.0f64, f64::max);
+        assert!((share - want).abs() < 1e-12);
+        peak = peak.max(*share);
+    }
+    assert!(joints.len() > 50 && peak > 0.0);
+    let report = crate::harness::json(&["report", log.to_str().unwrap(), "--json"]);
+    let reported = report["sessions"][0]["repetitions"][0]["peak_torque_share"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        reported > 0.0 && reported <= peak + 1e-12,
+        "{reported} {peak}"
+    );
+}

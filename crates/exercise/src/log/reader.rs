@@ -23,6 +23,9 @@ pub struct LoggedSample {
     pub repetition: u32,
     /// Saturation active.
     pub saturated: bool,
+    /// The robot's largest joint torque share `max_i |τᵢ| / τ_max,i` at this instant, where the
+    /// log's 3-D scene has it (`/robot/joints`, a robot with link inertials).
+    pub effort_share: Option<f64>,
 }
 
 /// A log read back.
@@ -51,6 +54,12 @@ struct StateMsg<'a> {
     saturated: bool,
 }
 
+/// The part of a `/robot/joints` message the report reads.
+#[derive(Deserialize)]
+struct JointsMsg {
+    effort_share: Option<f64>,
+}
+
 #[derive(Deserialize)]
 struct ConfigMsg {
     config: ExerciseConfig,
@@ -67,6 +76,7 @@ struct Partial {
     f_patient: Option<Vector3>,
     f_robot: Option<Vector3>,
     state: Option<(Phase, u32, bool)>,
+    effort_share: Option<f64>,
 }
 
 /// The longest single MCAP record the reader accepts (64 MiB; a log's records are under
@@ -200,6 +210,15 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                 by_time.entry(log_time).or_default().state = Some(state);
                 seen[3] = true;
             }
+            crate::scene::TOPIC_JOINTS if !*cdr => {
+                let m: JointsMsg = json(data).map_err(at)?;
+                if let Some(share) = m.effort_share {
+                    if !(share.is_finite() && share >= 0.0) {
+                        return Err(at(format!("effort_share {share} is not a share")));
+                    }
+                    by_time.entry(log_time).or_default().effort_share = Some(share);
+                }
+            }
             _ => {}
         }
     }
@@ -233,6 +252,7 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                 phase,
                 repetition,
                 saturated,
+                effort_share: p.effort_share,
             })
         })
         .collect();
