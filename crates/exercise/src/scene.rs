@@ -59,13 +59,11 @@ use viewer::message::{
 };
 use viewer::{schema, ChannelId, FrameId, Schema};
 
-pub use crate::log::TOPIC_TF;
+pub use crate::log::{TOPIC_JOINTS, TOPIC_TF};
 /// Topic of the drawn scene.
 pub const TOPIC_SCENE: &str = "/scene";
 /// Topic of the phase changes and warnings.
 pub const TOPIC_LOG: &str = "/log";
-/// Topic of the robot's joint positions.
-pub const TOPIC_JOINTS: &str = "/robot/joints";
 
 /// Default: the 3-D channels every 10th control step (50 Hz at 500 Hz).
 pub const DEFAULT_SCENE_EVERY: u32 = 10;

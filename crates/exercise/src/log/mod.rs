@@ -121,6 +121,10 @@ pub const SESSION_CHANNELS: [SessionChannel; 6] = [
     },
 ];
 
+/// Topic of the robot's joint positions (and torques), written by [`crate::scene::SceneSink`]
+/// and read back here for the joint torque shares.
+pub const TOPIC_JOINTS: &str = "/robot/joints";
+
 /// Topic of a replayed recording's robot state ([`crate::session::RecordedRobot`]).
 pub const TOPIC_RECORDED_ROBOT: &str = "/robot/state";
 

@@ -210,7 +210,7 @@ pub fn read_session(bytes: &[u8], origin: &str) -> Result<SessionLog> {
                 by_time.entry(log_time).or_default().state = Some(state);
                 seen[3] = true;
             }
-            crate::scene::TOPIC_JOINTS if !*cdr => {
+            super::TOPIC_JOINTS if !*cdr => {
                 let m: JointsMsg = json(data).map_err(at)?;
                 if let Some(share) = m.effort_share {
                     if !(share.is_finite() && share >= 0.0) {
