@@ -19,6 +19,7 @@ pub mod placement;
 pub mod scan;
 pub mod solver;
 pub mod spec;
+mod trajectory;
 
 pub use build::{build_map, build_map_with, plane_indices, MAX_MAP_POINTS, PROPAGATION_ROUNDS};
 pub use geometry::{map_obstacles, MapGeometry};

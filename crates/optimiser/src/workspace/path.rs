@@ -244,11 +244,10 @@ pub fn path_torques(
     if chain.inertials().is_none() {
         return Err(bad(
             "force",
-            format!(
-                "robot '{}' has no link inertials (each link's mass, centre of mass and \
-                 inertia), which joint torques need",
-                chain.name()
-            ),
+            kinematics::Error::MissingInertials {
+                robot: chain.name().into(),
+            }
+            .to_string(),
         ));
     }
     let limits = chain

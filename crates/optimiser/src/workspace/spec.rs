@@ -116,9 +116,10 @@ impl MapIndex {
             return bad(
                 "index",
                 format!(
-                    "torque-capacity: robot '{}' has no link inertials (each link's mass, \
-                     centre of mass and inertia), which joint torques need",
-                    chain.name()
+                    "torque-capacity: {}",
+                    kinematics::Error::MissingInertials {
+                        robot: chain.name().into()
+                    }
                 ),
             );
         }
