@@ -166,11 +166,10 @@ impl LoadSpec {
         if robot.inertials().is_none() {
             return bad(
                 "torque",
-                format!(
-                    "robot '{}' has no link inertials (each link's mass, centre of mass and \
-                     inertia), which joint torques need",
-                    robot.name()
-                ),
+                kinematics::Error::MissingInertials {
+                    robot: robot.name().into(),
+                }
+                .to_string(),
             );
         }
         let datasheet = robot.torque_limits().ok();
