@@ -6,10 +6,9 @@ use crate::plot::{heat_map_svg, MapPicture};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::scenario::Scenario;
-use optimiser::layout::{self, LayoutProblem, Optimum, PlaneResult};
-use optimiser::station::{Objective, Station};
-use serde::Serialize;
-use std::collections::BTreeMap;
+use optimiser::layout::summary::{LayoutSummary, PopulationSummary};
+use optimiser::layout::{self, LayoutProblem, PlaneResult};
+use optimiser::station::Objective;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -42,178 +41,6 @@ pub(crate) struct OptimiseArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-#[derive(Serialize)]
-struct OptimumOut {
-    base: [f64; 3],
-    value: f64,
-    velocity: f64,
-    force: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    evaluations: Option<usize>,
-    /// Closed poses that keep the clearance margin, when collisions are checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    feasible_poses: Option<usize>,
-    /// Closed poses inside the margin (scored 0), when collisions are checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    infeasible_poses: Option<usize>,
-    /// The smallest clearance over the closed poses (m), when collisions are checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min_clearance_m: Option<f64>,
-    /// The nearest pair at the pose of the smallest clearance.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    nearest: Option<[String; 2]>,
-    /// Every closed pose lost to the patient's hand (the handle's length is the fix).
-    #[serde(skip)]
-    blocked_by_the_hand: bool,
-    /// The smallest torque margin over the closed poses, when torques are checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min_torque_margin: Option<f64>,
-    /// The pose and the joint with that margin.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    torque_limited_by: Option<[String; 2]>,
-    /// Closed poses beyond a torque limit (scored 0), when torques are checked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    torque_limited_poses: Option<usize>,
-}
-
-impl OptimumOut {
-    /// The optimum, with its feasibility figures when `station` checks collisions.
-    fn new(o: &Optimum, station: &Station) -> CliResult<Self> {
-        let mut out = Self {
-            base: o.base,
-            value: o.value,
-            velocity: o.scores.velocity,
-            force: o.scores.force,
-            evaluations: o.evaluations,
-            feasible_poses: None,
-            infeasible_poses: None,
-            min_clearance_m: None,
-            nearest: None,
-            blocked_by_the_hand: false,
-            min_torque_margin: None,
-            torque_limited_by: None,
-            torque_limited_poses: None,
-        };
-        if station.collisions().is_none() && station.torques().is_none() {
-            return Ok(out);
-        }
-        let e = station
-            .evaluate(&kinematics::Vector3::from(o.base))
-            .map_err(|e| CliError::failure(e.to_string()))?;
-        if station.torques().is_some() {
-            out.min_torque_margin = e.least_torque_margin().map(|(_, t)| t.margin);
-            out.torque_limited_by = e
-                .least_torque_margin()
-                .map(|(p, t)| [p.label.to_string(), t.limiting_joint.clone()]);
-            out.torque_limited_poses = Some(e.torque_limited_poses());
-        }
-        if station.collisions().is_some() {
-            out.feasible_poses = Some(e.feasible_poses());
-            out.infeasible_poses = Some(e.infeasible_poses());
-            out.min_clearance_m = e.min_clearance();
-            out.nearest = e.nearest().map(|(_, c)| [c.robot.clone(), c.other.clone()]);
-            out.blocked_by_the_hand = e.every_pose_blocked_by_the_hand();
-        }
-        Ok(out)
-    }
-}
-
-#[derive(Serialize)]
-struct PlaneOut {
-    name: String,
-    z: f64,
-    grid: BTreeMap<String, OptimumOut>,
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    refined: BTreeMap<String, OptimumOut>,
-}
-
-#[derive(Serialize)]
-struct Summary<'a> {
-    scenario: &'a Scenario,
-    planes: Vec<PlaneOut>,
-    /// With a `[population]`: every patient at each chosen base, against their own optimum.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    population: Option<PopulationOut>,
-    elapsed_s: f64,
-}
-
-#[derive(Serialize)]
-struct PopulationOut {
-    aggregate: optimiser::layout::population::Aggregate,
-    patients: Vec<PatientOut>,
-}
-
-#[derive(Serialize)]
-struct PatientOut {
-    label: String,
-    /// Where this patient's shoulder is relative to the reference's (m).
-    offset: [f64; 3],
-    /// Per plane and objective: the patient's value at the population's base, their own
-    /// optimum on that plane, and the loss (own − at the base).
-    results: Vec<PatientResult>,
-}
-
-#[derive(Serialize)]
-struct PatientResult {
-    plane: String,
-    objective: String,
-    at_base: f64,
-    own_optimum: f64,
-    loss: f64,
-}
-
-/// Every patient's value at the population's optima, and their own optimum (one layout
-/// optimisation per patient).
-fn population_out(
-    pop: &optimiser::layout::population::Population,
-    problem: &LayoutProblem<'_>,
-    results: &[PlaneResult],
-) -> CliResult<PopulationOut> {
-    let mut patients = Vec::with_capacity(pop.members.len());
-    for m in &pop.members {
-        let own_problem = LayoutProblem {
-            station: &m.station,
-            population: None,
-            planes: problem.planes.clone(),
-            grid: problem.grid,
-            exclusions: problem.exclusions.clone(),
-            objectives: problem.objectives.clone(),
-            refine: problem.refine,
-            clearance_figures: false,
-        };
-        let own = layout::optimise(&own_problem).map_err(|e| CliError::failure(e.to_string()))?;
-        let mut rows = Vec::new();
-        for (p, mine) in results.iter().zip(&own) {
-            for (o, mo) in p.objectives.iter().zip(&mine.objectives) {
-                let best = o.refined.as_ref().unwrap_or(&o.grid);
-                let base = kinematics::Vector3::from(best.base) - m.offset;
-                let s = m
-                    .station
-                    .scores(&base)
-                    .map_err(|e| CliError::failure(e.to_string()))?;
-                let at_base = o.objective.of(s.velocity, s.force);
-                let own_optimum = mo.refined.as_ref().unwrap_or(&mo.grid).value;
-                rows.push(PatientResult {
-                    plane: p.map.plane.name.clone(),
-                    objective: o.name.clone(),
-                    at_base,
-                    own_optimum,
-                    loss: own_optimum - at_base,
-                });
-            }
-        }
-        patients.push(PatientOut {
-            label: m.label.clone(),
-            offset: [m.offset.x, m.offset.y, m.offset.z],
-            results: rows,
-        });
-    }
-    Ok(PopulationOut {
-        aggregate: pop.aggregate,
-        patients,
-    })
 }
 
 /// Runs `optimise`.
@@ -263,20 +90,11 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let results = pool.install(|| layout::optimise_with_progress(&problem, &|| bar.inc(1)))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
-    let planes: Vec<PlaneOut> = results
-        .iter()
-        .map(|p| plane_out(p, station))
-        .collect::<CliResult<_>>()?;
     let population_report = match &population {
-        Some(p) => Some(pool.install(|| population_out(p, &problem, &results))?),
+        Some(p) => Some(pool.install(|| PopulationSummary::new(p, &problem, &results))?),
         None => None,
     };
-    let summary = Summary {
-        scenario: &scenario,
-        planes,
-        population: population_report,
-        elapsed_s: elapsed,
-    };
+    let summary = LayoutSummary::new(&scenario, station, &results, population_report, elapsed)?;
     if let Some(dir) = &args.out {
         write_outputs(dir, &summary, &results, &problem)?;
     }
@@ -294,24 +112,7 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     Ok(())
 }
 
-fn plane_out(p: &PlaneResult, station: &Station) -> CliResult<PlaneOut> {
-    let mut grid = BTreeMap::new();
-    let mut refined = BTreeMap::new();
-    for o in &p.objectives {
-        grid.insert(o.name.clone(), OptimumOut::new(&o.grid, station)?);
-        if let Some(r) = &o.refined {
-            refined.insert(o.name.clone(), OptimumOut::new(r, station)?);
-        }
-    }
-    Ok(PlaneOut {
-        name: p.map.plane.name.clone(),
-        z: p.map.plane.z,
-        grid,
-        refined,
-    })
-}
-
-fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
+fn print_summary(scenario: &Scenario, s: &LayoutSummary<'_>, threads: usize) {
     if s.population.is_some() {
         println!(
             "scenario {}: a population (below), robot {}, patient IK {}, policy {}, convention {}",
@@ -418,7 +219,7 @@ fn print_summary(scenario: &Scenario, s: &Summary<'_>, threads: usize) {
 
 fn write_outputs(
     dir: &std::path::Path,
-    summary: &Summary<'_>,
+    summary: &LayoutSummary<'_>,
     results: &[PlaneResult],
     problem: &LayoutProblem<'_>,
 ) -> CliResult<()> {
@@ -493,7 +294,7 @@ fn file_stem(name: &str) -> String {
 }
 
 /// The torque lines of the table: each optimum's smallest margin, where, and the poses lost.
-fn print_torques(scenario: &Scenario, s: &Summary<'_>) {
+fn print_torques(scenario: &Scenario, s: &LayoutSummary<'_>) {
     use optimiser::layout::scenario::CheckMode;
     if scenario.station.torque == CheckMode::Off {
         println!(

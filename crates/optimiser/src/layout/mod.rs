@@ -13,6 +13,7 @@ pub mod grid;
 pub mod population;
 pub mod scenario;
 pub mod search;
+pub mod summary;
 
 pub use grid::{ExclusionBox, GridSpec, Plane, PlaneMap};
 pub use scenario::Scenario;

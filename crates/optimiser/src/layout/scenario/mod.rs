@@ -4,10 +4,12 @@
 //!
 //! Unknown fields are errors (`deny_unknown_fields`); messages name the file, line and field.
 
+mod overrides;
 mod population;
 mod schema;
 mod validate;
 
+pub use overrides::{OverrideTarget, OVERRIDE_KEYS};
 use schema::unbounded;
 pub use schema::*;
 
