@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 target=$(cargo metadata --no-deps --format-version 1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["target_directory"])')
-cargo package --workspace --no-verify --allow-dirty --exclude workspace-tests >/dev/null
+cargo package --workspace --no-verify --allow-dirty --exclude workspace-tests --exclude rehab-layout-python >/dev/null
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 crates=(kinematics manipulability viewer optimiser exercise rehab-layout)
