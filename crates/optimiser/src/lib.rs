@@ -39,6 +39,7 @@ pub mod layout;
 pub mod loads;
 pub mod numerics;
 pub mod scene;
+pub mod session_station;
 pub mod station;
 pub mod study;
 pub mod workspace;

@@ -5,11 +5,11 @@
 use crate::errors::{field_error, value_error};
 use exercise::log::{read_session as parse_session, LogOptions, McapSink, SessionLog};
 use exercise::report::{mode_summary, session_metrics, SessionMetrics, SessionReport};
-use exercise::scene::{SceneSink, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
+use exercise::scene::{PatientArm, SceneSink, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
 use exercise::subject::SubjectGroup;
 use exercise::{ExerciseConfig, Mode};
 use numpy::ndarray::Array1;
-use numpy::IntoPyArray;
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::io::Write;
@@ -22,12 +22,14 @@ const MAX_LOG_BYTES: u64 = 4 << 30;
 /// "hard"; default the configuration's) for `reps` repetitions (default the configuration's)
 /// and writes its MCAP log at `out`, atomically (an existing regular file is replaced; any
 /// other kind of file is refused). `config` is an exercise configuration file (TOML, the
-/// CLI's `--config`); `robot` (a preset name) draws the 3-D scene of that robot following
-/// the handle, `None` writes the session channels only; `log_every` logs every k-th step;
+/// CLI's `--config`). The 3-D scene (unless `scene` is false): `robot` (a preset, default
+/// ur5e) following the handle or, with `base` (m, patient frame), the robot of `scenario` (a
+/// scenario file, default the thesis scenario; `robot` overrides it) standing at `base`
+/// beside the seated patient, whose arm follows the handle. `log_every` logs every k-th step;
 /// `start_ns` stamps the log (default: now, whole seconds). Returns the session's report
 /// (the dict of `rehab-layout simulate --json`).
 #[pyfunction]
-#[pyo3(signature = (out, mode=None, reps=None, subject="control", seed=1, config=None, robot=Some("ur5e".to_string()), log_every=1, start_ns=None))]
+#[pyo3(signature = (out, mode=None, reps=None, subject="control", seed=1, config=None, robot=None, base=None, scenario=None, scene=true, log_every=1, start_ns=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate<'py>(
     py: Python<'py>,
@@ -38,6 +40,9 @@ pub(crate) fn simulate<'py>(
     seed: u64,
     config: Option<PathBuf>,
     robot: Option<String>,
+    base: Option<PyArrayLike1<'py, f64, AllowTypeChange>>,
+    scenario: Option<PathBuf>,
+    scene: bool,
     log_every: u32,
     start_ns: Option<u64>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -77,19 +82,26 @@ pub(crate) fn simulate<'py>(
     options
         .validate()
         .map_err(|e| field_error("log_every", e))?;
-    let scene = match robot {
+    let base = match base {
+        Some(b) => Some(crate::arrays::vector(&b, "base", Some(3))?),
         None => None,
-        Some(name) => {
-            let chain = kinematics::preset::load(&name).map_err(value_error)?;
-            let entities =
-                viewer::draw::robot_entities(&chain, viewer::message::Time::from_ns(start_ns));
-            let scene = SessionScene::new(chain)
-                .entities(entities)
-                .tool(ToolOrientation::FlangeDown)
-                .every(DEFAULT_SCENE_EVERY);
-            scene.validate().map_err(value_error)?;
-            Some(scene)
-        }
+    };
+    if !scene && (robot.is_some() || base.is_some() || scenario.is_some()) {
+        return Err(field_error(
+            "scene",
+            "robot, base and scenario draw the 3-D scene; scene=False leaves it out",
+        ));
+    }
+    if scenario.is_some() && base.is_none() {
+        return Err(field_error(
+            "scenario",
+            "the station's scenario needs a base",
+        ));
+    }
+    let scene = if scene {
+        Some(session_scene(robot, base, scenario, start_ns)?)
+    } else {
+        None
     };
     let bytes = py.detach(|| {
         write_atomically(&out, |file| {
@@ -116,6 +128,52 @@ pub(crate) fn simulate<'py>(
     let log = parse_session(&bytes, &out.display().to_string()).map_err(value_error)?;
     let report = SessionReport::new(out.display().to_string(), session_metrics(&log));
     crate::dicts::json_dict(py, &report)
+}
+
+/// The 3-D scene of a session: `robot` (default ur5e) alone, or standing at `base` in the
+/// station of `scenario`.
+fn session_scene(
+    robot: Option<String>,
+    base: Option<Vec<f64>>,
+    scenario: Option<PathBuf>,
+    start_ns: u64,
+) -> PyResult<SessionScene> {
+    let scene = match base {
+        None => {
+            let name = robot.as_deref().unwrap_or("ur5e");
+            let chain = kinematics::preset::load(name).map_err(value_error)?;
+            let entities =
+                viewer::draw::robot_entities(&chain, viewer::message::Time::from_ns(start_ns));
+            SessionScene::new(chain).entities(entities)
+        }
+        Some(b) => {
+            let mut scenario = crate::scenario::load(scenario, None)?;
+            if let Some(name) = robot {
+                let change = [("robot".to_string(), Some(toml::Value::String(name)))];
+                scenario = scenario.with_overrides(&change).map_err(value_error)?;
+            }
+            let s = scenario
+                .session_station(&kinematics::Vector3::new(b[0], b[1], b[2]), start_ns)
+                .map_err(value_error)?;
+            let mut scene = SessionScene::new(s.robot)
+                .placed(s.placement)
+                .entities(s.entities)
+                .patient_arm(PatientArm {
+                    chain: s.arm,
+                    seed: s.arm_seed,
+                    drawn_frames: s.arm_drawn_frames,
+                });
+            if let Some(q) = s.robot_start {
+                scene = scene.initial_joints(q);
+            }
+            scene
+        }
+    };
+    let scene = scene
+        .tool(ToolOrientation::FlangeDown)
+        .every(DEFAULT_SCENE_EVERY);
+    scene.validate().map_err(value_error)?;
+    Ok(scene)
 }
 
 /// Now, whole seconds since the Unix epoch, in nanoseconds.

@@ -29,6 +29,21 @@ def test_simulate_writes_the_cli_log_byte_for_byte(cli, tmp_path):
     assert report == ref
 
 
+def test_simulate_in_a_station_writes_the_cli_log_byte_for_byte(cli, repo, tmp_path):
+    scenario = repo / "data" / "scenarios" / "clinic-h170.toml"
+    ours = tmp_path / "python.mcap"
+    theirs = tmp_path / "cli.mcap"
+    rl.simulate(ours, reps=1, seed=7, base=[0.35, 0.45, 0.0], scenario=scenario,
+                start_ns=START_S * 10**9)
+    cli("simulate", "--reps", "1", "--seed", "7", "--base", "0.35,0.45,0", "--scenario",
+        str(scenario), "--start-time", str(START_S), "--out", str(theirs))
+    assert ours.read_bytes() == theirs.read_bytes()
+    counts = topic_counts(ours)
+    # The station's scene: the frame tree with the patient's arm, and the scene's solids.
+    assert counts["/tf"] > 0 and counts["/scene"] > 0
+    assert "/robot/joints" in rl.read_session(ours)
+
+
 def test_read_session_arrays_match_an_independent_reader(tmp_path):
     path = tmp_path / "s.mcap"
     rl.simulate(path, mode="easy", reps=1, seed=3, start_ns=START_S * 10**9)
@@ -72,7 +87,7 @@ def test_report_matches_the_cli(cli, tmp_path):
     paths = []
     for i, mode in enumerate(["easy", "hard"]):
         p = tmp_path / f"{mode}.mcap"
-        rl.simulate(p, mode=mode, reps=1, seed=i, robot=None, start_ns=START_S * 10**9)
+        rl.simulate(p, mode=mode, reps=1, seed=i, scene=False, start_ns=START_S * 10**9)
         paths.append(p)
     got = rl.report(paths)
     ref = cli("report", *map(str, paths))
@@ -91,6 +106,12 @@ def test_simulate_refuses_to_replace_a_folder_and_keeps_a_file_on_bad_input(tmp_
         rl.simulate(keep, mode="extreme")
     with pytest.raises(ValueError, match="repetitions"):
         rl.simulate(keep, reps=0)
+    with pytest.raises(ValueError, match="base: 2 values"):
+        rl.simulate(keep, base=[0.3, 0.4])
+    with pytest.raises(ValueError, match="scene"):
+        rl.simulate(keep, robot="ur5e", scene=False)
+    with pytest.raises(ValueError, match="nope"):
+        rl.simulate(keep, robot="nope")
     assert keep.read_bytes() == b"precious"
     assert sorted(os.listdir(tmp_path)) == ["keep.mcap", "log.mcap"]
 

@@ -5,7 +5,7 @@ use crate::error::{CliError, CliResult};
 use crate::values;
 use clap::Args;
 use exercise::scene::{PatientArm, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
-use kinematics::{Pose, Rotation3, Vector3};
+use kinematics::Vector3;
 use std::path::PathBuf;
 use viewer::message::Time;
 
@@ -93,43 +93,28 @@ impl SessionSceneArgs {
                 ik_policy: None,
             },
         )?;
-        let input = |e: optimiser::Error| CliError::input(e.to_string());
-        let robot = scenario.robot_chain().map_err(input)?;
-        let spec = scenario.collision_spec().map_err(input)?;
-        let base = Vector3::from(*base);
-        let (body, furniture) = crate::commands::scene::station_props(&spec, &base)?;
-        let arm = scenario
-            .arm()
-            .and_then(|a| a.chain())
-            .map_err(|e| CliError::input(format!("patient: {e}")))?;
-        let mut entities = viewer::draw::robot_entities(&robot, Time::from_ns(start_ns));
-        entities.extend(viewer::draw::patient_and_furniture(
-            Time::from_ns(start_ns),
-            &body.fixed,
-            &furniture,
-        ));
-        let seed = optimiser::station::human_ik::Q0_DEG
-            .map(f64::to_radians)
-            .to_vec();
-        let tip = arm.dof() + 1;
-        let robot_seed = scenario
-            .station_options()
-            .robot_seed
-            .unwrap_or_else(|| optimiser::station::redundant::default_seed(&robot));
-        let initial = (robot.dof() == robot_seed.len()).then_some(robot_seed);
-        let mut scene = SessionScene::new(robot)
-            .placed(Pose::from_parts(base.into(), Rotation3::identity()))
-            .entities(entities)
-            .patient_arm(PatientArm {
-                chain: arm,
-                seed,
-                drawn_frames: vec![0, 4, 6, tip],
-            });
-        if let Some(q) = initial {
-            scene = scene.initial_joints(q);
-        }
-        Ok(scene)
+        let s = scenario
+            .session_station(&Vector3::from(*base), start_ns)
+            .map_err(|e| CliError::input(e.to_string()))?;
+        Ok(session_scene(s))
     }
+}
+
+/// The session scene of a station: the robot placed, the solids, the patient's arm and the
+/// robot's first joints.
+fn session_scene(s: optimiser::session_station::SessionStation) -> SessionScene {
+    let mut scene = SessionScene::new(s.robot)
+        .placed(s.placement)
+        .entities(s.entities)
+        .patient_arm(PatientArm {
+            chain: s.arm,
+            seed: s.arm_seed,
+            drawn_frames: s.arm_drawn_frames,
+        });
+    if let Some(q) = s.robot_start {
+        scene = scene.initial_joints(q);
+    }
+    scene
 }
 
 /// When a recording in `path` lasting `duration_s` started: its modification time minus its

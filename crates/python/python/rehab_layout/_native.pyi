@@ -169,15 +169,22 @@ def simulate(
     subject: str = "control",
     seed: int = 1,
     config: Optional[PathLike] = None,
-    robot: Optional[str] = "ur5e",
+    robot: Optional[str] = None,
+    base: Optional[ArrayLike] = None,
+    scenario: Optional[PathLike] = None,
+    scene: bool = True,
     log_every: int = 1,
     start_ns: Optional[int] = None,
 ) -> dict[str, Any]:
     """Simulates one exercise session (Sensors 2023's assist/resist law and a simulated
     subject, "control" or "patient") in ``mode`` ("easy", "medium", "hard") and writes its
-    MCAP log at ``out`` atomically (only over a regular file). ``robot`` draws that preset's
-    3-D scene (``None``: the session channels only). Returns the session's report (the dict
-    of ``rehab-layout simulate --json``)."""
+    MCAP log at ``out`` atomically (only over a regular file). The 3-D scene (unless
+    ``scene=False``): ``robot`` (a preset, default ur5e) following the handle or, with
+    ``base`` (3,) (m, patient frame), the robot of ``scenario`` (a scenario file, default the
+    thesis scenario; ``robot`` overrides it) at ``base`` beside the seated patient, whose arm
+    follows the handle. Returns the session's report (the dict of
+    ``rehab-layout simulate --json``); the same inputs and ``start_ns`` write the CLI's log
+    byte for byte."""
 
 def read_session(path: PathLike) -> dict[str, Any]:
     """A session log's channels as numpy arrays, one dict per topic, each with ``t`` (s):
