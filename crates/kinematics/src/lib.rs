@@ -33,6 +33,7 @@ pub use nalgebra;
 
 mod chain;
 pub mod dh;
+pub mod dh_fit;
 pub mod dynamics;
 mod error;
 pub mod geometry;

@@ -170,6 +170,11 @@ def test_urdf_import_matches_the_cli(cli, repo):
     np.testing.assert_allclose(robot.jacobian(Q), ref["jacobian"], atol=1e-12)
     # The CB3 UR5's URDF carries its inertials: the dynamics work on it.
     assert robot.gravity_torques(Q).shape == (6,)
+    # Its joints match a UR DH table: the closed form solves it like a preset.
+    sol = robot.ik_all(t)
+    assert sol["q"].shape == (8, 6)
+    for q in sol["q"]:
+        np.testing.assert_allclose(robot.fk(q), t, atol=1e-9)
 
 
 @pytest.mark.parametrize(

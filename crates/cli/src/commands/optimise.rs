@@ -101,6 +101,14 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     if args.json {
         return crate::output::print_json(&summary);
     }
+    if let Some(path) = &scenario.robot.urdf {
+        println!(
+            "robot {} from {}: {}",
+            station.robot().name(),
+            path.display(),
+            ik_method(station.robot())
+        );
+    }
     print_summary(
         &scenario,
         &summary,
@@ -110,6 +118,17 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
         println!("wrote {}", dir.display());
     }
     Ok(())
+}
+
+/// How the station solves the robot's inverse kinematics, for a robot read from a URDF.
+fn ik_method(robot: &kinematics::Chain) -> &'static str {
+    match kinematics::ik::ur::UrSolver::new(robot) {
+        Ok(s) if s.recognised_from_joints() => {
+            "closed-form IK (its joints match a UR-family DH table)"
+        }
+        Ok(_) => "closed-form IK",
+        Err(_) => "numerical IK (not a UR-family structure)",
+    }
 }
 
 fn print_summary(scenario: &Scenario, s: &LayoutSummary<'_>, threads: usize) {

@@ -100,3 +100,51 @@ fn optimise_bad_scenario_is_a_clear_error() {
     fails_with(&["optimise", "--robot", "ur9"], "ur9");
     fails_with(&["optimise", "--threads", "0"], "--threads");
 }
+
+/// A UR arm given as a URDF (the embedded UR5e description, no DH table attached) is solved in
+/// closed form, says so, and finds the preset's optima.
+#[test]
+fn a_urdf_ur_uses_the_closed_form_and_says_so() {
+    let tmp = temp_dir();
+    let (xml, root, tip) = kinematics::preset::urdf("ur5e").unwrap();
+    let urdf = tmp.path().join("ur5e.urdf");
+    std::fs::write(&urdf, xml).unwrap();
+    let scenario = |robot: &str| {
+        let path = tmp.path().join(format!("{}.toml", robot.len()));
+        std::fs::write(
+            &path,
+            format!(
+                "name = \"urdf\"\n[robot]\npreset = \"ur5e\"\n{robot}[station]\nik_policy = \"best\"\n"
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let from_urdf = scenario(&format!(
+        "urdf = {:?}\nroot_link = \"{root}\"\ntip_link = \"{tip}\"\n",
+        urdf.to_str().unwrap()
+    ));
+    let preset = scenario("");
+    let text = crate::harness::ok(&["optimise", from_urdf.to_str().unwrap()]);
+    assert!(
+        text.contains("closed-form IK (its joints match a UR-family DH table)"),
+        "{text}"
+    );
+    let a = json(&["optimise", from_urdf.to_str().unwrap(), "--json"]);
+    let b = json(&["optimise", preset.to_str().unwrap(), "--json"]);
+    for (pa, pb) in a["planes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(b["planes"].as_array().unwrap())
+    {
+        for k in ["velocity", "force"] {
+            let (va, vb) = (
+                pa["refined"][k]["value"].as_f64().unwrap(),
+                pb["refined"][k]["value"].as_f64().unwrap(),
+            );
+            // The same closed form on FK equal to 1e-12: the same optima to far below 1e-6.
+            assert!((va - vb).abs() < 1e-6, "{k}: {va} vs {vb}");
+        }
+    }
+}

@@ -147,16 +147,36 @@ pub struct UrSolver {
     alpha_sc: [(f64, f64); 6],
     /// `(sin, cos)` of joint 5's offset (for the wrist label).
     offset5_sc: (f64, f64),
+    /// For a chain recognised from its joints ([`crate::dh_fit`]): the chain's own joint
+    /// offsets, which the solutions' `sincos` are taken with (the table's differ).
+    chain_offsets: Option<[f64; 6]>,
 }
 
 impl UrSolver {
     /// Prepares the solver for `chain`, with its current base and tool.
     ///
+    /// A chain built from a DH table is read from it; any other chain of revolute joints (a
+    /// URDF's) is recognised when a standard DH table fitted to its joint axes reproduces its
+    /// forward kinematics to [`crate::dh_fit::FIT_TOLERANCE`] and has the UR structure, with
+    /// whatever fixed transforms around it ([`UrSolver::recognised_from_joints`]).
+    ///
     /// # Returns
-    /// [`Error::NotApplicable`] when the chain was not built from a DH table of the UR structure.
+    /// [`Error::NotApplicable`] when the chain does not have the UR structure.
     pub fn new(chain: &Chain) -> Result<Self> {
         let na = |why: &str| Error::NotApplicable(format!("{}: {why}", chain.name()));
-        let dh = chain.dh().ok_or_else(|| na("not built from a DH table"))?;
+        let fitted;
+        let (dh, root) = match chain.dh() {
+            Some(dh) => (dh, Pose::identity()),
+            None => {
+                if chain.dof() != 6 {
+                    return Err(na("needs exactly 6 joints"));
+                }
+                fitted = crate::dh_fit::standard_dh(chain).ok_or_else(|| {
+                    na("its joints match no standard DH table (a prismatic joint?)")
+                })?;
+                (&fitted.table, fitted.root)
+            }
+        };
         if dh.convention != DhConvention::Standard {
             return Err(na("needs a standard-DH table"));
         }
@@ -193,14 +213,33 @@ impl UrSolver {
         let sign = |a: f64| if a.sin() > 0.0 { 1.0 } else { -1.0 };
         Ok(Self {
             rows,
-            base_inv: chain.base().inverse(),
+            base_inv: (chain.base() * root).inverse(),
             tip_inv: (dh.flange * chain.tool()).inverse(),
             s1: sign(rows[0].alpha),
             s4: sign(rows[3].alpha),
             s5: sign(rows[4].alpha),
             alpha_sc: rows.map(|r| (r.alpha.sin().round(), r.alpha.cos().round())),
             offset5_sc: rows[4].offset.sin_cos(),
+            chain_offsets: chain
+                .dh()
+                .is_none()
+                .then(|| std::array::from_fn(|i| chain.joints()[i].offset)),
         })
+    }
+
+    /// Whether the chain was recognised from its joints (a URDF) rather than read from the DH
+    /// table it was built from.
+    ///
+    /// # Examples
+    /// ```
+    /// use kinematics::{ik::ur::UrSolver, preset, Chain};
+    /// let ur5e = preset::load("ur5e").unwrap();
+    /// assert!(!UrSolver::new(&ur5e).unwrap().recognised_from_joints());
+    /// let plain = Chain::from_joints("ur5e", ur5e.joints().to_vec(), *ur5e.flange()).unwrap();
+    /// assert!(UrSolver::new(&plain).unwrap().recognised_from_joints());
+    /// ```
+    pub fn recognised_from_joints(&self) -> bool {
+        self.chain_offsets.is_some()
     }
 
     /// Every solution for a target tool pose in the world frame.
@@ -360,6 +399,11 @@ impl UrSolver {
                         break; // elbow straight: both elbow solutions coincide
                     }
                 }
+            }
+        }
+        if let Some(offsets) = &self.chain_offsets {
+            for s in &mut out.solutions {
+                s.sincos = std::array::from_fn(|i| libm::sincos(s.q[i] + offsets[i]));
             }
         }
         if out.solutions.is_empty() {
