@@ -228,6 +228,28 @@ pub struct ModeSummary {
     pub setup_force_n: Option<(f64, f64)>,
 }
 
+/// The per-mode summaries of sessions of any modes: one per mode that has a session with at
+/// least one repetition (each such session counts as one subject), easy, medium, hard.
+///
+/// # Examples
+/// ```
+/// use exercise::report::mode_summaries;
+/// assert!(mode_summaries(&[]).is_empty());
+/// ```
+pub fn mode_summaries(sessions: &[&SessionMetrics]) -> Vec<ModeSummary> {
+    [Mode::Easy, Mode::Medium, Mode::Hard]
+        .into_iter()
+        .filter_map(|mode| {
+            let of: Vec<&SessionMetrics> = sessions
+                .iter()
+                .copied()
+                .filter(|m| m.mode == mode && !m.repetitions.is_empty())
+                .collect();
+            (!of.is_empty()).then(|| mode_summary(mode, &of))
+        })
+        .collect()
+}
+
 /// Summarises sessions of one mode (one per subject).
 pub fn mode_summary(mode: Mode, sessions: &[&SessionMetrics]) -> ModeSummary {
     let per_subject =

@@ -4,7 +4,7 @@
 
 use crate::errors::{field_error, value_error};
 use exercise::log::{read_session as parse_session, LogOptions, McapSink, SessionLog};
-use exercise::report::{mode_summary, session_metrics, SessionMetrics, SessionReport};
+use exercise::report::{mode_summaries, session_metrics, SessionMetrics, SessionReport};
 use exercise::scene::{PatientArm, SceneSink, SessionScene, ToolOrientation, DEFAULT_SCENE_EVERY};
 use exercise::subject::SubjectGroup;
 use exercise::{ExerciseConfig, Mode};
@@ -306,17 +306,8 @@ pub(crate) fn report<'py>(py: Python<'py>, paths: Vec<PathBuf>) -> PyResult<Boun
         .iter()
         .map(|(f, m)| SessionReport::new(f.clone(), m.clone()))
         .collect();
-    let mut modes = Vec::new();
-    for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
-        let of: Vec<&SessionMetrics> = all
-            .iter()
-            .map(|(_, m)| m)
-            .filter(|m| m.mode == mode && !m.repetitions.is_empty())
-            .collect();
-        if !of.is_empty() {
-            modes.push(mode_summary(mode, &of));
-        }
-    }
+    let metrics: Vec<&SessionMetrics> = all.iter().map(|(_, m)| m).collect();
+    let modes = mode_summaries(&metrics);
     let d = PyDict::new(py);
     d.set_item("sessions", crate::dicts::json_dict(py, &sessions)?)?;
     d.set_item("modes", crate::dicts::json_dict(py, &modes)?)?;

@@ -4,8 +4,9 @@
 use crate::error::CliResult;
 use clap::Args;
 use exercise::log::read_session;
-use exercise::report::{mode_summary, session_metrics, ModeSummary, SessionMetrics, SessionReport};
-use exercise::Mode;
+use exercise::report::{
+    mode_summaries, session_metrics, ModeSummary, SessionMetrics, SessionReport,
+};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -47,17 +48,8 @@ pub(crate) fn run(args: &ReportArgs) -> CliResult<()> {
         print_repetitions(m);
     }
     println!("per mode (each file with at least one repetition counts as one subject):");
-    let mut summaries = Vec::new();
-    for mode in [Mode::Easy, Mode::Medium, Mode::Hard] {
-        let of: Vec<&SessionMetrics> = all
-            .iter()
-            .map(|(_, m)| m)
-            .filter(|m| m.mode == mode && !m.repetitions.is_empty())
-            .collect();
-        if !of.is_empty() {
-            summaries.push(mode_summary(mode, &of));
-        }
-    }
+    let sessions: Vec<&SessionMetrics> = all.iter().map(|(_, m)| m).collect();
+    let summaries = mode_summaries(&sessions);
     print_cohort(&summaries);
     Ok(())
 }
