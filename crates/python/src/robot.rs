@@ -14,8 +14,8 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
-/// The most configurations `fk_many` takes in one call (64 × 10⁶ poses, 8 GiB of output).
-const MAX_BATCH: usize = 64_000_000;
+/// The most configurations `fk_many` takes in one call: 16 × 10⁶ poses, 2 GiB of output.
+const MAX_BATCH: usize = 16_000_000;
 
 /// A robot arm: a serial chain from its base to its tool, SI units and radians.
 #[pyclass(module = "rehab_layout", frozen)]
@@ -102,7 +102,7 @@ impl Robot {
     }
 
     /// The tool poses of N configurations (rows of `Q`, shape (N, n)), shape (N, 4, 4);
-    /// computed in parallel with the GIL released.
+    /// computed in parallel with the GIL released; at most [`MAX_BATCH`] rows.
     fn fk_many<'py>(
         &self,
         py: Python<'py>,

@@ -50,7 +50,7 @@ class Robot:
         """The tool pose at ``q`` (n,) in the world frame: a (4, 4) homogeneous matrix."""
     def fk_many(self, Q: ArrayLike) -> FloatArray:
         """The tool poses of the rows of ``Q`` (N, n): shape (N, 4, 4), computed in parallel
-        with the GIL released."""
+        with the GIL released; at most 16 million rows per call (2 GiB of poses)."""
     def jacobian(self, q: ArrayLike) -> FloatArray:
         """The world-frame geometric Jacobian at ``q``, shape (6, n): the linear velocity
         rows first, then the angular ones."""
