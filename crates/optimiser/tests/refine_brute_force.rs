@@ -6,13 +6,15 @@
 //!
 //! Not met yet, so these tests are ignored in the default run (`cargo test --release -p
 //! optimiser --test refine_brute_force -- --ignored --nocapture` prints every figure). What
-//! they measured on 2026-12-22: the single Nelder–Mead stops against the exclusion rectangle's
-//! edge (x = 0.4 m on plane I and II of the thesis scenario with `best`: refined 0.8907 against
-//! the lattice's 0.9115 for plane I force, the simplex cannot slide along the wall) and
-//! against the clinic's collision and torque cliffs (plane I velocity 0.7466 against 0.7577);
+//! they measured on 2026-12-22: the single Nelder–Mead stops short in the thesis scenario with
+//! `best` (plane I force refined 0.8907 against the lattice's 0.9115; velocity 0.8772 against
+//! 0.8956, the simplex stopped against the exclusion rectangle's edge x = 0.4 m) and against the
+//! clinic's collision and torque cliffs (plane I velocity 0.7466 against 0.7577);
 //! the population case passes once Nelder–Mead is restarted from its own optimum, the others
-//! do not. A constraint-aware refinement (sliding along a boundary instead of an infinite
-//! cost beyond it) is the fix to build.
+//! do not. Scoring a base beyond an exclusion edge at the edge (plus its depth) lets the simplex
+//! slide along it and lifts plane I velocity to 0.8905, but plane I force stays on a local
+//! optimum (y = −0.006 m, the lattice's best at y = −0.10 m): with `best` the index is
+//! piecewise, one piece per branch choice, so the fix to build is a multi-start refinement.
 
 use kinematics::Vector3;
 use optimiser::layout::{self, grid, Scenario};
