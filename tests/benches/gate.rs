@@ -191,6 +191,24 @@ fn ur_ik_all_branches((solver, target): (&UrSolver, Pose)) -> kinematics::ik::ur
     black_box(solver.solve(black_box(&target)))
 }
 
+/// The UR5e read from its URDF (the embedded description, no DH table attached): the closed
+/// form on the table `kinematics::dh_fit` fitted to it (the fit is the setup's).
+fn ur_urdf_problem() -> (&'static UrSolver, Pose) {
+    let (xml, root, tip) = preset::urdf("ur5e").expect("an embedded UR5e URDF");
+    let chain = leak(kinematics::urdf::parse(xml, "ur5e.urdf", root, tip).unwrap());
+    let target = chain.fk(&Q_UR).unwrap();
+    let solver = leak(UrSolver::new(chain).unwrap());
+    assert!(solver.recognised_from_joints());
+    drop(black_box(solver.solve(&target)));
+    (solver, target)
+}
+
+#[library_benchmark(config = limit("ur_ik_all_branches_urdf"))]
+#[bench::q(setup = ur_urdf_problem)]
+fn ur_ik_all_branches_urdf((solver, target): (&UrSolver, Pose)) -> kinematics::ik::ur::UrIkResult {
+    black_box(solver.solve(black_box(&target)))
+}
+
 /// The thesis station (patient IK solved in setup), one policy, and a one-thread rayon pool
 /// made of the calling thread: the evaluation's parallel loops then run where callgrind counts
 /// (it counts the benchmark function's own thread).
@@ -313,7 +331,8 @@ fn session_one_repetition_logged((cfg, subject): (ExerciseConfig, SubjectParams)
 
 library_benchmark_group!(
     name = kinematics_group;
-    benchmarks = fk_ur5e, fk_panda, jacobian_ur5e, jacobian_panda, ur_ik_all_branches
+    benchmarks = fk_ur5e, fk_panda, jacobian_ur5e, jacobian_panda, ur_ik_all_branches,
+        ur_ik_all_branches_urdf
 );
 
 library_benchmark_group!(

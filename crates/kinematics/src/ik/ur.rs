@@ -147,9 +147,10 @@ pub struct UrSolver {
     alpha_sc: [(f64, f64); 6],
     /// `(sin, cos)` of joint 5's offset (for the wrist label).
     offset5_sc: (f64, f64),
-    /// For a chain recognised from its joints ([`crate::dh_fit`]): the chain's own joint
-    /// offsets, which the solutions' `sincos` are taken with (the table's differ).
-    chain_offsets: Option<[f64; 6]>,
+    /// For a chain recognised from its joints ([`crate::dh_fit`]): `(sin δᵢ, cos δᵢ)` of the
+    /// difference `δᵢ` between the chain's own joint offsets and the table's, which turns the
+    /// solver's `(sin θᵢ, cos θᵢ)` into the chain's angle `θᵢ + δᵢ` by the angle-sum identity.
+    offset_shift_sc: Option<[(f64, f64); 6]>,
 }
 
 impl UrSolver {
@@ -220,10 +221,9 @@ impl UrSolver {
             s5: sign(rows[4].alpha),
             alpha_sc: rows.map(|r| (r.alpha.sin().round(), r.alpha.cos().round())),
             offset5_sc: rows[4].offset.sin_cos(),
-            chain_offsets: chain
-                .dh()
-                .is_none()
-                .then(|| std::array::from_fn(|i| chain.joints()[i].offset)),
+            offset_shift_sc: chain.dh().is_none().then(|| {
+                std::array::from_fn(|i| libm::sincos(chain.joints()[i].offset - rows[i].offset))
+            }),
         })
     }
 
@@ -239,7 +239,7 @@ impl UrSolver {
     /// assert!(UrSolver::new(&plain).unwrap().recognised_from_joints());
     /// ```
     pub fn recognised_from_joints(&self) -> bool {
-        self.chain_offsets.is_some()
+        self.offset_shift_sc.is_some()
     }
 
     /// Every solution for a target tool pose in the world frame.
@@ -401,9 +401,11 @@ impl UrSolver {
                 }
             }
         }
-        if let Some(offsets) = &self.chain_offsets {
+        if let Some(shift) = &self.offset_shift_sc {
             for s in &mut out.solutions {
-                s.sincos = std::array::from_fn(|i| libm::sincos(s.q[i] + offsets[i]));
+                for ((st, ct), (sd, cd)) in s.sincos.iter_mut().zip(shift) {
+                    (*st, *ct) = (*st * cd + *ct * sd, *ct * cd - *st * sd);
+                }
             }
         }
         if out.solutions.is_empty() {
