@@ -106,25 +106,23 @@ fn fit_lines(lines: &[(Vector3, Vector3)]) -> Option<(Pose, Vec<DhRow>, Pose)> {
             (p_prev, p + zk * (p_prev - p).dot(&zk))
         };
         let normal = on_k - on_prev;
-        x[k] = if normal.norm() > GEOMETRY_EPS {
-            normal.normalize()
+        // Collinear with the previous axis: no normal at all; x is the previous one (below).
+        if normal.norm() > GEOMETRY_EPS {
+            x[k] = normal.normalize();
         } else if cross.norm() > GEOMETRY_EPS {
-            cross.normalize()
-        } else {
-            // Collinear with the previous axis: keep its x (fixed below for k = 1).
-            x[k - 1]
-        };
+            x[k] = cross.normalize();
+        }
         origin[k] = on_k;
         foot[k] = on_prev;
     }
     // Frame 0: x₀ = x₁ (zero offset for joint 1), or any normal to z₀ for a one-joint chain.
-    x[0] = if n > 1 && x[1].norm() > 0.5 {
+    x[0] = if n > 1 && x[1] != Vector3::zeros() {
         x[1]
     } else {
         any_normal(&z[0])
     };
     for k in 1..n {
-        if x[k].norm() < 0.5 {
+        if x[k] == Vector3::zeros() {
             x[k] = x[k - 1];
         }
     }

@@ -7,50 +7,25 @@ use numpy::ndarray::{Array1, Array2};
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, ToPyArray};
 use pyo3::prelude::*;
 
-/// A 1-D input as a vector of `len` finite numbers (any length when `None`).
+/// A 1-D input as a vector of `len` finite numbers.
 pub(crate) fn vector(
     x: &PyArrayLike1<'_, f64, AllowTypeChange>,
     field: &str,
-    len: Option<usize>,
+    len: usize,
 ) -> PyResult<Vec<f64>> {
     let v: Vec<f64> = x.as_array().iter().copied().collect();
-    if let Some(n) = len {
-        if v.len() != n {
-            return Err(field_error(
-                field,
-                format!("{} values, expected {n}", v.len()),
-            ));
-        }
+    if v.len() != len {
+        return Err(field_error(
+            field,
+            format!("{} values, expected {len}", v.len()),
+        ));
     }
     finite(field, &v)?;
     Ok(v)
 }
 
-/// A 2-D input as rows, `cols` wide (any width when `None`), every entry finite.
-pub(crate) fn rows(
-    x: &PyArrayLike2<'_, f64, AllowTypeChange>,
-    field: &str,
-    cols: Option<usize>,
-) -> PyResult<Array2<f64>> {
-    let a = x.as_array().to_owned();
-    if let Some(n) = cols {
-        if a.ncols() != n {
-            return Err(field_error(
-                field,
-                format!("shape {:?}, expected (N, {n})", a.shape()),
-            ));
-        }
-    }
-    finite(field, a.as_slice().unwrap_or(&[]))?;
-    if a.as_slice().is_none() && a.iter().any(|v| !v.is_finite()) {
-        return Err(field_error(field, "non-finite entry"));
-    }
-    Ok(a)
-}
-
 /// A 2-D input `cols` wide as its entries row after row, every entry finite: borrowed from
-/// the array when it is C-contiguous `float64`, copied otherwise. `cols == 0` takes
-/// `(N, 0)` arrays (a chain without joints).
+/// the array when it is C-contiguous `float64`, copied otherwise.
 pub(crate) fn flat_rows<'a>(
     x: &'a PyArrayLike2<'_, f64, AllowTypeChange>,
     field: &str,
@@ -69,6 +44,17 @@ pub(crate) fn flat_rows<'a>(
     };
     finite(field, &flat)?;
     Ok(flat)
+}
+
+/// A 2-D input `cols` wide as an (N, cols) array, every entry finite ([`flat_rows`]).
+pub(crate) fn rows(
+    x: &PyArrayLike2<'_, f64, AllowTypeChange>,
+    field: &str,
+    cols: usize,
+) -> PyResult<Array2<f64>> {
+    let n = x.as_array().nrows();
+    let flat = flat_rows(x, field, cols)?.into_owned();
+    Ok(Array2::from_shape_vec((n, cols), flat).expect("N · cols entries"))
 }
 
 /// Refuses NaN and infinities, naming the first.

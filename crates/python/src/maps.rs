@@ -49,7 +49,7 @@ impl MapOptions {
         let rotation = match rotation {
             None => paper_flange_rotation(),
             Some(r) => {
-                let a = rows(&r, "rotation", Some(3))?;
+                let a = rows(&r, "rotation", 3)?;
                 if a.nrows() != 3 {
                     return Err(field_error("rotation", "expected a (3, 3) rotation matrix"));
                 }
@@ -61,7 +61,7 @@ impl MapOptions {
         };
         let direction = match direction {
             Some(d) => {
-                let d = vector(&d, "direction", Some(3))?;
+                let d = vector(&d, "direction", 3)?;
                 Some([d[0], d[1], d[2]])
             }
             None => None,
@@ -132,7 +132,7 @@ pub(crate) fn workspace_map<'py>(
     let chain = chain_of(robot)?;
     let b = match bounds {
         Some(b) => {
-            let v = vector(&b, "bounds", Some(6))?;
+            let v = vector(&b, "bounds", 6)?;
             [v[0], v[1], v[2], v[3], v[4], v[5]]
         }
         None => reach_box(&chain),
@@ -196,11 +196,11 @@ pub(crate) fn place<'py>(
     let chain = chain_of(robot)?;
     let traj = match (arc, waypoints) {
         (Some(a), None) => {
-            let a = vector(&a, "arc", Some(3))?;
+            let a = vector(&a, "arc", 3)?;
             Trajectory::arc(a[0], a[1], a[2], samples).map_err(value_error)?
         }
         (None, Some(w)) => {
-            let w = rows(&w, "waypoints", Some(2))?;
+            let w = rows(&w, "waypoints", 2)?;
             let text: String = w
                 .rows()
                 .into_iter()
@@ -226,7 +226,7 @@ pub(crate) fn place<'py>(
     let spec = options.spec(reach_box(&chain), 0.05);
     let s = match search {
         Some(v) => {
-            let v = vector(&v, "search", Some(6))?;
+            let v = vector(&v, "search", 6)?;
             PlacementSearch::from_values([v[0], v[1], v[2], v[3], v[4], v[5]])
                 .map_err(value_error)?
         }

@@ -1,7 +1,7 @@
 //! `rehab_layout.Robot`: a kinematic chain (preset or URDF) with its forward and inverse
 //! kinematics, manipulability measures and dynamics.
 
-use crate::arrays::{array1, finite, flat_rows, matrix, pose, pose_array, pose_entries, vector};
+use crate::arrays::{array1, flat_rows, matrix, pose, pose_array, pose_entries, vector};
 use crate::errors::{field_error, value_error, NoSolution};
 use kinematics::dynamics::{Wrench, GRAVITY};
 use kinematics::ik::{self, ur::UrSolver, IkOptions};
@@ -25,7 +25,7 @@ pub struct Robot {
 
 impl Robot {
     fn q(&self, q: &PyArrayLike1<'_, f64, AllowTypeChange>, field: &str) -> PyResult<Vec<f64>> {
-        vector(q, field, Some(self.chain.dof()))
+        vector(q, field, self.chain.dof())
     }
 }
 
@@ -110,7 +110,8 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let dof = self.chain.dof();
         let q = flat_rows(&q, "Q", dof)?;
-        let n = q.len() / dof.max(1);
+        // A chain has at least one joint.
+        let n = q.len() / dof;
         if n > MAX_BATCH {
             return Err(field_error(
                 "Q",
@@ -125,10 +126,10 @@ impl Robot {
             const BLOCK: usize = 1024;
             let mut out = vec![0.0; 16 * n];
             out.par_chunks_mut(16 * BLOCK)
-                .zip(input.par_chunks(dof.max(1) * BLOCK))
+                .zip(input.par_chunks(dof * BLOCK))
                 .try_for_each(|(poses, qs)| {
-                    for (slot, qi) in poses.chunks_exact_mut(16).zip(qs.chunks_exact(dof.max(1))) {
-                        slot.copy_from_slice(&pose_entries(&chain.fk(&qi[..dof])?));
+                    for (slot, qi) in poses.chunks_exact_mut(16).zip(qs.chunks_exact(dof)) {
+                        slot.copy_from_slice(&pose_entries(&chain.fk(qi)?));
                     }
                     Ok(())
                 })?;
@@ -275,8 +276,8 @@ impl Robot {
         Ok(d)
     }
 
-    /// The joint torques `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + Jᵀ w` (recursive Newton–Euler),
-    /// `wrench` the force (N) the tool applies to its surroundings, world axes;
+    /// The joint torques `τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + Jᵀ f` (recursive Newton–Euler),
+    /// `force` the force `f` (N) the tool applies to its surroundings, world axes;
     /// `gravity` in m/s² (default 9.81 along −z).
     #[pyo3(signature = (q, qd, qdd, gravity=None, force=None))]
     fn inverse_dynamics<'py>(
@@ -340,8 +341,7 @@ fn vector3(
     match v {
         None => Ok(default),
         Some(v) => {
-            let v = vector(&v, field, Some(3))?;
-            finite(field, &v)?;
+            let v = vector(&v, field, 3)?;
             Ok(Vector3::new(v[0], v[1], v[2]))
         }
     }

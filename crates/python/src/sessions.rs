@@ -83,7 +83,7 @@ pub(crate) fn simulate<'py>(
         .validate()
         .map_err(|e| field_error("log_every", e))?;
     let base = match base {
-        Some(b) => Some(crate::arrays::vector(&b, "base", Some(3))?),
+        Some(b) => Some(crate::arrays::vector(&b, "base", 3)?),
         None => None,
     };
     if !scene && (robot.is_some() || base.is_some() || scenario.is_some()) {

@@ -1,7 +1,7 @@
 //! `rehab_layout.Station` (one station's layout index at any base) and
 //! `rehab_layout.optimise` (the layout search).
 
-use crate::arrays::rows;
+use crate::arrays::flat_rows;
 use crate::errors::value_error;
 use kinematics::Vector3;
 use numpy::ndarray::{Array1, Array2};
@@ -48,7 +48,7 @@ impl Station {
         py: Python<'py>,
         base: PyArrayLike1<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let b = crate::arrays::vector(&base, "base", Some(3))?;
+        let b = crate::arrays::vector(&base, "base", 3)?;
         let base = Vector3::new(b[0], b[1], b[2]);
         let station = &self.station;
         let eval = py.detach(|| station.evaluate(&base)).map_err(value_error)?;
@@ -64,22 +64,20 @@ impl Station {
         py: Python<'py>,
         bases: PyArrayLike2<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let bases = rows(&bases, "bases", Some(3))?;
-        if bases.nrows() > MAX_BASES {
+        let bases = flat_rows(&bases, "bases", 3)?;
+        let n = bases.len() / 3;
+        if n > MAX_BASES {
             return Err(crate::errors::field_error(
                 "bases",
-                format!("{} bases, at most {MAX_BASES} per call", bases.nrows()),
+                format!("{n} bases, at most {MAX_BASES} per call"),
             ));
         }
-        let station = &self.station;
+        let (station, bases): (_, &[f64]) = (&self.station, &bases);
         let cells = py
             .detach(|| {
-                (0..bases.nrows())
-                    .into_par_iter()
-                    .map(|i| {
-                        let r = bases.row(i);
-                        station.cell(&Vector3::new(r[0], r[1], r[2]), false)
-                    })
+                bases
+                    .par_chunks_exact(3)
+                    .map(|b| station.cell(&Vector3::new(b[0], b[1], b[2]), false))
                     .collect::<optimiser::Result<Vec<_>>>()
             })
             .map_err(value_error)?;

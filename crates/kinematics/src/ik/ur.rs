@@ -165,13 +165,13 @@ impl UrSolver {
     /// [`Error::NotApplicable`] when the chain does not have the UR structure.
     pub fn new(chain: &Chain) -> Result<Self> {
         let na = |why: &str| Error::NotApplicable(format!("{}: {why}", chain.name()));
+        if chain.dof() != 6 {
+            return Err(na("needs exactly 6 joints"));
+        }
         let fitted;
         let (dh, root) = match chain.dh() {
             Some(dh) => (dh, Pose::identity()),
             None => {
-                if chain.dof() != 6 {
-                    return Err(na("needs exactly 6 joints"));
-                }
                 fitted = crate::dh_fit::standard_dh(chain).ok_or_else(|| {
                     na("its joints match no standard DH table (a prismatic joint?)")
                 })?;
@@ -185,7 +185,7 @@ impl UrSolver {
             .rows
             .as_slice()
             .try_into()
-            .map_err(|_| na("needs exactly 6 joints"))?;
+            .expect("a table has one row per joint: 6, checked above");
         const TOL: f64 = 1e-9;
         if rows.iter().any(|r| r.kind != JointKind::Revolute) {
             return Err(na("all joints must be revolute"));
