@@ -62,17 +62,8 @@ fn brute_force(
 
 /// Runs the scenario's layout and checks every refined optimum against the lattice.
 fn check(scenario: &Scenario, label: &str) {
-    let population = scenario.population().unwrap();
-    let own;
-    let station = match &population {
-        Some(p) => &p.members[0].station,
-        None => {
-            own = scenario.station().unwrap();
-            &own
-        }
-    };
-    let mut problem = scenario.problem(station);
-    problem.population = population.as_ref();
+    let setup = scenario.layout_setup().unwrap();
+    let problem = scenario.layout_problem(&setup);
     let results = layout::optimise(&problem).unwrap();
     let step = scenario.grid.step;
     let mut misses = Vec::new();

@@ -6,8 +6,7 @@ use crate::errors::value_error;
 use kinematics::Vector3;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1, PyArrayLike2};
-use optimiser::layout::population::Population;
-use optimiser::layout::summary::{LayoutSummary, PopulationSummary};
+use optimiser::layout::summary::LayoutSummary;
 use optimiser::layout::{self, PlaneResult};
 use optimiser::station::report::StationReport;
 use pyo3::prelude::*;
@@ -124,31 +123,12 @@ pub(crate) fn optimise<'py>(
     let scenario = crate::scenario::load(scenario, overrides)?;
     let (summary, results) = py
         .detach(|| -> optimiser::Result<_> {
-            let population: Option<Population> = scenario.population()?;
-            let own;
-            let station = match &population {
-                Some(p) => &p.members[0].station,
-                None => {
-                    own = scenario.station()?;
-                    &own
-                }
-            };
-            let mut problem = scenario.problem(station);
-            problem.population = population.as_ref();
+            let setup = scenario.layout_setup()?;
+            let problem = scenario.layout_problem(&setup);
             let results = layout::optimise(&problem)?;
-            let report = match &population {
-                Some(p) => Some(PopulationSummary::new(p, &problem, &results)?),
-                None => None,
-            };
             let elapsed = start.elapsed().as_secs_f64();
-            let summary = LayoutSummary::new(&scenario, station, &results, report, elapsed)?;
-            Ok((
-                serde_json::to_value(&summary).map_err(|e| optimiser::Error::InvalidInput {
-                    field: "summary".into(),
-                    reason: e.to_string(),
-                })?,
-                results,
-            ))
+            let summary = LayoutSummary::new(&scenario, &problem, &results, elapsed)?;
+            Ok((summary, results))
         })
         .map_err(value_error)?;
     let out = crate::dicts::json_dict(py, &summary)?;

@@ -6,7 +6,7 @@ use crate::plot::{heat_map_svg, MapPicture};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use optimiser::layout::scenario::Scenario;
-use optimiser::layout::summary::{LayoutSummary, PopulationSummary};
+use optimiser::layout::summary::LayoutSummary;
 use optimiser::layout::{self, LayoutProblem, PlaneResult};
 use optimiser::station::Objective;
 use std::io::IsTerminal;
@@ -60,17 +60,8 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
             "--height: the scenario has a [population]; its patients are the heights",
         ));
     }
-    let population = scenario.population()?;
-    let own_station;
-    let station = match &population {
-        Some(p) => &p.members[0].station,
-        None => {
-            own_station = scenario.station()?;
-            &own_station
-        }
-    };
-    let mut problem = scenario.problem(station);
-    problem.population = population.as_ref();
+    let setup = scenario.layout_setup()?;
+    let mut problem = scenario.layout_problem(&setup);
     // The plane CSVs carry every cell's smallest clearance: measured only when written.
     problem.clearance_figures = args.out.is_some();
     let pool = crate::threads::pool(args.threads)?;
@@ -90,11 +81,7 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     let results = pool.install(|| layout::optimise_with_progress(&problem, &|| bar.inc(1)))?;
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
-    let population_report = match &population {
-        Some(p) => Some(pool.install(|| PopulationSummary::new(p, &problem, &results))?),
-        None => None,
-    };
-    let summary = LayoutSummary::new(&scenario, station, &results, population_report, elapsed)?;
+    let summary = pool.install(|| LayoutSummary::new(&scenario, &problem, &results, elapsed))?;
     if let Some(dir) = &args.out {
         write_outputs(dir, &summary, &results, &problem)?;
     }
@@ -104,9 +91,9 @@ pub(crate) fn run(args: &OptimiseArgs) -> CliResult<()> {
     if let Some(path) = &scenario.robot.urdf {
         println!(
             "robot {} from {}: {}",
-            station.robot().name(),
+            problem.station.robot().name(),
             path.display(),
-            ik_method(station.robot())
+            ik_method(problem.station.robot())
         );
     }
     print_summary(

@@ -18,10 +18,10 @@ use std::collections::BTreeMap;
 /// let mut scenario = Scenario::thesis();
 /// scenario.refine.enabled = false;
 /// scenario.grid.step = 0.3;
-/// let station = scenario.station().unwrap();
-/// let problem = scenario.problem(&station);
+/// let setup = scenario.layout_setup().unwrap();
+/// let problem = scenario.layout_problem(&setup);
 /// let results = layout::optimise(&problem).unwrap();
-/// let summary = LayoutSummary::new(&scenario, &station, &results, None, 0.0).unwrap();
+/// let summary = LayoutSummary::new(&scenario, &problem, &results, 0.0).unwrap();
 /// assert_eq!(summary.planes[0].name, "I");
 /// let best = &summary.planes[0].grid["force"];
 /// // The grid optimum is the best cell: no evaluated cell of plane I beats it.
@@ -192,20 +192,25 @@ pub struct PatientResult {
 }
 
 impl<'a> LayoutSummary<'a> {
-    /// The report of `results`, the optimisation of `scenario` with `station` (the population's
-    /// reference patient's when there is a population); `elapsed_s` is the time it took.
+    /// The report of `results`, the optimisation of `problem` built from `scenario`: each plane
+    /// with the checks of the problem's station (the population's reference patient's), and,
+    /// with a population, every patient's figures ([`PopulationSummary::new`], one layout per
+    /// patient in rayon's current pool); `elapsed_s` is the time the optimisation took.
     pub fn new(
         scenario: &'a Scenario,
-        station: &Station,
+        problem: &LayoutProblem<'_>,
         results: &[PlaneResult],
-        population: Option<PopulationSummary>,
         elapsed_s: f64,
     ) -> Result<Self> {
+        let population = match problem.population {
+            Some(p) => Some(PopulationSummary::new(p, problem, results)?),
+            None => None,
+        };
         Ok(Self {
             scenario,
             planes: results
                 .iter()
-                .map(|p| PlaneSummary::new(p, station))
+                .map(|p| PlaneSummary::new(p, problem.station))
                 .collect::<Result<_>>()?,
             population,
             elapsed_s,

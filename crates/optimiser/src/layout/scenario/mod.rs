@@ -7,11 +7,13 @@
 mod overrides;
 mod population;
 mod schema;
+mod setup;
 mod validate;
 
 pub use overrides::{OverrideTarget, OVERRIDE_KEYS};
 use schema::unbounded;
 pub use schema::*;
+pub use setup::LayoutSetup;
 
 use crate::layout::grid::{ExclusionBox, GridSpec, Plane};
 use crate::layout::search::{Bounds, LayoutProblem, NamedObjective, RefineOptions};

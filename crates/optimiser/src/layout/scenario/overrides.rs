@@ -103,13 +103,11 @@ impl Scenario {
         };
         match target {
             OverrideTarget::Patient => {
-                let field = if key == "height" {
+                if key == "height" {
+                    // As `--height`: the height's lengths replace measured ones.
                     self.patient.arm_lengths = None;
-                    "height"
-                } else {
-                    key
-                };
-                self.patient = with_key::<PatientSpec>(&self.patient, field, key, value)?;
+                }
+                self.patient = with_key::<PatientSpec>(&self.patient, key, key, value)?;
             }
             OverrideTarget::Robot => {
                 let field = if key == "robot" {
