@@ -209,6 +209,27 @@ fn ur_ik_all_branches_urdf((solver, target): (&UrSolver, Pose)) -> kinematics::i
     black_box(solver.solve(black_box(&target)))
 }
 
+/// The Panda's closed form at one last-joint value, and the sweep of one target's whole
+/// self-motion with it (scored by the elbow angle, so the count is the sweep's own).
+fn panda_closed_form() -> (&'static kinematics::ik::panda::PandaSolver, Pose) {
+    let chain = robot("panda");
+    let solver = leak(kinematics::ik::panda::PandaSolver::new(chain).unwrap());
+    (solver, chain.fk(&Q_PANDA).unwrap())
+}
+
+#[library_benchmark(config = limit("panda_closed_form_at_q7"))]
+#[bench::q(setup = panda_closed_form)]
+fn panda_closed_form_at_q7((solver, target): (&kinematics::ik::panda::PandaSolver, Pose)) -> usize {
+    black_box(solver.solve(black_box(&target), Q_PANDA[6]).len())
+}
+
+#[library_benchmark(config = limit("panda_self_motion_sweep"))]
+#[bench::q(setup = panda_closed_form)]
+fn panda_self_motion_sweep((solver, target): (&kinematics::ik::panda::PandaSolver, Pose)) -> usize {
+    let swept = optimiser::numerics::self_motion::sweep(solver, black_box(&target), |q| Ok(q[3]));
+    black_box(swept.unwrap().len())
+}
+
 /// The thesis station (patient IK solved in setup), one policy, and a one-thread rayon pool
 /// made of the calling thread: the evaluation's parallel loops then run where callgrind counts
 /// (it counts the benchmark function's own thread).
@@ -332,7 +353,7 @@ fn session_one_repetition_logged((cfg, subject): (ExerciseConfig, SubjectParams)
 library_benchmark_group!(
     name = kinematics_group;
     benchmarks = fk_ur5e, fk_panda, jacobian_ur5e, jacobian_panda, ur_ik_all_branches,
-        ur_ik_all_branches_urdf
+        ur_ik_all_branches_urdf, panda_closed_form_at_q7, panda_self_motion_sweep
 );
 
 library_benchmark_group!(

@@ -60,18 +60,25 @@ fn objective(robot: &Chain, q: &[f64], st: &Station, k: usize) -> f64 {
     Objective::default().of(v, f)
 }
 
-/// `best` against a brute force over the self-motion: 96 starts drawn by a generator of this
-/// test (not the station's Halton starts), each solved with the kinematics crate's IK, the best
-/// converged objective kept. The station's answer — 24 starts, each self-motion curve traced
-/// whole — is at least as good at every pose (to 0.01: the brute force's answers are
-/// unpolished points, the station's are climbed), and better on average. (With 12 starts it
-/// missed a curve at G′ and I′, by 0.005–0.007.)
+/// `best` against two independent searches of the self-motion, at two bases (one in front of
+/// the patient, one at the exclusion edge where the best postures lie at joint limits and
+/// folds of the self-motion):
+/// - a brute force: 96 starts drawn by a generator of this test (not the station's Halton
+///   starts), each solved with the kinematics crate's numerical IK, the best converged
+///   objective climbed along the self-motion ([`optimiser::numerics::self_motion::climb`]);
+/// - curve tracing: every distinct solution from the seed and 24 spread starts, its
+///   self-motion curve traced whole in 0.05 rad steps and the best climbed (what the station
+///   did before it swept the Panda's closed form).
+///
+/// The station's answer (every branch of the closed form over the last joint's range) is at
+/// least as good at every pose, to 1e-3 (the climbed references are polished to ~1e-7 by a
+/// local ascent, the station's to 1e-5 rad in q7; a sharper peak between the sweep's samples
+/// would show here), and better on average.
 #[test]
 fn best_is_not_beaten_by_a_brute_force_over_the_self_motion() {
+    use optimiser::numerics::self_motion;
     let st = panda_station(IkPolicy::Best);
     let robot = st.robot().clone();
-    let base = Vector3::from(BASE);
-    let e = st.evaluate(&base).unwrap();
     let options = optimiser::station::redundant::options();
     let mut state = 12345u64;
     let mut uniform = || {
@@ -80,42 +87,67 @@ fn best_is_not_beaten_by_a_brute_force_over_the_self_motion() {
             .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
-    let (mut sum_best, mut sum_brute) = (0.0, 0.0);
-    for (k, (p, hp)) in e.poses.iter().zip(st.human_poses()).enumerate() {
-        let mut target = hp.robot_target;
-        target.translation.vector -= base;
-        let mut brute: Option<f64> = None;
-        for _ in 0..96 {
-            let start: Vec<f64> = robot
-                .joints()
-                .iter()
-                .map(|j| {
-                    let l = j.limits.unwrap();
-                    l.lower + uniform() * (l.upper - l.lower)
-                })
-                .collect();
-            let s = kinematics::ik::solve(&robot, &target, &start, &options).unwrap();
-            if s.converged {
-                let m = objective(&robot, &s.q, &st, k);
-                brute = Some(brute.map_or(m, |b: f64| b.max(m)));
+    let seed = optimiser::station::redundant::default_seed(&robot);
+    let starts = kinematics::ik::spread_starts(&robot, 24);
+    for base in [BASE, [0.4, 0.1, -0.2737]] {
+        let base = Vector3::from(base);
+        let e = st.evaluate(&base).unwrap();
+        let (mut sum_best, mut sum_brute, mut sum_traced) = (0.0, 0.0, 0.0);
+        for (k, (p, hp)) in e.poses.iter().zip(st.human_poses()).enumerate() {
+            let mut target = hp.robot_target;
+            target.translation.vector -= base;
+            let score = |q: &[f64]| Ok(objective(&robot, q, &st, k));
+            let climbed = |q: &[f64]| {
+                let q = self_motion::climb(&robot, &target, q, score).unwrap();
+                objective(&robot, &q, &st, k)
+            };
+            let mut brute: Option<(f64, Vec<f64>)> = None;
+            for _ in 0..96 {
+                let start: Vec<f64> = robot
+                    .joints()
+                    .iter()
+                    .map(|j| {
+                        let l = j.limits.unwrap();
+                        l.lower + uniform() * (l.upper - l.lower)
+                    })
+                    .collect();
+                let s = kinematics::ik::solve(&robot, &target, &start, &options).unwrap();
+                if s.converged {
+                    let m = objective(&robot, &s.q, &st, k);
+                    if brute.as_ref().is_none_or(|(b, _)| m > *b) {
+                        brute = Some((m, s.q));
+                    }
+                }
             }
+            let Some((_, brute_q)) = brute else {
+                assert!(!p.closed, "{}: closed but no brute-force solution", p.label);
+                continue;
+            };
+            let brute = climbed(&brute_q);
+            let mut traced = f64::NEG_INFINITY;
+            let found =
+                optimiser::station::redundant::solutions(&robot, &target, &seed, &starts).unwrap();
+            for q in &found {
+                let curve = self_motion::trace(&robot, &target, q, score).unwrap();
+                traced = traced.max(climbed(&curve.best.1));
+            }
+            assert!(p.closed, "{}: the brute force reaches it", p.label);
+            let mine = objective(&robot, &p.robot_q, &st, k);
+            assert!((mine - 0.5 * (p.velocity + p.force)).abs() < 1e-9);
+            assert!(
+                mine >= brute - 1e-3 && mine >= traced - 1e-3,
+                "{base:?} {}: {mine} < brute force {brute} or traced {traced}",
+                p.label
+            );
+            sum_best += mine;
+            sum_brute += brute;
+            sum_traced += traced;
         }
-        let Some(brute) = brute else {
-            assert!(!p.closed, "{}: closed but no brute-force solution", p.label);
-            continue;
-        };
-        assert!(p.closed, "{}: the brute force reaches it", p.label);
-        let mine = objective(&robot, &p.robot_q, &st, k);
-        assert!((mine - 0.5 * (p.velocity + p.force)).abs() < 1e-9);
         assert!(
-            mine >= brute - 0.01,
-            "{}: {mine} < brute force {brute}",
-            p.label
+            sum_best >= sum_brute && sum_best >= sum_traced,
+            "{sum_best} vs {sum_brute}, {sum_traced}"
         );
-        sum_best += mine;
-        sum_brute += brute;
     }
-    assert!(sum_best >= sum_brute, "{sum_best} vs {sum_brute}");
 }
 
 /// `best` is at least `seeded` wherever the seeded solve converged (its answer is one of

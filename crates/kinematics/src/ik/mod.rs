@@ -3,9 +3,11 @@
 //! * [`solve`] — bounded numerical IK for any chain: damped least squares with an adaptive
 //!   (Levenberg–Marquardt) damping, joint limits enforced at every step.
 //! * [`ur`] — all closed-form solutions of the Universal Robots family.
+//! * [`panda`] — the closed-form solutions of Panda-like 7-joint arms at a given last joint.
 //! * [`spread_starts`] — deterministic starts over the joint ranges for multi-start searches.
 
 mod numerical;
+pub mod panda;
 mod starts;
 pub mod ur;
 

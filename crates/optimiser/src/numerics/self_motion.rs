@@ -1,6 +1,7 @@
 //! The self-motion of a redundant arm: climbing a score while the tool holds its pose.
 
 use crate::Result;
+use kinematics::ik::panda::{BranchSolution, PandaSolution, PandaSolver};
 use kinematics::ik::{self, IkOptions};
 use kinematics::nalgebra::{DMatrix, DVector};
 use kinematics::{Chain, Matrix6xX, Pose};
@@ -205,6 +206,298 @@ where
         }
     }
     Ok(out)
+}
+
+/// Sampling step of the last joint in [`sweep`] (rad).
+pub const SWEEP_STEP: f64 = 0.2;
+
+/// Every closed-form solution of a Panda-like arm at `target` over the last joint's whole
+/// range, each scored by `score`: the self-motion searched globally (every branch, every
+/// curve), to within the sampling.
+///
+/// # Behavior
+/// 1. The range of the last joint is cut into equal steps of at most [`SWEEP_STEP`]; at each
+///    sample [`PandaSolver::branches`] gives every branch's solution (up to 8).
+/// 2. Where a branch ends between two samples, the self-motion curve folds back in q7 (it goes
+///    on as another branch): the fold's last q7 is found by bisection to [`FOLD_TOLERANCE`]
+///    and sampled.
+/// 3. Every step in which a branch moves more than [`SWEEP_GAP`] in joint space (against the
+///    nearer of its own and its shoulder partner's next solution: the two swap labels at
+///    θ2 = 0) is halved, at most [`SWEEP_MAX_DEPTH`] times.
+/// 4. Each solution inside the joint limits that reaches the target by forward kinematics
+///    ([`PandaSolver::reaches`]) is scored; where a branch crosses a joint limit between
+///    samples, its last configuration inside (regula falsi on the distance to the limit) is
+///    scored too.
+///
+/// [`refine_swept`] then polishes the best between its neighbouring samples.
+///
+/// # Errors
+/// Those of `score`.
+///
+/// # Examples
+/// ```
+/// use kinematics::ik::panda::PandaSolver;
+/// use optimiser::numerics::self_motion::sweep;
+/// let panda = kinematics::preset::load("panda").unwrap();
+/// let solver = PandaSolver::new(&panda).unwrap();
+/// let target = panda.fk(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]).unwrap();
+/// // The largest elbow angle q4 the arm can hold this flange pose with.
+/// let all = sweep(&solver, &target, |q| Ok(q[3])).unwrap();
+/// let (best, _) = all.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+/// assert!(best.q[3] > -2.356);
+/// ```
+pub fn sweep<F>(
+    solver: &PandaSolver,
+    target: &Pose,
+    mut score: F,
+) -> Result<Vec<(PandaSolution, f64)>>
+where
+    F: FnMut(&[f64]) -> Result<f64>,
+{
+    let (lo, hi) = solver.last_joint_range();
+    let steps = ((hi - lo) / SWEEP_STEP).ceil().max(1.0) as usize;
+    let at = |q7: f64| {
+        let mut b = [None; 8];
+        solver.branches(target, q7, &mut b);
+        Sample { q7, branches: b }
+    };
+    let mut regular: Vec<Sample> = (0..=steps)
+        .map(|k| {
+            at(if k == steps {
+                hi
+            } else {
+                lo + (hi - lo) * k as f64 / steps as f64
+            })
+        })
+        .collect();
+    // Where a branch ends between two samples the self-motion curve folds back in q7 (and
+    // goes on as another branch): the fold's last q7, by bisection, is one more sample.
+    let mut folds: Vec<(Sample, Sample)> = Vec::new();
+    for pair in regular.windows(2) {
+        let [a, b] = pair else { continue };
+        let first_fold = folds.len();
+        for k in 0..8 {
+            if a.branches[k].is_some() == b.branches[k].is_some() {
+                continue;
+            }
+            // Branches end in pairs (the two roots of one step meet): one search each.
+            let flips_at =
+                |(x, y): &(Sample, Sample)| x.branches[k].is_some() != y.branches[k].is_some();
+            if folds[first_fold..].iter().any(flips_at) {
+                continue;
+            }
+            let (mut has, mut hasnt) = if a.branches[k].is_some() {
+                (*a, *b)
+            } else {
+                (*b, *a)
+            };
+            while (has.q7 - hasnt.q7).abs() > FOLD_TOLERANCE {
+                let mid = at(0.5 * (has.q7 + hasnt.q7));
+                if mid.branches[k].is_some() {
+                    has = mid;
+                } else {
+                    hasnt = mid;
+                }
+            }
+            folds.push((has, hasnt));
+        }
+    }
+    let folds = folds.into_iter().map(|(has, _)| has);
+    regular.extend(folds);
+    regular.sort_by(|a, b| a.q7.total_cmp(&b.q7));
+    regular.dedup_by(|a, b| a.q7 == b.q7);
+    // Then every gap a branch jumps by more than SWEEP_GAP in joint space is halved (near a
+    // fold or a singularity the other joints move much faster than q7), at most
+    // SWEEP_MAX_DEPTH times.
+    let mut samples = Vec::with_capacity(regular.len() * 2);
+    for pair in regular.windows(2) {
+        let [a, b] = pair else { continue };
+        samples.push(*a);
+        fill_gaps(&at, a, b, SWEEP_MAX_DEPTH, &mut samples);
+    }
+    samples.extend(regular.last().copied());
+    let mut out = Vec::new();
+    let mut previous: [Option<BranchSolution>; 8] = [None; 8];
+    for sample in &samples {
+        for (b, (now, before)) in sample.branches.iter().zip(&previous).enumerate() {
+            let Some(now) = now else { continue };
+            if now.margin >= 0.0 && solver.reaches(&now.solution.q, target) {
+                out.push((now.solution, score(&now.solution.q)?));
+            }
+            // A joint limit crossed between the samples: the branch's last feasible
+            // configuration there, found by bisection on q7.
+            if let Some(before) = before {
+                if (before.margin >= 0.0) != (now.margin >= 0.0) {
+                    let edge = limit_edge(solver, target, b, before, now);
+                    if let Some(edge) = edge.filter(|e| solver.reaches(&e.q, target)) {
+                        out.push((edge, score(&edge.q)?));
+                    }
+                }
+            }
+        }
+        previous = sample.branches;
+    }
+    Ok(out)
+}
+
+/// How closely [`sweep`] locates a fold of the self-motion or a joint limit along the last
+/// joint (rad).
+pub const FOLD_TOLERANCE: f64 = 1e-3;
+
+/// The largest joint-space step (rad, wrapped Euclidean) between consecutive samples of one
+/// branch in [`sweep`] (where [`SWEEP_MAX_DEPTH`] halvings reach it).
+pub const SWEEP_GAP: f64 = 0.2;
+/// Most halvings of one [`SWEEP_STEP`] in [`sweep`].
+pub const SWEEP_MAX_DEPTH: usize = 6;
+
+/// Every branch's solution at one value of the last joint.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    q7: f64,
+    branches: [Option<BranchSolution>; 8],
+}
+
+/// Pushes the samples strictly between `a` and `b` that halve every gap of a branch wider
+/// than [`SWEEP_GAP`], in order of q7.
+fn fill_gaps(
+    at: &impl Fn(f64) -> Sample,
+    a: &Sample,
+    b: &Sample,
+    depth: usize,
+    out: &mut Vec<Sample>,
+) {
+    // Each solution at `a` against the nearest at `b` (the labels of two branches swap where
+    // they meet, at θ2 = 0), a branch that ends between them aside.
+    let gap2 = SWEEP_GAP * SWEEP_GAP;
+    let wide = (0..8).any(|k| {
+        let Some(x) = &a.branches[k] else {
+            return false;
+        };
+        [k, k ^ 4].iter().all(|&j| {
+            b.branches[j]
+                .as_ref()
+                .is_none_or(|y| distance2(&x.solution.q, &y.solution.q) > gap2)
+        }) && b.branches[k].is_some()
+    });
+    if !wide || depth == 0 {
+        return;
+    }
+    let mid = at(0.5 * (a.q7 + b.q7));
+    fill_gaps(at, a, &mid, depth - 1, out);
+    out.push(mid);
+    fill_gaps(at, &mid, b, depth - 1, out);
+}
+
+/// Squared Euclidean joint-space distance.
+fn distance2(a: &[f64; 7], b: &[f64; 7]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+}
+
+/// Where branch `b` crosses a joint limit between two samples (one inside, one outside): the
+/// inside end of a bisection on `q7` to 1e-7 rad, if the branch exists all along.
+fn limit_edge(
+    solver: &PandaSolver,
+    target: &Pose,
+    b: usize,
+    first: &BranchSolution,
+    second: &BranchSolution,
+) -> Option<PandaSolution> {
+    // Regula falsi with the Illinois modification on the (continuous) margin along q7.
+    let (mut inside, mut outside) = if first.margin >= 0.0 {
+        (*first, *second)
+    } else {
+        (*second, *first)
+    };
+    let (mut m_in, mut m_out) = (inside.margin, outside.margin);
+    let mut side = 0i8;
+    let mut at: [Option<BranchSolution>; 8] = [None; 8];
+    for _ in 0..EDGE_ITERATIONS {
+        let (x_in, x_out) = (inside.solution.q[6], outside.solution.q[6]);
+        if (x_in - x_out).abs() <= EDGE_TOLERANCE || m_in <= EDGE_MARGIN {
+            break;
+        }
+        let x = x_in + (x_out - x_in) * m_in / (m_in - m_out);
+        solver.branches(target, x, &mut at);
+        let here = at[b]?;
+        if here.margin >= 0.0 {
+            inside = here;
+            m_in = here.margin;
+            if side == 1 {
+                m_out *= 0.5;
+            }
+            side = 1;
+        } else {
+            outside = here;
+            m_out = here.margin;
+            if side == -1 {
+                m_in *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    Some(inside.solution)
+}
+
+/// Most steps of the search for a joint limit along the last joint in [`sweep`].
+const EDGE_ITERATIONS: usize = 40;
+/// How closely [`sweep`] locates a joint limit along the last joint (rad).
+const EDGE_TOLERANCE: f64 = 1e-6;
+/// A configuration this close to a joint limit (rad) is on it, for [`sweep`].
+const EDGE_MARGIN: f64 = 1e-9;
+
+/// Polishes a swept solution: the last joint searched by golden section within one
+/// [`SWEEP_STEP`] either side of `from` on its branch, to 1e-5 rad; never returns a lower
+/// score than `from`'s.
+///
+/// # Errors
+/// Those of `score`.
+pub fn refine_swept<F>(
+    solver: &PandaSolver,
+    target: &Pose,
+    from: (PandaSolution, f64),
+    mut score: F,
+) -> Result<(PandaSolution, f64)>
+where
+    F: FnMut(&[f64]) -> Result<f64>,
+{
+    let (lo, hi) = solver.last_joint_range();
+    let branch = from.0.branch;
+    let mut best = from;
+    let mut at = Vec::with_capacity(8);
+    let mut eval = |q7: f64, best: &mut (PandaSolution, f64)| -> Result<f64> {
+        at.clear();
+        solver.solve_into(target, q7, &mut at);
+        let Some(s) = at.iter().find(|s| s.branch == branch) else {
+            return Ok(f64::NEG_INFINITY);
+        };
+        let m = score(&s.q)?;
+        if m > best.1 {
+            *best = (*s, m);
+        }
+        Ok(m)
+    };
+    let q7 = from.0.q[6];
+    let (mut a, mut b) = ((q7 - SWEEP_STEP).max(lo), (q7 + SWEEP_STEP).min(hi));
+    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let (mut fc, mut fd) = (eval(c, &mut best)?, eval(d, &mut best)?);
+    while b - a > 1e-5 {
+        if fc >= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = eval(c, &mut best)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = eval(d, &mut best)?;
+        }
+    }
+    Ok(best)
 }
 
 /// The unit null vector of a 6 × 7 Jacobian (its generalised cross product), `None` where the

@@ -45,6 +45,8 @@ pub const CLOSURE_TOLERANCE: f64 = 0.01;
 pub struct Station {
     robot: Chain,
     solver: Option<UrSolver>,
+    /// The closed form of a Panda-like arm (the `best` policy's global self-motion search).
+    panda: Option<kinematics::ik::panda::PandaSolver>,
     /// The seed of the `seeded` and `nearest` policies, one value per robot joint.
     robot_seed: Vec<f64>,
     /// The `best` policy's spread starts, for a robot without a closed form.
@@ -150,6 +152,7 @@ impl Station {
         options: StationOptions,
     ) -> Result<Self> {
         let solver = UrSolver::new(&robot).ok();
+        let panda = kinematics::ik::panda::PandaSolver::new(&robot).ok();
         if options.ik_policy.needs_closed_form() && solver.is_none() {
             return Err(Error::InvalidInput {
                 field: "ik_policy".into(),
@@ -215,6 +218,7 @@ impl Station {
             reach_bound: robot.reach_bound() + robot.base().translation.vector.norm(),
             robot,
             solver,
+            panda,
             robot_seed,
             starts,
             poses,

@@ -26,8 +26,10 @@ pub enum IkPolicy {
     Nearest,
     /// The closed-form branch that maximises the pose's objective index: what the station can
     /// achieve when the robot controller chooses its configuration. For a robot without a
-    /// closed form (a 7-joint arm): the best posture over the arm's whole self-motion, every
-    /// curve found from the seed and [`super::redundant::BEST_STARTS`] spread starts traced
+    /// closed form (a 7-joint arm): the best posture over the arm's whole self-motion — for a
+    /// Panda-like arm every branch of its closed form swept over the last joint
+    /// ([`crate::numerics::self_motion::sweep`]), for other arms every curve found from the
+    /// seed and [`super::redundant::BEST_STARTS`] spread starts traced
     /// ([`crate::numerics::self_motion::trace`]).
     Best,
     /// Like `Best`, among the branches inside the robot's joint limits only (the numerical

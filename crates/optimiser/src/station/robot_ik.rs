@@ -119,8 +119,11 @@ impl Station {
         self.pick(candidates, at)
     }
 
-    /// The `best` policy on an arm without a closed form: the self-motion of the arm searched
-    /// whole. For a 7-joint arm every distinct solution from the seed and the spread starts
+    /// The `best` policy on an arm without a UR closed form: the self-motion of the arm
+    /// searched whole. A Panda-like arm ([`kinematics::ik::panda`]) has every branch of its
+    /// closed form swept over the last joint ([`crate::numerics::self_motion::sweep`]) and the
+    /// best polished ([`crate::numerics::self_motion::refine_swept`]). For another 7-joint arm
+    /// every distinct solution from the seed and the spread starts
     /// ([`redundant::solutions`]) that lies on no curve traced yet has its self-motion curve
     /// traced ([`crate::numerics::self_motion::trace`]), every configuration on it scored; the
     /// best is climbed ([`crate::numerics::self_motion::climb`]) to polish it, then
@@ -139,6 +142,25 @@ impl Station {
             scored.push(candidate);
             Ok(m)
         };
+        if let Some(panda) = &self.panda {
+            // Every branch over the last joint's range, then the best polished between its
+            // neighbouring samples.
+            let swept = self_motion::sweep(panda, target, |q| score_into(q, &mut scored))?;
+            let top = swept
+                .iter()
+                .copied()
+                .reduce(|a, b| if b.1 > a.1 { b } else { a });
+            if let Some(top) = top {
+                let (s, m) = self_motion::refine_swept(panda, target, top, |q| {
+                    let (_, (v, f)) = self.indices_at(hp, q, jac)?;
+                    Ok(objective.of(v, f))
+                })?;
+                if m > top.1 {
+                    score_into(&s.q, &mut scored)?;
+                }
+            }
+            return self.pick(scored.into_iter().map(Ok), at);
+        }
         for q in redundant::solutions(&self.robot, target, &self.robot_seed, &self.starts)? {
             if self.robot.dof() != 7 {
                 score_into(&q, &mut scored)?;

@@ -14,6 +14,8 @@ use kinematics::{Chain, Matrix6xX, Pose, Vector3};
 pub struct PointSolver<'a> {
     pub(super) chain: &'a Chain,
     pub(super) closed_form: Option<UrSolver>,
+    /// The closed form of a Panda-like arm, for `Maximise` (every branch swept).
+    pub(super) panda: Option<kinematics::ik::panda::PandaSolver>,
     /// Spheres `(centre, radius)` outside which the tool cannot be (see [`Chain::reach_spheres`]).
     pub(super) spheres: Vec<(Vector3, f64)>,
     /// Spheres outside which the last joint's origin cannot be ([`Chain::last_joint_spheres`]).
@@ -49,6 +51,7 @@ impl<'a> PointSolver<'a> {
                 kinematics::ik::spread_starts(chain, MAP_STARTS)
             },
             closed_form,
+            panda: kinematics::ik::panda::PandaSolver::new(chain).ok(),
             spheres: chain.reach_spheres(),
             wrist_spheres: chain.last_joint_spheres(),
             options: IkOptions::default().with_tolerances(1e-6, 1e-6),
@@ -128,7 +131,10 @@ impl<'a> PointSolver<'a> {
     /// the IK (1e-6 m and rad, 60 iterations) from the default seed, then from each of the
     /// [`MAP_STARTS`] spread starts in their fixed order; `Seed` takes the first solution,
     /// `Maximise` tries every start and climbs the index over the self-motion
-    /// ([`crate::numerics::self_motion::climb`], obstacles cleared) from the best solution.
+    /// ([`crate::numerics::self_motion::climb`], obstacles cleared) from the best solution —
+    /// except on a Panda-like arm ([`kinematics::ik::panda`]), where `Maximise` sweeps every
+    /// branch of the closed form over the last joint's range: the global best of the point's
+    /// self-motion, to within the sweep's sampling.
     ///
     /// # Errors
     /// Those of the index and of the climb (not expected for a well-formed chain).
@@ -141,6 +147,9 @@ impl<'a> PointSolver<'a> {
     ) -> Result<Option<(f64, Vec<f64>)>> {
         if self.out_of_reach(target) {
             return Ok(None);
+        }
+        if let (Some(panda), Redundancy::Maximise) = (&self.panda, redundancy) {
+            return self.swept(panda, target, index, jac);
         }
         let found: Vec<Vec<f64>> = match &self.closed_form {
             Some(cf) => {
@@ -180,6 +189,34 @@ impl<'a> PointSolver<'a> {
             }
             other => Ok(other),
         }
+    }
+
+    /// `Maximise` on a Panda-like arm: the best of every branch of its closed form over the
+    /// last joint's range ([`crate::numerics::self_motion::sweep`]), obstacles cleared,
+    /// polished ([`crate::numerics::self_motion::refine_swept`]); with its index.
+    fn swept(
+        &self,
+        panda: &kinematics::ik::panda::PandaSolver,
+        target: &Pose,
+        index: &MapIndex,
+        jac: &mut Matrix6xX,
+    ) -> Result<Option<(f64, Vec<f64>)>> {
+        use crate::numerics::self_motion;
+        let mut probe = Matrix6xX::zeros(self.chain.dof());
+        let mut value = |q: &[f64]| {
+            if self.obstacles.is_some() && !self.clear(q) {
+                return Ok(f64::NEG_INFINITY);
+            }
+            index.value(self.chain, q, &mut probe)
+        };
+        let swept = self_motion::sweep(panda, target, &mut value)?;
+        let top = swept
+            .into_iter()
+            .filter(|(_, m)| *m > f64::NEG_INFINITY)
+            .reduce(|a, b| if b.1 > a.1 { b } else { a });
+        let Some(top) = top else { return Ok(None) };
+        let (s, _) = self_motion::refine_swept(panda, target, top, &mut value)?;
+        Ok(Some((index.value(self.chain, &s.q, jac)?, s.q.to_vec())))
     }
 
     /// `q` climbed over the self-motion by `index`, obstacles cleared; with its index.
