@@ -210,7 +210,8 @@ fn ur_ik_all_branches_urdf((solver, target): (&UrSolver, Pose)) -> kinematics::i
 }
 
 /// The Panda's closed form at one last-joint value, and the sweep of one target's whole
-/// self-motion with it (scored by the elbow angle, so the count is the sweep's own).
+/// self-motion with it (scored by the elbow angle, unchecked, so the count is the sweep's
+/// own).
 fn panda_closed_form() -> (&'static kinematics::ik::panda::PandaSolver, Pose) {
     let chain = robot("panda");
     let solver = leak(kinematics::ik::panda::PandaSolver::new(chain).unwrap());
@@ -226,7 +227,7 @@ fn panda_closed_form_at_q7((solver, target): (&kinematics::ik::panda::PandaSolve
 #[library_benchmark(config = limit("panda_self_motion_sweep"))]
 #[bench::q(setup = panda_closed_form)]
 fn panda_self_motion_sweep((solver, target): (&kinematics::ik::panda::PandaSolver, Pose)) -> usize {
-    let swept = optimiser::numerics::self_motion::sweep(solver, black_box(&target), |q| Ok(q[3]));
+    let swept = optimiser::numerics::self_motion::sweep(solver, black_box(&target), |s| Ok(s.q[3]));
     black_box(swept.unwrap().len())
 }
 

@@ -49,6 +49,10 @@ pub struct PandaSolution {
     pub q: [f64; 7],
     /// Which roots were taken ([`PandaBranch`]).
     pub branch: PandaBranch,
+    /// `(sin θᵢ, cos θᵢ)` of each DH angle `θᵢ = qᵢ + offsetᵢ`, as the solver derived them
+    /// (for [`crate::Chain::jacobian_from_sincos_into`]: the Jacobian and the tool pose
+    /// without sines and cosines of their own).
+    pub sincos: [(f64, f64); 7],
 }
 
 /// One branch's solution at a given last-joint value, inside the limits or not.
@@ -207,7 +211,25 @@ impl PandaSolver {
     /// [`PandaSolver::reaches`]), with how far inside the limits it is ([`BranchSolution::margin`]). Where a limit is crossed along the
     /// last joint, the margin changes sign: a search along `q7` finds the boundary.
     pub fn branches(&self, target: &Pose, q7: f64, out: &mut [Option<BranchSolution>; 8]) {
+        self.branches_in(target, q7, 0xff, out);
+    }
+
+    /// Branch `b`'s solution at `q7` alone ([`PandaSolver::branches`], the other roots not
+    /// computed).
+    pub fn branch(&self, target: &Pose, q7: f64, b: PandaBranch) -> Option<BranchSolution> {
+        let mut out = [None; 8];
+        self.branches_in(target, q7, 1 << (b & 7), &mut out);
+        out[usize::from(b & 7)]
+    }
+
+    /// [`PandaSolver::branches`] for the branches whose bit is set in `mask` (the others
+    /// `None`).
+    fn branches_in(&self, target: &Pose, q7: f64, mask: u8, out: &mut [Option<BranchSolution>; 8]) {
         *out = [None; 8];
+        // Whether any branch wanted has these low bits (elbow; elbow and wrist).
+        let wanted = |bits: usize, width: usize| {
+            (0..8).any(|b| mask & (1 << b) != 0 && b & ((1 << width) - 1) == bits)
+        };
         if !(q7 >= self.limits[6].0 - 1e-12 && q7 <= self.limits[6].1 + 1e-12) {
             return;
         }
@@ -216,7 +238,8 @@ impl PandaSolver {
         let t07 = self.base_inv * target * self.tip_inv;
         let theta7 = q7 + rows[6].offset;
         // A7 = (Rx(α6) Rz(θ7), t7): its inverse applied on the right.
-        let r7 = rx[6] * rot_z(libm::sincos(theta7));
+        let sc7 = libm::sincos(theta7);
+        let r7 = rx[6] * rot_z(sc7);
         let r06 = t07.rotation.matrix() * r7.transpose();
         let p6 = t07.translation.vector - r06 * self.translation[6];
         let sw = p6 - self.shoulder;
@@ -239,7 +262,7 @@ impl PandaSolver {
         let (sa5, ca5) = self.alpha_sc[5];
         let (sa1, ca1) = self.alpha_sc[1];
         let (sa2, ca2) = self.alpha_sc[2];
-        let rho6 = v6.x.hypot(v6.y);
+        let rho6 = (v6.x * v6.x + v6.y * v6.y).sqrt();
         if rho6 < 1e-12 {
             return;
         }
@@ -254,6 +277,9 @@ impl PandaSolver {
             if elbow == 1 && acos4 == 0.0 {
                 break;
             }
+            if !wanted(elbow, 1) {
+                continue;
+            }
             let r34 = rx[3] * rot_z(sc4);
             let w3 = r34 * self.wrist_in4 + self.translation[3] - self.shoulder_in3;
             let av = self.rot_x[4].transpose() * (r34.transpose() * w3);
@@ -265,13 +291,8 @@ impl PandaSolver {
             let k6 = k6.clamp(-1.0, 1.0);
             let asin6 = libm::asin(k6);
             let casin6 = sin_of_cos(k6);
-            let rho_a = av.x.hypot(av.y);
             let alpha_a = libm::atan2(av.y, av.x);
-            let alpha_sc = if rho_a > 0.0 {
-                (av.y / rho_a, av.x / rho_a)
-            } else {
-                (0.0, 1.0)
-            };
+            let alpha_sc = unit(av.y, av.x);
             let wrists = [
                 (asin6 - phi6, sub((k6, casin6), phi6_sc)),
                 (
@@ -280,16 +301,15 @@ impl PandaSolver {
                 ),
             ];
             for (wrist, (theta6, sc6)) in wrists.into_iter().enumerate() {
+                if !wanted(elbow + 2 * wrist, 2) {
+                    continue;
+                }
                 let r56 = rx[5] * rot_z(sc6);
                 let cv = r56 * v6;
-                let rho_c = cv.x.hypot(cv.y);
-                let beta_sc = if rho_c > 0.0 {
-                    (cv.y / rho_c, cv.x / rho_c)
-                } else {
-                    (0.0, 1.0)
-                };
+                let beta_sc = unit(cv.y, cv.x);
                 let theta5 = alpha_a - libm::atan2(cv.y, cv.x);
-                let r36 = r34 * rx[4] * rot_z(sub(alpha_sc, beta_sc)) * r56;
+                let sc5 = sub(alpha_sc, beta_sc);
+                let r36 = r34 * rx[4] * rot_z(sc5) * r56;
                 // 3. θ1, θ2, θ3 from R03.
                 let r03 = r03_left * r36.transpose();
                 let c2 = (ca2 * ca1 - r03[(2, 2)]) / (sa2 * sa1);
@@ -300,18 +320,25 @@ impl PandaSolver {
                 let acos2 = libm::acos(c2);
                 let sin2 = sin_of_cos(c2);
                 let phi1 = libm::atan2(r03[(1, 2)], r03[(0, 2)]);
+                let phi1_sc = unit(r03[(1, 2)], r03[(0, 2)]);
                 for (shoulder, (theta2, s2)) in
                     [(acos2, sin2), (-acos2, -sin2)].into_iter().enumerate()
                 {
+                    if mask & (1 << (elbow + 2 * wrist + 4 * shoulder)) == 0 {
+                        continue;
+                    }
                     // The third column of R03 gives θ1, its third row θ3:
                     // e_zᵀ R03 = [g0 c3 + g1 s3, −g0 s3 + g1 c3, ·].
                     let ux = sa2 * s2;
                     let uy = -sa2 * c2 * ca1 - ca2 * sa1;
                     let theta1 = phi1 - libm::atan2(uy, ux);
+                    let sc1 = sub(phi1_sc, unit(uy, ux));
                     let g0 = sa1 * s2;
                     let g1 = sa1 * c2 * ca2 + ca1 * sa2;
                     let (r20, r21) = (r03[(2, 0)], r03[(2, 1)]);
-                    let theta3 = libm::atan2(g1 * r20 - g0 * r21, g0 * r20 + g1 * r21);
+                    let (y3, x3) = (g1 * r20 - g0 * r21, g0 * r20 + g1 * r21);
+                    let theta3 = libm::atan2(y3, x3);
+                    let sincos = [sc1, (s2, c2), unit(y3, x3), sc4, sc5, sc6, sc7];
                     let thetas = [theta1, theta2, theta3, theta4, theta5, theta6, theta7];
                     let (q, margin) = self.nearest_limits(thetas);
                     let branch = elbow + 2 * wrist + 4 * shoulder;
@@ -319,6 +346,7 @@ impl PandaSolver {
                         solution: PandaSolution {
                             q,
                             branch: branch as PandaBranch,
+                            sincos,
                         },
                         margin,
                     });
@@ -385,6 +413,16 @@ fn sub((sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> (f64, f64) {
     (sa * cb - ca * sb, ca * cb + sa * sb)
 }
 
+/// `(sin, cos)` of `atan2(y, x)` (`(0, 1)` at the origin).
+fn unit(y: f64, x: f64) -> (f64, f64) {
+    let r = (x * x + y * y).sqrt();
+    if r > 0.0 {
+        (y / r, x / r)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
 /// `sin(acos c)` (= `cos(asin c)`) for `c` in [−1, 1].
 fn sin_of_cos(c: f64) -> f64 {
     ((1.0 - c) * (1.0 + c)).sqrt()
@@ -422,7 +460,16 @@ mod tests {
             let target = panda.fk(&q).unwrap();
             let found = solver.solve(&target, q[6]);
             counts += found.len();
+            let mut all = [None; 8];
+            solver.branches(&target, q[6], &mut all);
+            for b in 0..8u8 {
+                assert_eq!(solver.branch(&target, q[6], b), all[usize::from(b)]);
+            }
             for s in &found {
+                for (i, (sn, cs)) in s.sincos.iter().enumerate() {
+                    let theta = s.q[i] + panda.joints()[i].offset;
+                    assert!((sn - theta.sin()).abs() < 1e-9 && (cs - theta.cos()).abs() < 1e-9);
+                }
                 let (dp, dr) = crate::ik::pose_error(&target, &panda.fk(&s.q).unwrap());
                 assert!(dp < 1e-8 && dr < 1e-8, "{dp} {dr}");
                 assert!(panda.within_limits(&s.q, 0.0));

@@ -1,7 +1,7 @@
 //! The self-motion of a redundant arm: climbing a score while the tool holds its pose.
 
 use crate::Result;
-use kinematics::ik::panda::{BranchSolution, PandaSolution, PandaSolver};
+use kinematics::ik::panda::{BranchSolution, PandaBranch, PandaSolution, PandaSolver};
 use kinematics::ik::{self, IkOptions};
 use kinematics::nalgebra::{DMatrix, DVector};
 use kinematics::{Chain, Matrix6xX, Pose};
@@ -224,10 +224,14 @@ pub const SWEEP_STEP: f64 = 0.2;
 /// 3. Every step in which a branch moves more than [`SWEEP_GAP`] in joint space (against the
 ///    nearer of its own and its shoulder partner's next solution: the two swap labels at
 ///    θ2 = 0) is halved, at most [`SWEEP_MAX_DEPTH`] times.
-/// 4. Each solution inside the joint limits that reaches the target by forward kinematics
-///    ([`PandaSolver::reaches`]) is scored; where a branch crosses a joint limit between
-///    samples, its last configuration inside (regula falsi on the distance to the limit) is
-///    scored too.
+/// 4. Each solution inside the joint limits is scored; where a branch crosses a joint limit
+///    between samples, its last configuration inside (regula falsi on the distance to the
+///    limit) is scored too.
+///
+/// The solutions are not checked by forward kinematics here: `score` must reject (score
+/// −∞) one whose tool misses `target` — a score that evaluates the Jacobian from the
+/// solution's sines and cosines ([`kinematics::Chain::jacobian_from_sincos_into`]) gets the
+/// tool pose with it; [`PandaSolver::reaches`] otherwise. The list comes back in sweep order.
 ///
 /// [`refine_swept`] then polishes the best between its neighbouring samples.
 ///
@@ -242,7 +246,10 @@ pub const SWEEP_STEP: f64 = 0.2;
 /// let solver = PandaSolver::new(&panda).unwrap();
 /// let target = panda.fk(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]).unwrap();
 /// // The largest elbow angle q4 the arm can hold this flange pose with.
-/// let all = sweep(&solver, &target, |q| Ok(q[3])).unwrap();
+/// let all = sweep(&solver, &target, |s| {
+///     Ok(if solver.reaches(&s.q, &target) { s.q[3] } else { f64::NEG_INFINITY })
+/// })
+/// .unwrap();
 /// let (best, _) = all.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
 /// assert!(best.q[3] > -2.356);
 /// ```
@@ -252,7 +259,7 @@ pub fn sweep<F>(
     mut score: F,
 ) -> Result<Vec<(PandaSolution, f64)>>
 where
-    F: FnMut(&[f64]) -> Result<f64>,
+    F: FnMut(&PandaSolution) -> Result<f64>,
 {
     let (lo, hi) = solver.last_joint_range();
     let steps = ((hi - lo) / SWEEP_STEP).ceil().max(1.0) as usize;
@@ -287,19 +294,19 @@ where
                 continue;
             }
             let (mut has, mut hasnt) = if a.branches[k].is_some() {
-                (*a, *b)
+                (a.q7, b.q7)
             } else {
-                (*b, *a)
+                (b.q7, a.q7)
             };
-            while (has.q7 - hasnt.q7).abs() > FOLD_TOLERANCE {
-                let mid = at(0.5 * (has.q7 + hasnt.q7));
-                if mid.branches[k].is_some() {
+            while (has - hasnt).abs() > FOLD_TOLERANCE {
+                let mid = 0.5 * (has + hasnt);
+                if solver.branch(target, mid, k as PandaBranch).is_some() {
                     has = mid;
                 } else {
                     hasnt = mid;
                 }
             }
-            folds.push((has, hasnt));
+            folds.push((at(has), at(hasnt)));
         }
     }
     let folds = folds.into_iter().map(|(has, _)| has);
@@ -321,16 +328,15 @@ where
     for sample in &samples {
         for (b, (now, before)) in sample.branches.iter().zip(&previous).enumerate() {
             let Some(now) = now else { continue };
-            if now.margin >= 0.0 && solver.reaches(&now.solution.q, target) {
-                out.push((now.solution, score(&now.solution.q)?));
+            if now.margin >= 0.0 {
+                out.push((now.solution, score(&now.solution)?));
             }
             // A joint limit crossed between the samples: the branch's last feasible
             // configuration there, found by bisection on q7.
             if let Some(before) = before {
                 if (before.margin >= 0.0) != (now.margin >= 0.0) {
-                    let edge = limit_edge(solver, target, b, before, now);
-                    if let Some(edge) = edge.filter(|e| solver.reaches(&e.q, target)) {
-                        out.push((edge, score(&edge.q)?));
+                    if let Some(edge) = limit_edge(solver, target, b, before, now) {
+                        out.push((edge, score(&edge)?));
                     }
                 }
             }
@@ -410,15 +416,13 @@ fn limit_edge(
     };
     let (mut m_in, mut m_out) = (inside.margin, outside.margin);
     let mut side = 0i8;
-    let mut at: [Option<BranchSolution>; 8] = [None; 8];
     for _ in 0..EDGE_ITERATIONS {
         let (x_in, x_out) = (inside.solution.q[6], outside.solution.q[6]);
         if (x_in - x_out).abs() <= EDGE_TOLERANCE || m_in <= EDGE_MARGIN {
             break;
         }
         let x = x_in + (x_out - x_in) * m_in / (m_in - m_out);
-        solver.branches(target, x, &mut at);
-        let here = at[b]?;
+        let here = solver.branch(target, x, b as PandaBranch)?;
         if here.margin >= 0.0 {
             inside = here;
             m_in = here.margin;
@@ -446,8 +450,8 @@ const EDGE_TOLERANCE: f64 = 1e-6;
 const EDGE_MARGIN: f64 = 1e-9;
 
 /// Polishes a swept solution: the last joint searched by golden section within one
-/// [`SWEEP_STEP`] either side of `from` on its branch, to 1e-5 rad; never returns a lower
-/// score than `from`'s.
+/// [`SWEEP_STEP`] either side of `from` on its branch (inside the joint limits), to 1e-5 rad;
+/// never returns a lower score than `from`'s. `score` checks the tool as in [`sweep`].
 ///
 /// # Errors
 /// Those of `score`.
@@ -458,19 +462,20 @@ pub fn refine_swept<F>(
     mut score: F,
 ) -> Result<(PandaSolution, f64)>
 where
-    F: FnMut(&[f64]) -> Result<f64>,
+    F: FnMut(&PandaSolution) -> Result<f64>,
 {
     let (lo, hi) = solver.last_joint_range();
     let branch = from.0.branch;
     let mut best = from;
-    let mut at = Vec::with_capacity(8);
     let mut eval = |q7: f64, best: &mut (PandaSolution, f64)| -> Result<f64> {
-        at.clear();
-        solver.solve_into(target, q7, &mut at);
-        let Some(s) = at.iter().find(|s| s.branch == branch) else {
+        let Some(s) = solver
+            .branch(target, q7, branch)
+            .filter(|s| s.margin >= 0.0)
+        else {
             return Ok(f64::NEG_INFINITY);
         };
-        let m = score(&s.q)?;
+        let s = &s.solution;
+        let m = score(s)?;
         if m > best.1 {
             *best = (*s, m);
         }

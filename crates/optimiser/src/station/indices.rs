@@ -32,6 +32,23 @@ impl Station {
         Ok((tool.translation.vector, self.indices_of(hp, jac)))
     }
 
+    /// [`Station::indices_at`] for a solution of the Panda's closed form, with the sines and
+    /// cosines it derived; `None` when the tool misses `target` by more than
+    /// [`kinematics::ik::panda::CHECK_TOLERANCE`] (m, and per rotation entry).
+    pub(super) fn indices_at_solution(
+        &self,
+        hp: &HumanPose,
+        target: &kinematics::Pose,
+        s: &kinematics::ik::panda::PandaSolution,
+        jac: &mut Matrix6xX,
+    ) -> Result<Option<Scored>> {
+        let tool = self.robot.jacobian_from_sincos_into(&s.q, &s.sincos, jac)?;
+        let tol = kinematics::ik::panda::CHECK_TOLERANCE;
+        let misses = (tool.translation.vector - target.translation.vector).amax() > tol
+            || (tool.rotation.matrix() - target.rotation.matrix()).amax() > tol;
+        Ok((!misses).then(|| (tool.translation.vector, self.indices_of(hp, jac))))
+    }
+
     /// The tool position and `J_p J_pᵀ` of a closed-form solution, with the sines and cosines
     /// the solver derived (the Jacobian evaluates none of its own).
     pub(super) fn gram_at_branch(

@@ -5,6 +5,7 @@ use super::{redundant, HumanPose, IkPolicy, Objective, Station};
 use crate::numerics::fminunc::{self, FminuncOptions};
 use crate::numerics::toolbox_cost::PoseCost;
 use crate::Result;
+use kinematics::ik::panda::PandaSolution;
 use kinematics::ik::ur::UrSolution;
 use kinematics::ik::ur::{Branch, UrSolver};
 use kinematics::{wrap_angle, Chain, Matrix6xX, Pose};
@@ -144,19 +145,32 @@ impl Station {
         };
         if let Some(panda) = &self.panda {
             // Every branch over the last joint's range, then the best polished between its
-            // neighbouring samples.
-            let swept = self_motion::sweep(panda, target, |q| score_into(q, &mut scored))?;
+            // neighbouring samples. A solution whose tool misses the target (the closed
+            // form's check, from the Jacobian's own walk) scores −∞ and is no candidate.
+            let mut swept_score = |s: &PandaSolution, keep: bool, scored: &mut Vec<_>| {
+                let Some(at) = self.indices_at_solution(hp, target, s, &mut tjac)? else {
+                    return Ok(f64::NEG_INFINITY);
+                };
+                let candidate = Candidate::new(Cow::Owned(s.q.to_vec()), None, at, objective);
+                let m = candidate.score;
+                if keep {
+                    scored.push(candidate);
+                }
+                Ok(m)
+            };
+            let swept = self_motion::sweep(panda, target, |s| swept_score(s, true, &mut scored))?;
             let top = swept
                 .iter()
                 .copied()
+                .filter(|(_, m)| *m > f64::NEG_INFINITY)
                 .reduce(|a, b| if b.1 > a.1 { b } else { a });
             if let Some(top) = top {
-                let (s, m) = self_motion::refine_swept(panda, target, top, |q| {
-                    let (_, (v, f)) = self.indices_at(hp, q, jac)?;
-                    Ok(objective.of(v, f))
+                let mut none = Vec::new();
+                let (s, m) = self_motion::refine_swept(panda, target, top, |s| {
+                    swept_score(s, false, &mut none)
                 })?;
                 if m > top.1 {
-                    score_into(&s.q, &mut scored)?;
+                    swept_score(&s, true, &mut scored)?;
                 }
             }
             return self.pick(scored.into_iter().map(Ok), at);

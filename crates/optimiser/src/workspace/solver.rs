@@ -203,11 +203,11 @@ impl<'a> PointSolver<'a> {
     ) -> Result<Option<(f64, Vec<f64>)>> {
         use crate::numerics::self_motion;
         let mut probe = Matrix6xX::zeros(self.chain.dof());
-        let mut value = |q: &[f64]| {
-            if self.obstacles.is_some() && !self.clear(q) {
+        let mut value = |s: &kinematics::ik::panda::PandaSolution| {
+            if !panda.reaches(&s.q, target) || (self.obstacles.is_some() && !self.clear(&s.q)) {
                 return Ok(f64::NEG_INFINITY);
             }
-            index.value(self.chain, q, &mut probe)
+            index.value(self.chain, &s.q, &mut probe)
         };
         let swept = self_motion::sweep(panda, target, &mut value)?;
         let top = swept
