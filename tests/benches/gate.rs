@@ -227,7 +227,8 @@ fn panda_closed_form_at_q7((solver, target): (&kinematics::ik::panda::PandaSolve
 #[library_benchmark(config = limit("panda_self_motion_sweep"))]
 #[bench::q(setup = panda_closed_form)]
 fn panda_self_motion_sweep((solver, target): (&kinematics::ik::panda::PandaSolver, Pose)) -> usize {
-    let swept = optimiser::numerics::self_motion::sweep(solver, black_box(&target), |s| Ok(s.q[3]));
+    let swept =
+        optimiser::numerics::self_motion::sweep(solver, black_box(&target), None, |s| Ok(s.q[3]));
     black_box(swept.unwrap().len())
 }
 

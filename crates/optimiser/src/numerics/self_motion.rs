@@ -228,6 +228,12 @@ pub const SWEEP_STEP: f64 = 0.2;
 ///    between samples, its last configuration inside (regula falsi on the distance to the
 ///    limit) is scored too.
 ///
+/// With `prune = Some(fraction)` ([`SWEEP_PRUNE`]), steps 3 and 4 skip a stretch of a branch
+/// whose samples all score more than `fraction × |best|` below the best score met so far
+/// (the regular samples and folds are scored first): use it when only the best matters;
+/// `None` when every candidate does (a station with collision or torque checks picks the
+/// best that passes them).
+///
 /// The solutions are not checked by forward kinematics here: `score` must reject (score
 /// −∞) one whose tool misses `target` — a score that evaluates the Jacobian from the
 /// solution's sines and cosines ([`kinematics::Chain::jacobian_from_sincos_into`]) gets the
@@ -246,7 +252,7 @@ pub const SWEEP_STEP: f64 = 0.2;
 /// let solver = PandaSolver::new(&panda).unwrap();
 /// let target = panda.fk(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]).unwrap();
 /// // The largest elbow angle q4 the arm can hold this flange pose with.
-/// let all = sweep(&solver, &target, |s| {
+/// let all = sweep(&solver, &target, None, |s| {
 ///     Ok(if solver.reaches(&s.q, &target) { s.q[3] } else { f64::NEG_INFINITY })
 /// })
 /// .unwrap();
@@ -256,21 +262,25 @@ pub const SWEEP_STEP: f64 = 0.2;
 pub fn sweep<F>(
     solver: &PandaSolver,
     target: &Pose,
-    mut score: F,
+    prune: Option<f64>,
+    score: F,
 ) -> Result<Vec<(PandaSolution, f64)>>
 where
     F: FnMut(&PandaSolution) -> Result<f64>,
 {
     let (lo, hi) = solver.last_joint_range();
     let steps = ((hi - lo) / SWEEP_STEP).ceil().max(1.0) as usize;
-    let at = |q7: f64| {
-        let mut b = [None; 8];
-        solver.branches(target, q7, &mut b);
-        Sample { q7, branches: b }
+    let mut sweep = Sweep {
+        solver,
+        target,
+        score,
+        out: Vec::new(),
+        best: f64::NEG_INFINITY,
+        prune,
     };
     let mut regular: Vec<Sample> = (0..=steps)
         .map(|k| {
-            at(if k == steps {
+            sweep.at(if k == steps {
                 hi
             } else {
                 lo + (hi - lo) * k as f64 / steps as f64
@@ -306,13 +316,15 @@ where
                     hasnt = mid;
                 }
             }
-            folds.push((at(has), at(hasnt)));
+            folds.push((sweep.at(has), sweep.at(hasnt)));
         }
     }
-    let folds = folds.into_iter().map(|(has, _)| has);
-    regular.extend(folds);
+    regular.extend(folds.into_iter().map(|(has, _)| has));
     regular.sort_by(|a, b| a.q7.total_cmp(&b.q7));
     regular.dedup_by(|a, b| a.q7 == b.q7);
+    for sample in &mut regular {
+        sweep.score_sample(sample)?;
+    }
     // Then every gap a branch jumps by more than SWEEP_GAP in joint space is halved (near a
     // fold or a singularity the other joints move much faster than q7), at most
     // SWEEP_MAX_DEPTH times.
@@ -320,31 +332,34 @@ where
     for pair in regular.windows(2) {
         let [a, b] = pair else { continue };
         samples.push(*a);
-        fill_gaps(&at, a, b, SWEEP_MAX_DEPTH, &mut samples);
+        sweep.fill_gaps(a, b, SWEEP_MAX_DEPTH, &mut samples)?;
     }
     samples.extend(regular.last().copied());
-    let mut out = Vec::new();
-    let mut previous: [Option<BranchSolution>; 8] = [None; 8];
-    for sample in &samples {
-        for (b, (now, before)) in sample.branches.iter().zip(&previous).enumerate() {
-            let Some(now) = now else { continue };
-            if now.margin >= 0.0 {
-                out.push((now.solution, score(&now.solution)?));
+    // A joint limit crossed between two samples: the branch's last feasible configuration
+    // there.
+    for pair in samples.windows(2) {
+        let [a, b] = pair else { continue };
+        for k in 0..8 {
+            let (Some(x), Some(y)) = (&a.branches[k], &b.branches[k]) else {
+                continue;
+            };
+            if (x.margin >= 0.0) == (y.margin >= 0.0) || !sweep.worth(a.scores[k].max(b.scores[k]))
+            {
+                continue;
             }
-            // A joint limit crossed between the samples: the branch's last feasible
-            // configuration there, found by bisection on q7.
-            if let Some(before) = before {
-                if (before.margin >= 0.0) != (now.margin >= 0.0) {
-                    if let Some(edge) = limit_edge(solver, target, b, before, now) {
-                        out.push((edge, score(&edge)?));
-                    }
-                }
+            if let Some(edge) = limit_edge(solver, target, k, x, y) {
+                let m = (sweep.score)(&edge)?;
+                sweep.best = sweep.best.max(m);
+                sweep.out.push((edge, m));
             }
         }
-        previous = sample.branches;
     }
-    Ok(out)
+    Ok(sweep.out)
 }
+
+/// The pruning fraction of [`sweep`] where only the best counts: a stretch of a branch whose
+/// samples score more than this fraction of the best below it is not refined.
+pub const SWEEP_PRUNE: f64 = 0.3;
 
 /// How closely [`sweep`] locates a fold of the self-motion or a joint limit along the last
 /// joint (rad).
@@ -356,42 +371,94 @@ pub const SWEEP_GAP: f64 = 0.2;
 /// Most halvings of one [`SWEEP_STEP`] in [`sweep`].
 pub const SWEEP_MAX_DEPTH: usize = 6;
 
-/// Every branch's solution at one value of the last joint.
+/// Every branch's solution at one value of the last joint, and its score once scored
+/// (−∞ where there is none inside the limits).
 #[derive(Debug, Clone, Copy)]
 struct Sample {
     q7: f64,
     branches: [Option<BranchSolution>; 8],
+    scores: [f64; 8],
 }
 
-/// Pushes the samples strictly between `a` and `b` that halve every gap of a branch wider
-/// than [`SWEEP_GAP`], in order of q7.
-fn fill_gaps(
-    at: &impl Fn(f64) -> Sample,
-    a: &Sample,
-    b: &Sample,
-    depth: usize,
-    out: &mut Vec<Sample>,
-) {
-    // Each solution at `a` against the nearest at `b` (the labels of two branches swap where
-    // they meet, at θ2 = 0), a branch that ends between them aside.
-    let gap2 = SWEEP_GAP * SWEEP_GAP;
-    let wide = (0..8).any(|k| {
-        let Some(x) = &a.branches[k] else {
-            return false;
-        };
-        [k, k ^ 4].iter().all(|&j| {
-            b.branches[j]
-                .as_ref()
-                .is_none_or(|y| distance2(&x.solution.q, &y.solution.q) > gap2)
-        }) && b.branches[k].is_some()
-    });
-    if !wide || depth == 0 {
-        return;
+/// One [`sweep`] under way: the solutions scored so far and the best score among them.
+struct Sweep<'a, F> {
+    solver: &'a PandaSolver,
+    target: &'a Pose,
+    score: F,
+    out: Vec<(PandaSolution, f64)>,
+    best: f64,
+    prune: Option<f64>,
+}
+
+impl<F: FnMut(&PandaSolution) -> Result<f64>> Sweep<'_, F> {
+    /// Every branch at `q7`, not scored yet.
+    fn at(&self, q7: f64) -> Sample {
+        let mut branches = [None; 8];
+        self.solver.branches(self.target, q7, &mut branches);
+        Sample {
+            q7,
+            branches,
+            scores: [f64::NEG_INFINITY; 8],
+        }
     }
-    let mid = at(0.5 * (a.q7 + b.q7));
-    fill_gaps(at, a, &mid, depth - 1, out);
-    out.push(mid);
-    fill_gaps(at, &mid, b, depth - 1, out);
+
+    /// Scores every branch of `sample` inside the limits.
+    fn score_sample(&mut self, sample: &mut Sample) -> Result<()> {
+        for (b, s) in sample.branches.iter().enumerate() {
+            let Some(s) = s.filter(|s| s.margin >= 0.0) else {
+                continue;
+            };
+            let m = (self.score)(&s.solution)?;
+            sample.scores[b] = m;
+            self.best = self.best.max(m);
+            self.out.push((s.solution, m));
+        }
+        Ok(())
+    }
+
+    /// Whether a stretch whose samples score up to `m` may still beat the best: always without
+    /// pruning, else when `m` is within the pruning fraction of the best so far.
+    fn worth(&self, m: f64) -> bool {
+        self.prune
+            .is_none_or(|fraction| m >= self.best - fraction * self.best.abs())
+    }
+
+    /// Pushes the samples (scored) strictly between `a` and `b` that halve every gap of a
+    /// branch wider than [`SWEEP_GAP`] (and worth it: [`Sweep::worth`]), in order of q7.
+    fn fill_gaps(
+        &mut self,
+        a: &Sample,
+        b: &Sample,
+        depth: usize,
+        out: &mut Vec<Sample>,
+    ) -> Result<()> {
+        if depth == 0 {
+            return Ok(());
+        }
+        // Each solution at `a` against the nearest at `b` (the labels of two branches swap
+        // where they meet, at θ2 = 0), a branch that ends between them aside.
+        let gap2 = SWEEP_GAP * SWEEP_GAP;
+        let wide = (0..8).any(|k| {
+            let Some(x) = &a.branches[k] else {
+                return false;
+            };
+            b.branches[k].is_some()
+                && self.worth(a.scores[k].max(b.scores[k]).max(b.scores[k ^ 4]))
+                && [k, k ^ 4].iter().all(|&j| {
+                    b.branches[j]
+                        .as_ref()
+                        .is_none_or(|y| distance2(&x.solution.q, &y.solution.q) > gap2)
+                })
+        });
+        if !wide {
+            return Ok(());
+        }
+        let mut mid = self.at(0.5 * (a.q7 + b.q7));
+        self.score_sample(&mut mid)?;
+        self.fill_gaps(a, &mid, depth - 1, out)?;
+        out.push(mid);
+        self.fill_gaps(&mid, b, depth - 1, out)
+    }
 }
 
 /// Squared Euclidean joint-space distance.

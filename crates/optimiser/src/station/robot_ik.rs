@@ -158,7 +158,11 @@ impl Station {
                 }
                 Ok(m)
             };
-            let swept = self_motion::sweep(panda, target, |s| swept_score(s, true, &mut scored))?;
+            // Only the best counts unless a check may reject it.
+            let prune = (self.collisions.is_none() && self.torques.is_none())
+                .then_some(self_motion::SWEEP_PRUNE);
+            let swept =
+                self_motion::sweep(panda, target, prune, |s| swept_score(s, true, &mut scored))?;
             let top = swept
                 .iter()
                 .copied()

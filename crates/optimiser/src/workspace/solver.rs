@@ -209,7 +209,7 @@ impl<'a> PointSolver<'a> {
             }
             index.value(self.chain, &s.q, &mut probe)
         };
-        let swept = self_motion::sweep(panda, target, &mut value)?;
+        let swept = self_motion::sweep(panda, target, Some(self_motion::SWEEP_PRUNE), &mut value)?;
         let top = swept
             .into_iter()
             .filter(|(_, m)| *m > f64::NEG_INFINITY)
