@@ -37,6 +37,9 @@ use crate::{Chain, Error, JointKind, Matrix3, Pose, Result, Vector3};
 /// entry) to be returned.
 pub const CHECK_TOLERANCE: f64 = 1e-9;
 
+/// The step of the last joint in [`PandaSolver::reachable`]'s scan (rad).
+pub const REACH_SCAN_STEP: f64 = 0.02;
+
 /// Which root each step of the closed form took: an index 0–7, `elbow + 2·wrist + 4·shoulder`
 /// (the `±acos` of `θ4`, the two `θ6`, the `±acos` of `θ2`). Along a self-motion curve the
 /// branch stays the same away from singularities.
@@ -353,6 +356,39 @@ impl PandaSolver {
                 }
             }
         }
+    }
+
+    /// Whether some configuration within the joint limits holds the tool at `target`, to the
+    /// resolution of a scan of the last joint every [`REACH_SCAN_STEP`] (both ends included):
+    /// the first sample with a solution inside the limits that reaches the target answers.
+    /// A set of feasible last-joint values narrower than the step can be missed.
+    ///
+    /// # Examples
+    /// ```
+    /// use kinematics::ik::panda::PandaSolver;
+    /// let panda = kinematics::preset::load("panda").unwrap();
+    /// let solver = PandaSolver::new(&panda).unwrap();
+    /// let near = panda.fk(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]).unwrap();
+    /// assert!(solver.reachable(&near));
+    /// let mut far = near;
+    /// far.translation.vector.x += 2.0;
+    /// assert!(!solver.reachable(&far));
+    /// ```
+    pub fn reachable(&self, target: &Pose) -> bool {
+        let (lo, hi) = self.limits[6];
+        let steps = ((hi - lo) / REACH_SCAN_STEP).ceil().max(1.0) as usize;
+        let mut out = [None; 8];
+        (0..=steps).any(|k| {
+            let q7 = if k == steps {
+                hi
+            } else {
+                lo + (hi - lo) * k as f64 / steps as f64
+            };
+            self.branches(target, q7, &mut out);
+            out.iter()
+                .flatten()
+                .any(|b| b.margin >= 0.0 && self.reaches(&b.solution.q, target))
+        })
     }
 
     /// The joint values `θᵢ − offsetᵢ`, each moved by a whole turn where that brings it

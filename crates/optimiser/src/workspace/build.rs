@@ -109,6 +109,11 @@ pub fn build_map_with(
             .filter(|&k| found[k].is_none() && !solver.out_of_reach(&target(k)))
             .filter(|&k| neighbours(k).any(|n| fresh[n]))
             .collect();
+        // Points a Panda-like arm's closed form finds no configuration at are not retried.
+        let frontier: Vec<usize> = frontier
+            .into_par_iter()
+            .filter(|&k| !solver.ruled_out(&target(k)))
+            .collect();
         let added: Vec<(usize, Reached)> = frontier
             .par_iter()
             .map_init(

@@ -64,6 +64,9 @@ impl PointSolver<'_> {
             }
             return Ok(());
         }
+        if self.ruled_out(target) {
+            return Ok(());
+        }
         let mut found: Vec<Vec<f64>> = Vec::new();
         for start in std::iter::once(&self.default_seed).chain(&self.starts) {
             if found.len() == limit {

@@ -86,6 +86,13 @@ impl<'a> PointSolver<'a> {
         &self.default_seed
     }
 
+    /// Whether the closed form of a Panda-like arm finds no configuration at all at `target`
+    /// ([`kinematics::ik::panda::PandaSolver::reachable`]): the numerical starts are then not
+    /// tried. Always `false` for other arms.
+    pub(super) fn ruled_out(&self, target: &Pose) -> bool {
+        self.panda.as_ref().is_some_and(|p| !p.reachable(target))
+    }
+
     /// Whether no configuration can reach the pose: its position outside the reach spheres,
     /// or its last joint's origin outside theirs.
     pub(super) fn out_of_reach(&self, target: &Pose) -> bool {
@@ -163,6 +170,7 @@ impl<'a> PointSolver<'a> {
                 }
                 branches
             }
+            None if self.ruled_out(target) => Vec::new(),
             None => {
                 let mut found = Vec::new();
                 for start in std::iter::once(&self.default_seed).chain(&self.starts) {
