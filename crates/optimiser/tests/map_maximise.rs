@@ -1,6 +1,8 @@
 //! `--redundancy maximise` on the Panda against an independent multi-start reference: what the
 //! map reports at a point is the best of the point's whole self-motion (docs/models.md §8).
 
+mod common;
+
 use kinematics::{preset, Chain, Matrix6xX, Pose, Translation3};
 use optimiser::numerics::self_motion;
 use optimiser::workspace::{build_map, MapIndex, MapSpec, Redundancy};
@@ -16,25 +18,12 @@ fn reference(panda: &Chain, target: &Pose, seed: u64) -> [Option<f64>; 3] {
         .with_tolerances(1e-6, 1e-6)
         .with_max_iterations(100)
         .with_restarts(0);
-    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut random = common::RandomStarts::new(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1);
     let mut jac = Matrix6xX::zeros(7);
     let mut best: Option<(f64, Vec<f64>)> = None;
     let mut bests: [Option<Vec<f64>>; 3] = [None, None, None];
     for n in 1..=256 {
-        let start: Vec<f64> = panda
-            .joints()
-            .iter()
-            .map(|j| {
-                let l = j.limits.unwrap();
-                l.lower + uniform() * (l.upper - l.lower)
-            })
-            .collect();
+        let start = random.next(panda);
         let s = kinematics::ik::solve(panda, target, &start, &options).unwrap();
         if s.converged {
             let m = MapIndex::Yoshikawa.value(panda, &s.q, &mut jac).unwrap();

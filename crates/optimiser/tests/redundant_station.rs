@@ -2,6 +2,8 @@
 //! `optimiser::station::redundant` (docs/models.md §5.3), checked against the hand poses they
 //! must reach and against a brute-force search over the self-motion.
 
+mod common;
+
 use kinematics::human::{HumanArm, Side};
 use kinematics::{preset, Chain, Vector3};
 use manipulability::{alignment_index, Convention, EllipsoidPair};
@@ -80,13 +82,7 @@ fn best_is_not_beaten_by_a_brute_force_over_the_self_motion() {
     let st = panda_station(IkPolicy::Best);
     let robot = st.robot().clone();
     let options = optimiser::station::redundant::options();
-    let mut state = 12345u64;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut random = common::RandomStarts::new(12345);
     let seed = optimiser::station::redundant::default_seed(&robot);
     let starts = kinematics::ik::spread_starts(&robot, 24);
     for base in [BASE, [0.4, 0.1, -0.2737]] {
@@ -103,14 +99,7 @@ fn best_is_not_beaten_by_a_brute_force_over_the_self_motion() {
             };
             let mut brute: Option<(f64, Vec<f64>)> = None;
             for _ in 0..96 {
-                let start: Vec<f64> = robot
-                    .joints()
-                    .iter()
-                    .map(|j| {
-                        let l = j.limits.unwrap();
-                        l.lower + uniform() * (l.upper - l.lower)
-                    })
-                    .collect();
+                let start = random.next(&robot);
                 let s = kinematics::ik::solve(&robot, &target, &start, &options).unwrap();
                 if s.converged {
                     let m = objective(&robot, &s.q, &st, k);
