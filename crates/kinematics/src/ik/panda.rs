@@ -526,4 +526,79 @@ mod tests {
         }
         assert!(counts > 500);
     }
+
+    /// With a base and a tool around the table, and at the singular configurations of the
+    /// structure (θ2 = 0: joints 1 and 3 aligned; θ6 = 0; the elbow stretched, θ4 at its
+    /// upper limit): every solution returned reaches the target, none is NaN, and away from
+    /// the aligned shoulder the source configuration is among them.
+    #[test]
+    fn base_tool_and_singular_configurations() {
+        let base = Pose::from_parts(
+            nalgebra::Translation3::new(0.3, -0.2, 0.7),
+            nalgebra::Rotation3::from_euler_angles(0.2, -0.1, 1.0),
+        );
+        let tool = Pose::from_parts(
+            nalgebra::Translation3::new(0.0, 0.05, 0.12),
+            nalgebra::Rotation3::from_euler_angles(0.0, 0.3, -0.785),
+        );
+        let panda = crate::preset::load("panda")
+            .unwrap()
+            .with_base(base)
+            .with_tool(tool);
+        let solver = PandaSolver::new(&panda).unwrap();
+        let limits: Vec<_> = panda.joints().iter().map(|j| j.limits.unwrap()).collect();
+        let cases = [
+            ([0.3, -0.5, 0.2, -2.0, 0.4, 1.8, 0.6], true),
+            ([0.3, 0.0, 0.2, -2.0, 0.4, 1.8, 0.6], false),
+            ([0.3, -0.5, 0.2, -2.0, 0.4, 0.0, 0.6], true),
+            ([0.3, -0.5, 0.2, limits[3].upper, 0.4, 1.8, 0.6], true),
+            ([-2.8, 1.7, 2.8, -3.0, -2.8, 3.7, 2.8], true),
+        ];
+        for (q, recovered) in cases {
+            let target = panda.fk(&q).unwrap();
+            let found = solver.solve(&target, q[6]);
+            for s in &found {
+                assert!(s.q.iter().all(|v| v.is_finite()));
+                let (dp, dr) = crate::ik::pose_error(&target, &panda.fk(&s.q).unwrap());
+                assert!(dp < 1e-8 && dr < 1e-8, "{q:?}: {dp} {dr}");
+            }
+            if recovered {
+                let nearest = found
+                    .iter()
+                    .map(|s| {
+                        s.q.iter()
+                            .zip(&q)
+                            .map(|(a, b)| (a - b).abs())
+                            .fold(0.0, f64::max)
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest < 1e-6, "{q:?} not recovered ({nearest}): {found:?}");
+            }
+        }
+    }
+
+    /// Chains without the structure are refused with the reason: a UR, a Panda read from its
+    /// URDF (no DH table to read), a Panda whose shoulder axes do not meet.
+    #[test]
+    fn other_chains_are_refused() {
+        let ur = crate::preset::load("ur5e").unwrap();
+        assert!(PandaSolver::new(&ur)
+            .unwrap_err()
+            .to_string()
+            .contains("7 joints"));
+        let (xml, root, tip) = crate::preset::urdf("panda").unwrap();
+        let from_urdf = crate::urdf::parse(xml, "panda.urdf", root, tip).unwrap();
+        assert!(PandaSolver::new(&from_urdf)
+            .unwrap_err()
+            .to_string()
+            .contains("modified-DH"));
+        let panda = crate::preset::load("panda").unwrap();
+        let mut table = panda.dh().unwrap().clone();
+        table.rows[2].a = 0.01;
+        let moved = Chain::from_dh("moved", table).unwrap();
+        assert!(PandaSolver::new(&moved)
+            .unwrap_err()
+            .to_string()
+            .contains("meet"));
+    }
 }
