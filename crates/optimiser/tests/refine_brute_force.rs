@@ -4,17 +4,14 @@
 //! best (a 1 cm lattice itself misses a smooth peak by well under 0.001: I_av changes by
 //! about 0.01 per centimetre near an optimum, quadratically less at the peak).
 //!
-//! Not met yet, so these tests are ignored in the default run (`cargo test --release -p
-//! optimiser --test refine_brute_force -- --ignored --nocapture` prints every figure). What
-//! they measured on 2026-12-22: the single Nelder–Mead stops short in the thesis scenario with
-//! `best` (plane I force refined 0.8907 against the lattice's 0.9115; velocity 0.8772 against
-//! 0.8956, the simplex stopped against the exclusion rectangle's edge x = 0.4 m) and against the
-//! clinic's collision and torque cliffs (plane I velocity 0.7466 against 0.7577);
-//! the population case passes once Nelder–Mead is restarted from its own optimum, the others
-//! do not. Scoring a base beyond an exclusion edge at the edge (plus its depth) lets the simplex
-//! slide along it and lifts plane I velocity to 0.8905, but plane I force stays on a local
-//! optimum (y = −0.006 m, the lattice's best at y = −0.10 m): with `best` the index is
-//! piecewise, one piece per branch choice, so the fix to build is a multi-start refinement.
+//! With `refine.polish` on (Nelder–Mead, then a pattern search over the 26 neighbour moves from
+//! one grid step down to 2 mm), every case is within the bar. Without it the single Nelder–Mead
+//! stops short (2026-12-22): in the thesis scenario with `best` plane I force 0.8907 against the
+//! lattice's 0.9115 (a local optimum on another piece of the piecewise objective: one piece per
+//! branch choice), velocity 0.8772 against 0.8956 (against the exclusion edge x = 0.4 m), and at
+//! the clinic's collision and torque cliffs (plane I velocity 0.7466 against 0.7577).
+//! `cargo test --release -p optimiser --test refine_brute_force -- --nocapture` prints every
+//! figure.
 
 use kinematics::Vector3;
 use optimiser::layout::{self, grid, Scenario};
@@ -60,8 +57,11 @@ fn brute_force(
         )
 }
 
-/// Runs the scenario's layout and checks every refined optimum against the lattice.
+/// Runs the scenario's layout with `refine.polish` and checks every refined optimum against
+/// the lattice.
 fn check(scenario: &Scenario, label: &str) {
+    let mut scenario = scenario.clone();
+    scenario.refine.polish = true;
     let setup = scenario.layout_setup().unwrap();
     let problem = scenario.layout_problem(&setup);
     let results = layout::optimise(&problem).unwrap();
@@ -93,19 +93,16 @@ fn thesis_with(policy: &str) -> Scenario {
 }
 
 #[test]
-#[ignore = "the refinement misses the lattice's best by more than 0.002 (module docs)"]
 fn the_default_scenario_with_best_refines_to_the_lattice_best() {
     check(&thesis_with("best"), "thesis best");
 }
 
 #[test]
-#[ignore = "the refinement misses the lattice's best by more than 0.002 (module docs)"]
 fn the_default_scenario_with_nearest_refines_to_the_lattice_best() {
     check(&thesis_with("nearest"), "thesis nearest");
 }
 
 #[test]
-#[ignore = "the refinement misses the lattice's best by more than 0.002 (module docs)"]
 fn the_clinic_scenario_refines_to_the_lattice_best() {
     let text = include_str!("../data/scenarios/clinic-h170.toml");
     check(
@@ -115,7 +112,6 @@ fn the_clinic_scenario_refines_to_the_lattice_best() {
 }
 
 #[test]
-#[ignore = "the refinement misses the lattice's best by more than 0.002 (module docs)"]
 fn a_population_refines_to_the_lattice_best() {
     let mut s = thesis_with("best");
     let pop = Scenario::from_toml_str(

@@ -61,6 +61,13 @@ pub struct RefineOptions {
     pub starts: usize,
     /// Optional box the base must stay in.
     pub bounds: Option<Bounds>,
+    /// Polish Nelder–Mead's optimum by a pattern search (`compass_polish`: the 26 neighbour
+    /// moves from one grid step down to [`POLISH_MIN_STEP`], at most [`POLISH_EVALUATIONS`]
+    /// evaluations). With `best`, `nearest` and `limits` the objective is piecewise (one piece
+    /// per branch choice) and collision and torque checks make cliffs, where a simplex stops
+    /// short (checked against a 1 cm lattice: crates/optimiser/tests/refine_brute_force.rs).
+    /// Off by default: the thesis's method is the single Nelder–Mead (Table 14).
+    pub polish: bool,
 }
 
 /// Most refinement starts per plane and objective.
@@ -133,6 +140,7 @@ impl Default for RefineOptions {
             nelder_mead: NelderMeadOptions::default(),
             starts: 1,
             bounds: None,
+            polish: false,
         }
     }
 }
@@ -436,7 +444,7 @@ fn refine(
     options: &RefineOptions,
 ) -> Result<Optimum> {
     let mut failure = None;
-    let cost = |x: &[f64]| -> f64 {
+    let mut cost = |x: &[f64]| -> f64 {
         let p = Vector3::new(x[0], x[1], x[2]);
         if options.bounds.is_some_and(|b| !b.contains(&p)) {
             return f64::INFINITY;
@@ -456,17 +464,93 @@ fn refine(
             }
         }
     };
-    let r = nelder_mead::minimise(cost, &start.base, &options.nelder_mead);
+    let r = nelder_mead::minimise(&mut cost, &start.base, &options.nelder_mead);
+    let (mut x, mut evaluations, mut iterations) = (r.x.clone(), r.evaluations, r.iterations);
+    if options.polish {
+        let p = compass_polish(&mut cost, &r.x, r.f, problem.grid.step);
+        x = p.x;
+        evaluations += p.evaluations;
+        iterations += p.iterations;
+    }
     if let Some(e) = failure {
         return Err(e);
     }
-    let base = Vector3::new(r.x[0], r.x[1], r.x[2]);
+    let base = Vector3::new(x[0], x[1], x[2]);
     let (scores, _) = grid::scores_at(problem.target(), &base, &problem.exclusions)?;
     Ok(Optimum {
-        base: r.x.as_slice().try_into().expect("3 coordinates"),
+        base: x.as_slice().try_into().expect("3 coordinates"),
         value: objective.of(scores.velocity, scores.force),
         scores,
-        evaluations: Some(r.evaluations),
-        iterations: Some(r.iterations),
+        evaluations: Some(evaluations),
+        iterations: Some(iterations),
     })
 }
+
+/// A pattern search from `x` (cost `fx`): the 26 moves of length `h` to a cube's neighbours
+/// (`h` = `step` at first) are tried, the last successful direction first, and the first that
+/// lowers the cost is taken, else `h` is halved, down to [`POLISH_MIN_STEP`]; at most
+/// [`POLISH_EVALUATIONS`] evaluations. A move of a grid step reaches a neighbouring piece of a
+/// piecewise objective that the simplex did not see, and diagonal moves slide along an
+/// exclusion edge or a collision cliff.
+fn compass_polish(
+    mut cost: impl FnMut(&[f64]) -> f64,
+    x: &[f64],
+    fx: f64,
+    step: f64,
+) -> nelder_mead::NelderMeadResult {
+    let (mut x, mut fx) = (x.to_vec(), fx);
+    let (mut h, mut evaluations, mut iterations) = (step, 0, 0);
+    let mut last = 0;
+    while h >= POLISH_MIN_STEP && evaluations + DIRECTIONS.len() <= POLISH_EVALUATIONS {
+        iterations += 1;
+        let mut best: Option<(Vec<f64>, f64)> = None;
+        // The last successful move first; the first move that lowers the cost is taken.
+        for k in 0..DIRECTIONS.len() {
+            let d = DIRECTIONS[(last + k) % DIRECTIONS.len()];
+            let y: Vec<f64> = x.iter().zip(d).map(|(v, s)| v + s * h).collect();
+            let fy = cost(&y);
+            evaluations += 1;
+            if fy < fx {
+                best = Some((y, fy));
+                last = (last + k) % DIRECTIONS.len();
+                break;
+            }
+        }
+        match best {
+            Some((y, fy)) => (x, fx) = (y, fy),
+            None => h *= 0.5,
+        }
+    }
+    nelder_mead::NelderMeadResult {
+        x,
+        f: fx,
+        evaluations,
+        iterations,
+        converged: h < POLISH_MIN_STEP,
+    }
+}
+
+/// The 26 moves of [`compass_polish`]: every neighbour of a cube's centre.
+const DIRECTIONS: [[f64; 3]; 26] = {
+    let mut d = [[0.0; 3]; 26];
+    let mut k = 0;
+    let mut i = 0;
+    while i < 27 {
+        if i != 13 {
+            d[k] = [
+                (i / 9) as f64 - 1.0,
+                ((i / 3) % 3) as f64 - 1.0,
+                (i % 3) as f64 - 1.0,
+            ];
+            k += 1;
+        }
+        i += 1;
+    }
+    d
+};
+
+/// The smallest move of the refinement's polish ([`RefineOptions::polish`]), m.
+pub const POLISH_MIN_STEP: f64 = 2e-3;
+
+/// Most cost evaluations of one polish ([`RefineOptions::polish`]).
+pub const POLISH_EVALUATIONS: usize = 300;

@@ -174,6 +174,7 @@ impl Default for RefineSpec {
             max_evaluations: 600,
             starts: 1,
             bounds: None,
+            polish: false,
         }
     }
 }
@@ -225,6 +226,7 @@ impl Scenario {
                 ..NelderMeadOptions::default()
             },
             starts: r.starts,
+            polish: r.polish,
             bounds: r.bounds.as_ref().map(|b| Bounds {
                 x: (b.x[0], b.x[1]),
                 y: (b.y[0], b.y[1]),

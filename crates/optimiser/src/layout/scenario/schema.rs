@@ -258,4 +258,8 @@ pub struct RefineSpec {
     pub starts: usize,
     /// Box the base must stay in.
     pub bounds: Option<BoxSpec>,
+    /// After Nelder–Mead, a pattern search over the 26 neighbour moves from a grid step down
+    /// to 2 mm ([`crate::layout::RefineOptions::polish`]); off by default (the thesis's method).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub polish: bool,
 }
