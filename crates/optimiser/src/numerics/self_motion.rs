@@ -361,11 +361,10 @@ where
 /// samples score more than this fraction of the best below it is not refined.
 pub const SWEEP_PRUNE: f64 = 0.3;
 
-/// How closely [`sweep`] locates a fold of the self-motion or a joint limit along the last
-/// joint (rad).
+/// How closely [`sweep`] locates a fold of the self-motion along the last joint (rad).
 pub const FOLD_TOLERANCE: f64 = 1e-3;
 
-/// The largest joint-space step (rad, wrapped Euclidean) between consecutive samples of one
+/// The largest joint-space step (rad, Euclidean) between consecutive samples of one
 /// branch in [`sweep`] (where [`SWEEP_MAX_DEPTH`] halvings reach it).
 pub const SWEEP_GAP: f64 = 0.2;
 /// Most halvings of one [`SWEEP_STEP`] in [`sweep`].
@@ -467,7 +466,8 @@ fn distance2(a: &[f64; 7], b: &[f64; 7]) -> f64 {
 }
 
 /// Where branch `b` crosses a joint limit between two samples (one inside, one outside): the
-/// inside end of a bisection on `q7` to 1e-7 rad, if the branch exists all along.
+/// inside end of a regula falsi search on `q7` (to [`EDGE_TOLERANCE`] or a margin of
+/// [`EDGE_MARGIN`]), if the branch exists all along.
 fn limit_edge(
     solver: &PandaSolver,
     target: &Pose,
